@@ -1,0 +1,81 @@
+# LIGGGHTS-Unsat -- build, test and run.  See README.md.
+#   make          build build/lmp_unsat and build/unsat-bridge
+#   make test     the whole test suite (installs what it needs)
+#   make run      the main job on the embedded default case (NP ranks)
+SHELL := /bin/bash
+.DEFAULT_GOAL := all
+.DELETE_ON_ERROR:
+
+NP           ?= 2
+BUILD        := build
+GEN          := $(BUILD)/gen
+OBJ          := $(BUILD)/obj
+VENV         := .venv
+LIGGGHTS_INC ?= /usr/include/liggghts
+APT_PACKAGES := liggghts libliggghts-dev openmpi-bin libopenmpi-dev libgtest-dev g++ make
+MPICXX       ?= mpicxx
+CXX          ?= g++
+CXXFLAGS     ?= -O2 -g
+CXXSTD       := -std=c++17
+WARN         := -Wall
+LMP_CPPFLAGS := -Isrc_ext -isystem $(GEN) -isystem $(LIGGGHTS_INC)
+
+export OMPI_ALLOW_RUN_AS_ROOT := 1
+export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
+
+LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_water.cpp
+LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
+KTEST_SRC := $(wildcard tests/kernel/*.cpp)
+
+.PHONY: all deps venv test test-kernel test-python run clean distclean
+
+all: $(BUILD)/lmp_unsat $(BUILD)/unsat-bridge
+
+deps: $(BUILD)/.deps-apt
+
+$(BUILD)/.deps-apt: tools/ensure-apt.sh
+	@mkdir -p $(BUILD)
+	tools/ensure-apt.sh $(APT_PACKAGES)
+	@touch $@
+
+venv: $(BUILD)/.deps-apt
+	@tools/ensure-venv.sh $(VENV)
+
+# style_*.h headers, as LIGGGHTS' Make.sh would generate them
+$(GEN)/.stamp: tools/gen_styles.sh $(wildcard src_ext/*.h) | $(BUILD)/.deps-apt
+	tools/gen_styles.sh $(LIGGGHTS_INC) src_ext $(GEN)
+	@touch $@
+
+$(OBJ)/%.o: src_ext/%.cpp $(GEN)/.stamp
+	@mkdir -p $(OBJ)
+	$(MPICXX) $(CXXSTD) $(CXXFLAGS) $(WARN) $(LMP_CPPFLAGS) -MMD -MP -c $< -o $@
+
+$(BUILD)/lmp_unsat: $(LMP_OBJ)
+	$(MPICXX) $(CXXFLAGS) -o $@ $^ -lliggghts
+
+$(BUILD)/unsat-bridge: src_ext/unsat_bridge_cli.cpp src_ext/unsat_bridge.h | $(BUILD)/.deps-apt
+	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra -Isrc_ext -o $@ $<
+
+$(BUILD)/test_kernel: $(KTEST_SRC) $(wildcard src_ext/unsat_*.h) | $(BUILD)/.deps-apt
+	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra -Isrc_ext -o $@ $(KTEST_SRC) -lgtest -lgtest_main -pthread
+
+test-kernel: $(BUILD)/test_kernel
+	$(BUILD)/test_kernel
+
+test-python: all venv
+	$(VENV)/bin/python -m pytest tests
+
+test: all venv $(BUILD)/test_kernel
+	$(BUILD)/test_kernel
+	$(VENV)/bin/python -m pytest tests
+
+run: all venv
+	$(VENV)/bin/unsatpost run --np $(NP) --out results
+
+clean:
+	rm -rf $(BUILD)
+
+distclean: clean
+	rm -rf $(VENV) results
+
+-include $(wildcard $(OBJ)/*.d)

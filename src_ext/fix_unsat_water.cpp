@@ -1,0 +1,172 @@
+/* LIGGGHTS-Unsat -- fix unsat/water (see fix_unsat_water.h, docs/fix_unsat_water.md) */
+#include "fix_unsat_water.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "fix_property_atom.h"
+#include "force.h"
+#include "modify.h"
+#include "update.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+
+double parse_double(Error *error, const char *key, const char *expected, int narg, char **arg, int iarg) {
+  if (iarg + 1 >= narg) {
+    std::string m = std::string("fix unsat/water: keyword '") + key + "' needs a value: " + expected;
+    error->all(FLERR, m.c_str());
+  }
+  char *end = NULL;
+  const double v = strtod(arg[iarg + 1], &end);
+  if (end == arg[iarg + 1] || *end != '\0' || !std::isfinite(v)) {
+    std::string m = std::string("fix unsat/water: keyword '") + key + "' expects " + expected + ", got '" +
+                    arg[iarg + 1] + "'";
+    error->all(FLERR, m.c_str());
+  }
+  return v;
+}
+
+void sum_exact(unsat::ExactSum &s, MPI_Comm world) {
+  int64_t buf[unsat::ExactSum::NLIMB + 1];
+  std::memcpy(buf, s.limb, sizeof s.limb);
+  buf[unsat::ExactSum::NLIMB] = s.lost;
+  int64_t out[unsat::ExactSum::NLIMB + 1];
+  MPI_Allreduce(buf, out, unsat::ExactSum::NLIMB + 1, MPI_INT64_T, MPI_SUM, world);
+  std::memcpy(s.limb, out, sizeof s.limb);
+  s.lost = out[unsat::ExactSum::NLIMB];
+}
+
+}  // namespace
+
+FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), void_volume_(0.0), drift_tol_(1e-10),
+      drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {
+  for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
+  int iarg = 3;
+  while (iarg < narg) {
+    if (strcmp(arg[iarg], "wet") == 0) {
+      if (iarg + 1 >= narg || (strcmp(arg[iarg + 1], "yes") && strcmp(arg[iarg + 1], "no")))
+        error->all(FLERR, "fix unsat/water: keyword 'wet' expects 'yes' or 'no'");
+      wet_ = strcmp(arg[iarg + 1], "yes") == 0;
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "void_volume") == 0) {
+      void_volume_ = parse_double(error, "void_volume", "a void volume > 0 in m^3", narg, arg, iarg);
+      if (!(void_volume_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'void_volume' expects a void volume > 0 in m^3");
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "drift_warning") == 0) {
+      drift_tol_ = parse_double(error, "drift_warning", "a relative tolerance > 0", narg, arg, iarg);
+      if (!(drift_tol_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'drift_warning' expects a relative tolerance > 0");
+      iarg += 2;
+    } else {
+      std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
+                      "' (expected wet, void_volume or drift_warning)";
+      error->all(FLERR, m.c_str());
+    }
+  }
+  vector_flag = 1;
+  size_vector = NOUT;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+}
+
+int FixUnsatWater::setmask() { return 0; }
+
+unsat::WaterState *FixUnsatWater::state() {
+  std::map<const void *, unsat::WaterState *> &reg = unsat::water_state_registry();
+  std::map<const void *, unsat::WaterState *>::iterator it = reg.find(lmp);
+  return it == reg.end() ? NULL : it->second;
+}
+
+void FixUnsatWater::init() {
+  unsat::WaterState *s = state();
+  if (!s)
+    error->all(FLERR, "fix unsat/water requires 'pair_style gran ... cohesion capillary/unsat' to be defined");
+  if (wet_ && !wet_posted_) {
+    s->wet_request = true;
+    wet_posted_ = true;
+    have_w0_ = false;
+  }
+}
+
+void FixUnsatWater::setup(int) {
+  cached_step_ = -1;
+  gather();
+  if (!have_w0_) {
+    w0_ = out_[3];
+    have_w0_ = true;
+    cached_step_ = -1;
+    gather();
+  }
+}
+
+void FixUnsatWater::gather() {
+  if (cached_step_ == update->ntimestep) return;
+  unsat::WaterState *s = state();
+  if (!s) error->all(FLERR, "fix unsat/water: the capillary/unsat pair style was removed");
+  unsat::ExactSum vb = s->pass.v_bridge, vs = s->pass.vs_bridge, vp;
+  FixPropertyAtom *fw = static_cast<FixPropertyAtom *>(
+      modify->find_fix_property("unsatWater", "property/atom", "scalar", 0, 0, "fix unsat/water", false));
+  if (fw) {
+    const double *w = fw->vector_atom;
+    for (int i = 0; i < atom->nlocal; ++i) vp.add(w[i]);
+  }
+  sum_exact(vb, world);
+  sum_exact(vs, world);
+  sum_exact(vp, world);
+  unsat::ExactSum tot = vb;
+  tot.add(vp);
+  double loc[7] = {s->pass.n_bridge,   s->cum_ruptured,   s->cum_formed,        s->pass.n_saturated,
+                   s->pass.n_pending,  s->pass.n_solves,  s->pass.n_iterations};
+  double glob[7];
+  MPI_Allreduce(loc, glob, 7, MPI_DOUBLE, MPI_SUM, world);
+  const double Vb = vb.value(), W = tot.value();
+  out_[0] = glob[0];
+  out_[1] = Vb;
+  out_[2] = vp.value();
+  out_[3] = W;
+  out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
+  out_[5] = void_volume_ > 0.0 ? W / void_volume_ : 0.0;
+  out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
+  out_[7] = glob[1];
+  out_[8] = glob[2];
+  out_[9] = glob[3];
+  out_[10] = glob[4];
+  out_[11] = glob[5] > 0.0 ? glob[6] / glob[5] : 0.0;
+  if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
+  if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
+    char msg[256];
+    snprintf(msg, sizeof msg, "fix unsat/water: total water drifted by %.3e (relative) since wetting", out_[6]);
+    error->warning(FLERR, msg);
+    drift_warned_ = true;
+  }
+  cached_step_ = update->ntimestep;
+}
+
+double FixUnsatWater::compute_vector(int n) {
+  gather();
+  return out_[n];
+}
+
+void FixUnsatWater::write_restart(FILE *fp) {
+  if (comm->me == 0) {
+    double list[2] = {have_w0_ ? 1.0 : 0.0, w0_};
+    int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 2, fp);
+  }
+}
+
+void FixUnsatWater::restart(char *buf) {
+  double *list = reinterpret_cast<double *>(buf);
+  have_w0_ = list[0] > 0.5;
+  w0_ = list[1];
+}

@@ -1,0 +1,106 @@
+/* LIGGGHTS-Unsat -- run-time registration of the project's styles.
+ *
+ * Debian ships LIGGGHTS 3.8 as a shared library whose style tables were
+ * filled at compile time.  Two tables are public and are extended here:
+ *   - LIGGGHTS::ContactModels::Factory (cohesion model names -> ids),
+ *   - LIGGGHTS::PairStyles::Factory / Walls::Factory (style hash -> creator),
+ * so that 'pair_style gran model M tangential T cohesion capillary/unsat
+ * [rolling_friction R]' and 'fix wall/gran ...' select our instantiations.
+ *
+ * Modify::fix_map is private.  We reach it without editing LIGGGHTS through
+ * the rule that access checking does not apply to the names used in an
+ * explicit template instantiation (C++11 [temp.explicit] 14.7.2/12): the
+ * instantiation below captures the pointer-to-member &Modify::fix_map in a
+ * friend function.  This is the only such access in the project.
+ */
+#include <mpi.h>
+
+#include "fix_insert_stream.h"  // must precede the Debian stub fix_insert_stream_predefined.h
+#include "granular_styles.h"
+#include "lammps.h"
+#include "modify.h"
+
+#include "cohesion_model_capillary_unsat.h"
+#include "fix_unsat_water.h"
+#include "unsat_register.h"
+
+using namespace LAMMPS_NS;
+using namespace LIGGGHTS;
+using namespace LIGGGHTS::ContactModels;
+
+namespace {
+
+// ---- Modify::fix_map -------------------------------------------------------
+typedef Fix *(*FixCreatorT)(LAMMPS *, int, char **);
+typedef std::map<std::string, FixCreatorT> *Modify::*FixMapMember;
+
+FixMapMember fix_map_member();
+
+template <FixMapMember M>
+struct FixMapAccess {
+  friend FixMapMember fix_map_member() { return M; }
+};
+template struct FixMapAccess<&Modify::fix_map>;
+
+template <typename T>
+Fix *fix_creator(LAMMPS *lmp, int narg, char **arg) {
+  return new T(lmp, narg, arg);
+}
+
+// ---- granular variants -----------------------------------------------------
+template <typename T>
+PairStyles::IGranularPairStyle *pair_creator(LAMMPS *lmp, PairGran *parent, const int64_t hash) {
+  return new T(lmp, parent, hash);
+}
+template <typename T>
+Walls::IGranularWall *wall_creator(LAMMPS *lmp, FixWallGran *parent, const int64_t hash) {
+  return new T(lmp, parent, hash);
+}
+
+template <int NORMAL, int TANGENTIAL, int ROLLING>
+void add_variant() {
+  typedef GranStyle<NORMAL, TANGENTIAL, COHESION_CAPILLARY_UNSAT, ROLLING, SURFACE_DEFAULT> Style;
+  typedef ContactModel<Style> CModel;
+  PairStyles::Factory::instance().addStyle("gran", Style::HASHCODE, &pair_creator<PairStyles::Granular<CModel> >);
+  Walls::Factory::instance().addStyle("gran", Style::HASHCODE, &wall_creator<Walls::Granular<CModel> >);
+}
+
+}  // namespace
+
+namespace unsat {
+
+// The variants compiled in: normal x tangential x rolling (surface default).
+// Keep this list and print_styles() in step.
+void register_granular_styles() {
+  static bool done = false;
+  if (done) return;
+  done = true;
+  ContactModels::Factory::instance().addCohesionModel("capillary/unsat", COHESION_CAPILLARY_UNSAT);
+  add_variant<HERTZ, TANGENTIAL_HISTORY, ROLLING_OFF>();
+  add_variant<HERTZ, TANGENTIAL_NO_HISTORY, ROLLING_OFF>();
+  add_variant<HOOKE, TANGENTIAL_HISTORY, ROLLING_OFF>();
+  add_variant<HOOKE, TANGENTIAL_NO_HISTORY, ROLLING_OFF>();
+  add_variant<HERTZ_STIFFNESS, TANGENTIAL_HISTORY, ROLLING_OFF>();
+  add_variant<HOOKE_STIFFNESS, TANGENTIAL_HISTORY, ROLLING_OFF>();
+  add_variant<HERTZ, TANGENTIAL_HISTORY, ROLLING_EPSD2>();
+  add_variant<HERTZ, TANGENTIAL_HISTORY, ROLLING_CDT>();
+}
+
+void register_fix_styles(LAMMPS *lmp) {
+  std::map<std::string, FixCreatorT> *map = lmp->modify->*fix_map_member();
+  (*map)["unsat/water"] = &fix_creator<FixUnsatWater>;
+}
+
+void print_styles(FILE *out) {
+  std::fprintf(out,
+               "\nLIGGGHTS-Unsat styles (in addition to the stock LIGGGHTS 3.8 styles below):\n\n"
+               "* Cohesion models for pair gran / fix wall/gran:\n"
+               "  capillary/unsat        liquid bridges at constant volume, gorge force\n"
+               "    with model hertz|hooke|hertz/stiffness|hooke/stiffness,\n"
+               "    tangential history|no_history (hertz, hooke),\n"
+               "    rolling_friction off|epsd2|cdt (hertz + history)\n"
+               "* Fix styles:\n"
+               "  unsat/water            wetting and water budget (bridges, particles, Sr)\n\n");
+}
+
+}  // namespace unsat

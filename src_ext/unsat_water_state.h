@@ -1,0 +1,85 @@
+/* LIGGGHTS-Unsat -- state shared by the cohesion model capillary/unsat and
+ * the fix unsat/water of one LIGGGHTS instance.
+ *
+ * The cohesion model lives inside the granular pair style, which LIGGGHTS
+ * does not expose; the fix finds it through this registry, keyed by the
+ * LAMMPS instance.  The model writes per-pass tallies here; the fix reads
+ * them (and sums them over ranks) and posts wetting requests.
+ * Pure data, no LIGGGHTS headers.
+ */
+#ifndef LIGGGHTS_UNSAT_WATER_STATE_H
+#define LIGGGHTS_UNSAT_WATER_STATE_H
+
+#include <cstdint>
+#include <map>
+
+#include "unsat_bridge.h"
+#include "unsat_exact_sum.h"
+
+namespace unsat {
+
+/** Bond states stored in the contact history (value H_STATE). */
+enum BondState : int { BOND_NONE = 0, BOND_BRIDGE = 1, BOND_PENDING = 2, BOND_SATURATED = 3 };
+
+/** Layout of the per-bond contact history (offsets from the model's first value). */
+enum HistoryIndex : int {
+  H_VOLUME = 0,   // bridge water volume [m^3], constant between formation and rupture
+  H_NECK = 1,     // neck radius Y_b [m] (secant warm start)
+  H_SUCTION = 2,  // suction s [Pa]
+  H_FORCE = 3,    // capillary force magnitude, attractive [N]
+  H_STATE = 4,    // BondState
+  H_PSTEP = 5,    // timestep at which a pending bond was marked
+  H_COUNT = 6
+};
+
+/** Layout of the per-atom auxiliary array (fix property/atom unsatAtomAux). */
+enum AuxIndex : int {
+  A_W0 = 0,        // particle-held water at the start of the pass [m^3] (ghost copy)
+  A_CCUR = 1,      // pending bonds marked at step A_CCUR_STEP
+  A_CCUR_STEP = 2,
+  A_CPREV = 3,     // pending bonds marked at step A_CPREV_STEP (formed now)
+  A_CPREV_STEP = 4,
+  A_COUNT = 5
+};
+
+/** Sums over the bonds this rank counts (each bond on exactly one rank). */
+struct PassTally {
+  ExactSum v_bridge;    // bridge water [m^3]
+  ExactSum vs_bridge;   // sum of volume x suction [m^3 Pa]
+  ExactSum v_moved;     // water moved between bridges and particles this pass [m^3]
+  double n_bridge = 0, n_saturated = 0, n_pending = 0;
+  double n_solves = 0, n_iterations = 0;
+  double n_ruptured = 0, n_formed = 0;
+  void clear() {
+    v_bridge.clear(); vs_bridge.clear(); v_moved.clear();
+    n_bridge = n_saturated = n_pending = n_solves = n_iterations = n_ruptured = n_formed = 0;
+  }
+};
+
+struct WaterState {
+  // model configuration (from fix property/global, read at init)
+  Liquid liquid;
+  double neck_ratio = 0.0;     // N at wetting [-], 0 in volume mode
+  double bridge_volume = 0.0;  // V at wetting [m^3], 0 in neck-ratio mode
+  double formation_gap = 0.0;  // surface gap below which wetting forms a bridge [m]
+  double range_factor = 1.0;   // contact distance factor registered with the neighbor list [-]
+
+  // wetting request, posted by fix unsat/water, served by the next pass
+  bool wet_request = false;
+  int64_t wetted_step = -1;    // timestep of the last wetting pass
+
+  // tallies of the last pass, and running totals since the model was created
+  PassTally pass;
+  int64_t pass_step = -1;
+  double cum_ruptured = 0, cum_formed = 0;
+};
+
+/** Registry: one WaterState per LIGGGHTS instance. */
+inline std::map<const void *, WaterState *> &water_state_registry() {
+  static std::map<const void *, WaterState *> reg;
+  return reg;
+}
+
+}  // namespace unsat
+
+#endif  // LIGGGHTS_UNSAT_WATER_STATE_H
