@@ -1,0 +1,55 @@
+"""Command line: ``unsatpost run|water|bridge``."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import List, Optional
+
+from .bridge import BridgeError, bridge
+from .readers import MalformedFileError, read_table
+from .water import water_budget
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    p = argparse.ArgumentParser(prog="unsatpost", description="LIGGGHTS-Unsat post-processing")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run", help="the main job: run the default case and post-process it")
+    r.add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
+    r.add_argument("--out", type=Path, default=Path("results"), help="output directory")
+    r.add_argument("--lmp", type=Path, default=None, help="lmp_unsat executable")
+    r.add_argument("--n", type=int, default=10, help="lattice cells per side (n^3 particles)")
+    r.add_argument("--steps", type=int, default=10000, help="time steps")
+    w = sub.add_parser("water", help="summarise a water table written by fix unsat/water + fix print")
+    w.add_argument("table", type=Path)
+    b = sub.add_parser("bridge", help="one bridge through build/unsat-bridge (JSON)")
+    b.add_argument("--r1", type=float, required=True)
+    b.add_argument("--r2", type=float, required=True)
+    b.add_argument("--gap", type=float, required=True)
+    g = b.add_mutually_exclusive_group(required=True)
+    g.add_argument("--neck-ratio", type=float)
+    g.add_argument("--volume", type=float)
+    b.add_argument("--theta", type=float, default=0.0, help="contact angle [degrees]")
+    b.add_argument("--gamma", type=float, default=0.0728, help="surface tension [N/m]")
+    a = p.parse_args(argv)
+    try:
+        if a.cmd == "run":
+            from .run import main_run
+
+            if a.np < 1:
+                p.error("--np must be >= 1")
+            main_run(a.np, a.out, lmp=a.lmp, n=a.n, nsteps=a.steps)
+        elif a.cmd == "water":
+            print(json.dumps(water_budget(read_table(a.table)), indent=2))
+        else:
+            print(json.dumps(bridge(a.r1, a.r2, a.gap, neck_ratio=a.neck_ratio, volume=a.volume,
+                                    theta_deg=a.theta, gamma=a.gamma), indent=2))
+    except (MalformedFileError, BridgeError, FileNotFoundError, RuntimeError) as exc:
+        print(f"unsatpost: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

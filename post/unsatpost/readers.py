@@ -1,0 +1,185 @@
+"""Readers for LIGGGHTS output files.
+
+Nothing read is ever evaluated as code: numbers are parsed with ``float``.
+Malformed input raises :class:`MalformedFileError` naming the file and line.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, Iterator, List, Sequence, Union
+
+import numpy as np
+
+PathLike = Union[str, Path]
+
+
+class MalformedFileError(ValueError):
+    """A LIGGGHTS output file that cannot be read as expected.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    line : int
+        1-based line number of the problem (0 when the file as a whole is wrong).
+    message : str
+        What is wrong.
+    """
+
+    def __init__(self, path: PathLike, line: int, message: str) -> None:
+        self.path = str(path)
+        self.line = line
+        where = f"{self.path}:{line}" if line else self.path
+        super().__init__(f"{where}: {message}")
+
+
+@dataclass
+class Table:
+    """Named numeric columns of equal length.
+
+    Attributes
+    ----------
+    columns : list of str
+        Column names, in file order.
+    data : numpy.ndarray
+        Shape ``(nrows, ncolumns)``, float64.
+    source : str
+        Where the table was read from.
+    """
+
+    columns: List[str]
+    data: np.ndarray
+    source: str = ""
+    meta: Dict[str, str] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.data[:, self.columns.index(name)]
+        except ValueError:
+            raise KeyError(f"{self.source}: no column {name!r}; columns are {self.columns}") from None
+
+    def __len__(self) -> int:
+        return self.data.shape[0]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self.columns
+
+    def to_csv(self, path: PathLike) -> None:
+        """Write the table as CSV with a header row."""
+        np.savetxt(path, self.data, delimiter=",", header=",".join(self.columns), comments="", fmt="%.17g")
+
+
+def _parse_row(path: PathLike, lineno: int, text: str, ncol: int) -> List[float]:
+    parts = text.split()
+    if len(parts) != ncol:
+        raise MalformedFileError(path, lineno, f"expected {ncol} columns, found {len(parts)}")
+    try:
+        return [float(p) for p in parts]
+    except ValueError:
+        bad = next(p for p in parts if not _is_float(p))
+        raise MalformedFileError(path, lineno, f"not a number: {bad!r}") from None
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def read_table(path: PathLike, columns: Sequence[str] | None = None) -> Table:
+    """Read a ``fix print`` (or any whitespace-separated) table.
+
+    The first non-empty line is the title with the column names (a leading
+    ``#`` is allowed) unless ``columns`` is given.  Every following line must
+    have one number per column.
+
+    Parameters
+    ----------
+    path : path-like
+        The file written by ``fix print ... file PATH title "..."``.
+    columns : sequence of str, optional
+        Column names, when the file has no title line.
+
+    Returns
+    -------
+    Table
+
+    Raises
+    ------
+    MalformedFileError
+        Empty file, a row with the wrong number of columns, or a non-number.
+    """
+    path = Path(path)
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as exc:
+        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    rows: List[List[float]] = []
+    names = list(columns) if columns is not None else None
+    for lineno, raw in enumerate(lines, start=1):
+        text = raw.strip()
+        if not text:
+            continue
+        if names is None:
+            names = text.lstrip("#").split()
+            if not names or all(_is_float(n) for n in names):
+                raise MalformedFileError(path, lineno, "expected a title line with column names")
+            continue
+        if text.startswith("#"):
+            continue
+        rows.append(_parse_row(path, lineno, text, len(names)))
+    if names is None:
+        raise MalformedFileError(path, 0, "empty file")
+    if not rows:
+        raise MalformedFileError(path, 0, "no data rows")
+    return Table(names, np.asarray(rows, dtype=float), str(path))
+
+
+def iter_thermo_blocks(path: PathLike) -> Iterator[Table]:
+    """Yield one :class:`Table` per thermo block of a LIGGGHTS log file.
+
+    A block starts at a header line beginning with ``Step`` and ends at the
+    ``Loop time`` line (or at the end of a truncated log).  Warning lines
+    inside a block are skipped.
+    """
+    path = Path(path)
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as exc:
+        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    names: List[str] | None = None
+    rows: List[List[float]] = []
+    for lineno, raw in enumerate(lines, start=1):
+        text = raw.strip()
+        if names is None:
+            if text.startswith("Step ") or text == "Step":
+                names = text.split()
+                rows = []
+            continue
+        if text.startswith("Loop time") or text.startswith("ERROR"):
+            if rows:
+                yield Table(names, np.asarray(rows, dtype=float), str(path))
+            names = None
+            continue
+        if not text or text.startswith("WARNING") or text.startswith("Setting up"):
+            continue
+        rows.append(_parse_row(path, lineno, text, len(names)))
+    if names is not None and rows:
+        yield Table(names, np.asarray(rows, dtype=float), str(path), {"truncated": "yes"})
+
+
+def read_thermo(path: PathLike) -> List[Table]:
+    """All thermo blocks of a LIGGGHTS log file.
+
+    Raises
+    ------
+    MalformedFileError
+        No thermo block at all, or a malformed row.
+    """
+    blocks = list(iter_thermo_blocks(path))
+    if not blocks:
+        raise MalformedFileError(path, 0, "no thermo block (no line starting with 'Step')")
+    return blocks

@@ -1,0 +1,60 @@
+"""A wet packing of 1000 particles (issue 2, section 5).
+
+- Shaken for 10,000 steps on 2 ranks: bridges rupture and form, and the
+  total water (bridges + particles) stays constant to 1e-12 relative.
+- Bridge counts and water totals are the same on 1, 2 and 4 ranks after
+  'run 0' and after 100 steps (later, a chaotic packing's trajectories part
+  by round-off).  Totals are exact sums, so they agree to the last bit.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import INPUTS, run_lmp
+from unsatpost.readers import read_table, read_thermo
+
+
+@pytest.fixture(scope="module")
+def shaken(tmp_path_factory, built):
+    work = tmp_path_factory.mktemp("shaken")
+    run_lmp(INPUTS / "wet_packing.in", work, 2, dict(n=10, nsteps=10000, every=50, out=work))
+    return read_table(work / "water.txt")
+
+
+def test_bridges_rupture_and_form(shaken):
+    assert shaken["bridges"][0] > 900  # about one bond per particle and a half
+    assert shaken["ruptured"][-1] > 20
+    assert shaken["formed"][-1] > 20
+    assert np.max(shaken["particle_water_m3"]) > 0
+
+
+def test_water_conserved_throughout(shaken):
+    w0 = shaken["total_water_m3"][0]
+    assert np.max(np.abs(shaken["drift"])) < 1e-12
+    assert np.max(np.abs(shaken["total_water_m3"] / w0 - 1)) < 1e-12
+    # the parts add up to the total (columns printed to 15 digits)
+    parts = shaken["bridge_water_m3"] + shaken["particle_water_m3"]
+    assert np.max(np.abs(parts / shaken["total_water_m3"] - 1)) < 1e-13
+
+
+@pytest.fixture(scope="module")
+def by_ranks(tmp_path_factory, built):
+    out = {}
+    for np_ranks in (1, 2, 4):
+        work = tmp_path_factory.mktemp(f"np{np_ranks}")
+        run_lmp(INPUTS / "wet_packing.in", work, np_ranks,
+                dict(n=10, nsteps=100, every=100, thermo=100, tfmt="%.17g", out=work))
+        (block,) = read_thermo(work / "log.liggghts")
+        out[np_ranks] = block
+    return out
+
+
+@pytest.mark.parametrize("column", ["water[1]", "water[2]", "water[3]", "water[4]",
+                                    "water[8]", "water[9]"])
+def test_same_on_1_2_4_ranks(by_ranks, column):
+    ref = by_ranks[1]
+    assert list(ref["Step"]) == [0, 100]
+    for np_ranks in (2, 4):
+        other = by_ranks[np_ranks]
+        np.testing.assert_array_equal(other[column], ref[column], err_msg=f"{column} on {np_ranks} ranks")
