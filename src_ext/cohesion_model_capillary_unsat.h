@@ -110,7 +110,15 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // or its water would be dropped with the contact history.
     state_.range_factor = required_range_factor();
     neighbor->register_contact_dist_factor(state_.range_factor);
-    (void)who;
+    if (comm->me == 0) {
+      char msg[256];
+      snprintf(msg, sizeof msg,
+               "%s: gamma %g N/m, theta %g deg, %s %g, formation gap %g m; contact distance factor %.4f\n", who,
+               gamma, theta_deg, has_n ? "neck ratio" : "bridge volume [m^3]", has_n ? N : V, state_.formation_gap,
+               state_.range_factor);
+      if (screen) fputs(msg, screen);
+      if (logfile) fputs(msg, logfile);
+    }
   }
 
   void beginPass(SurfacesIntersectData &, ForceData &, ForceData &) {

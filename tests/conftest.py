@@ -27,11 +27,14 @@ def run_lmp(deck: Path, workdir: Path, np_ranks: int = 1, variables: Optional[Di
     """Run build/lmp_unsat on a deck with np_ranks MPI ranks (oversubscribed
     when there are more ranks than cores) inside workdir."""
     workdir.mkdir(parents=True, exist_ok=True)
-    cmd: List[str] = ["mpirun", "-np", str(np_ranks), "--oversubscribe", str(LMP), "-in", str(deck),
-                      "-log", str(workdir / "log.liggghts")]
+    # np_ranks = 0: run the executable directly (an MPI singleton), which
+    # avoids mpirun's slow teardown after a failing run.
+    mpi = ["mpirun", "-np", str(np_ranks), "--oversubscribe"] if np_ranks > 0 else []
+    cmd: List[str] = mpi + [str(LMP), "-in", str(deck), "-log", str(workdir / "log.liggghts")]
     for k, v in (variables or {}).items():
         cmd += ["-var", k, str(v)]
-    proc = subprocess.run(cmd, cwd=workdir, env=mpi_env(), capture_output=True, text=True, timeout=timeout)
+    proc = subprocess.run(cmd, cwd=workdir, env=mpi_env(), capture_output=True, text=True,
+                          errors="replace", timeout=timeout)
     if check and proc.returncode != 0:
         raise AssertionError(f"lmp_unsat failed ({proc.returncode}):\n{proc.stdout[-3000:]}\n{proc.stderr[-2000:]}")
     return proc

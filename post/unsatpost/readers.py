@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, Iterator, List, Sequence, Union
+from typing import Dict, Iterator, List, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -183,3 +183,59 @@ def read_thermo(path: PathLike) -> List[Table]:
     if not blocks:
         raise MalformedFileError(path, 0, "no thermo block (no line starting with 'Step')")
     return blocks
+
+
+def read_dump_local(path: PathLike) -> List[Tuple[int, Table]]:
+    """Read a text ``dump local`` file: one ``(timestep, Table)`` per snapshot.
+
+    Column names are those of the ``ITEM: ENTRIES`` line.
+
+    Raises
+    ------
+    MalformedFileError
+        Missing ITEM lines, a wrong entry count, or malformed rows.
+    """
+    path = Path(path)
+    try:
+        lines = path.read_text().splitlines()
+    except OSError as exc:
+        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    out: List[Tuple[int, Table]] = []
+    k, n = 0, len(lines)
+
+    def expect(prefix: str) -> None:
+        if k >= n or not lines[k].startswith(prefix):
+            raise MalformedFileError(path, k + 1, f"expected '{prefix}'")
+
+    def number(idx: int, kind: type) -> int:
+        if idx >= n:
+            raise MalformedFileError(path, idx + 1, "file ends early")
+        try:
+            return kind(lines[idx].split()[0])
+        except (ValueError, IndexError):
+            raise MalformedFileError(path, idx + 1, f"expected a number, got {lines[idx]!r}") from None
+
+    while k < n:
+        if not lines[k].strip():
+            k += 1
+            continue
+        expect("ITEM: TIMESTEP")
+        step = number(k + 1, int)
+        k += 2
+        expect("ITEM: NUMBER OF ENTRIES")
+        count = number(k + 1, int)
+        k += 2
+        expect("ITEM: BOX BOUNDS")
+        k += 4
+        expect("ITEM: ENTRIES")
+        names = lines[k].split()[2:]
+        k += 1
+        if k + count > n:
+            raise MalformedFileError(path, n, f"snapshot at step {step} announces {count} entries, file ends after {n - k}")
+        rows = [_parse_row(path, k + 1 + r, lines[k + r], len(names)) for r in range(count)]
+        k += count
+        data = np.asarray(rows, dtype=float).reshape(count, len(names))
+        out.append((step, Table(names, data, f"{path}@{step}")))
+    if not out:
+        raise MalformedFileError(path, 0, "empty file")
+    return out

@@ -1,0 +1,98 @@
+"""Bad input stops LIGGGHTS with an ERROR line that names the keyword
+(issue 2, section 5): non-zero exit, no crash."""
+from __future__ import annotations
+
+import pytest
+
+from conftest import LMP, run_lmp
+
+BASE = """
+atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+region box block -4e-3 4e-3 -2e-3 2e-3 -2e-3 2e-3 units box
+create_box 1 box
+neighbor 1e-4 bin
+fix m1 all property/global youngsModulus peratomtype 5.0e7
+fix m2 all property/global poissonsRatio peratomtype 0.3
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+{props}
+pair_style gran model hertz tangential history{cohesion}
+pair_coeff * *
+create_atoms 1 single -1.001e-3 0 0 units box
+create_atoms 1 single 1.001e-3 0 0 units box
+set group all diameter 2e-3 density 2650
+timestep 1e-6
+fix integr all nve/sphere
+{fix}
+run 1
+"""
+GOOD = {
+    "unsatSurfaceTension": "0.0728",
+    "unsatContactAngle": "0",
+    "unsatNeckRatio": "0.3",
+}
+
+
+def deck(tmp_path, props=None, drop=(), cohesion=" cohesion capillary/unsat", fix="fix water all unsat/water wet yes"):
+    p = dict(GOOD)
+    p.update(props or {})
+    lines = [f"fix p_{k} all property/global {k} scalar {v}" for k, v in p.items() if k not in drop]
+    path = tmp_path / "in.bad"
+    path.write_text(BASE.format(props="\n".join(lines), cohesion=cohesion, fix=fix))
+    return path
+
+
+CASES = [
+    ("no_surface_tension", dict(drop=("unsatSurfaceTension",)), "unsatSurfaceTension"),
+    ("negative_surface_tension", dict(props={"unsatSurfaceTension": "-0.07"}), "unsatSurfaceTension"),
+    ("no_contact_angle", dict(drop=("unsatContactAngle",)), "unsatContactAngle"),
+    ("contact_angle_90", dict(props={"unsatContactAngle": "90"}), "unsatContactAngle"),
+    ("contact_angle_negative", dict(props={"unsatContactAngle": "-5"}), "unsatContactAngle"),
+    ("neck_ratio_1", dict(props={"unsatNeckRatio": "1.0"}), "unsatNeckRatio"),
+    ("neck_ratio_0", dict(props={"unsatNeckRatio": "0"}), "unsatNeckRatio"),
+    ("no_water_amount", dict(drop=("unsatNeckRatio",)), "unsatNeckRatio"),
+    ("both_water_amounts", dict(props={"unsatBridgeVolume": "1e-12"}), "unsatBridgeVolume"),
+    ("negative_volume", dict(props={"unsatBridgeVolume": "-1e-12"}, drop=("unsatNeckRatio",)), "unsatBridgeVolume"),
+    ("negative_formation_gap", dict(props={"unsatFormationGap": "-1e-6"}), "unsatFormationGap"),
+    ("fix_unknown_keyword", dict(fix="fix water all unsat/water wet yes bogus 3"), "bogus"),
+    ("fix_wet_value", dict(fix="fix water all unsat/water wet maybe"), "wet"),
+    ("fix_wet_missing", dict(fix="fix water all unsat/water wet"), "wet"),
+    ("fix_void_volume_negative", dict(fix="fix water all unsat/water void_volume -1"), "void_volume"),
+    ("fix_void_volume_text", dict(fix="fix water all unsat/water void_volume abc"), "void_volume"),
+    ("fix_void_volume_missing", dict(fix="fix water all unsat/water void_volume"), "void_volume"),
+    ("fix_drift_warning_zero", dict(fix="fix water all unsat/water drift_warning 0"), "drift_warning"),
+    ("fix_without_model", dict(cohesion=""), "capillary/unsat"),
+]
+
+
+@pytest.mark.parametrize("name,kw,needle", CASES, ids=[c[0] for c in CASES])
+def test_bad_input_names_keyword(tmp_path, built, name, kw, needle):
+    proc = run_lmp(deck(tmp_path, **kw), tmp_path, 0, check=False, timeout=60)
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0, out[-2000:]
+    assert 0 < proc.returncode < 128, f"crashed: exit {proc.returncode}\n{out[-2000:]}"
+    errors = [l for l in out.splitlines() if l.startswith("ERROR")]
+    assert errors, out[-2000:]
+    assert needle in errors[0], errors[0]
+    assert "Segmentation" not in out and "signal" not in out.lower()
+
+
+def test_good_deck_runs(tmp_path, built):
+    """The same deck with good values runs (so the cases above fail for their keyword)."""
+    proc = run_lmp(deck(tmp_path), tmp_path, 0, check=False, timeout=60)
+    assert proc.returncode == 0, proc.stdout[-2000:]
+
+
+def test_help_lists_project_styles(built):
+    import subprocess
+
+    from conftest import mpi_env
+
+    proc = subprocess.run([str(LMP), "-h"], capture_output=True, text=True, env=mpi_env(), timeout=60)
+    assert "capillary/unsat" in proc.stdout and "unsat/water" in proc.stdout
+    assert "Fix styles" in proc.stdout  # followed by the stock list
