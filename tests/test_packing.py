@@ -75,3 +75,15 @@ def test_dump_local_per_bond(shaken):
     assert volume[wet].sum() == pytest.approx(shaken["bridge_water_m3"][-1], rel=1e-12)
     assert np.all(neck[wet] > 0) and np.all(force[wet] > 0)
     assert np.all(volume[~wet] == 0)
+    # volume-weighted mean suction, recomputed from the per-bond values
+    mean_s = (volume[wet] * suction[wet]).sum() / volume[wet].sum()
+    assert shaken["mean_suction_Pa"][-1] == pytest.approx(mean_s, rel=1e-12)
+
+
+def test_saturation_for_given_void_volume(tmp_path, built):
+    """f_water[6] = total water / void_volume."""
+    vvoid = 1.25e-8
+    run_lmp(INPUTS / "wet_packing.in", tmp_path, 1, dict(n=3, nsteps=200, every=100, vvoid=vvoid, out=tmp_path))
+    t = read_table(tmp_path / "water.txt")
+    np.testing.assert_allclose(t["Sr"], t["total_water_m3"] / vvoid, rtol=1e-14)
+    assert 0 < t["Sr"][0] < 1
