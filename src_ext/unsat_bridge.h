@@ -134,6 +134,18 @@ struct Meridian {
   NoBridge reason;
 };
 
+/** cos and sin of the half-filling angle on a sphere of radius R whose
+ *  centre sees the meridian centre at axial distance z (towards the other
+ *  sphere) and height rc. */
+inline void contact_line(double z, double rc, double R, double Ra, const Liquid &L, double &ca, double &sa) {
+  const double D = std::sqrt(z * z + rc * rc);
+  const double cb = z / D, sb = rc / D;
+  const double E = std::sqrt(R * R + Ra * Ra + 2.0 * R * Ra * L.cos_t);
+  const double cd = (R + Ra * L.cos_t) / E, sd = Ra * L.sin_t / E;
+  ca = cb * cd + sb * sd;  // cos(beta - delta)
+  sa = sb * cd - cb * sd;  // sin(beta - delta)
+}
+
 inline Meridian meridian(double R1, double R2, double h, double Y, const Liquid &L) {
   Meridian m{};
   m.reason = NoBridge::None;
@@ -177,23 +189,8 @@ inline Meridian meridian(double R1, double R2, double h, double Y, const Liquid 
   // Contact line on sphere i: C = c_i + R_i u(alpha_i) + Ra u(alpha_i + theta)
   // ([L93] eq. 3), so alpha_i = beta_i - delta_i with beta_i the polar angle of
   // C seen from c_i and tan(delta_i) = Ra sin(theta) / (R_i + Ra cos(theta)).
-  {
-    const double D = std::sqrt(zm * zm + rc * rc);
-    const double cb = zm / D, sb = rc / D;
-    const double E = std::sqrt(R1 * R1 + Ra * Ra + 2.0 * R1 * Ra * L.cos_t);
-    const double cd = (R1 + Ra * L.cos_t) / E, sd = Ra * L.sin_t / E;
-    m.ca1 = cb * cd + sb * sd;
-    m.sa1 = sb * cd - cb * sd;
-  }
-  {
-    const double z2 = d - zm;
-    const double D = std::sqrt(z2 * z2 + rc * rc);
-    const double cb = z2 / D, sb = rc / D;
-    const double E = std::sqrt(R2 * R2 + Ra * Ra + 2.0 * R2 * Ra * L.cos_t);
-    const double cd = (R2 + Ra * L.cos_t) / E, sd = Ra * L.sin_t / E;
-    m.ca2 = cb * cd + sb * sd;
-    m.sa2 = sb * cd - cb * sd;
-  }
+  contact_line(zm, rc, R1, Ra, L, m.ca1, m.sa1);
+  contact_line(d - zm, rc, R2, Ra, L, m.ca2, m.sa2);
   // The contact line must lie between the pole and the neck:
   // 0 < alpha_i and alpha_i + theta < 90 deg (meridian single-valued, neck inside).
   const double cat1 = m.ca1 * L.cos_t - m.sa1 * L.sin_t;  // cos(alpha1 + theta)
