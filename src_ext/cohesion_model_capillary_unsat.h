@@ -31,10 +31,12 @@ COHESION_MODEL(COHESION_CAPILLARY_UNSAT,capillary/unsat,21)
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "atom.h"
 #include "cohesion_model_base.h"
 #include "comm.h"
+#include "domain.h"
 #include "contact_models.h"
 #include "error.h"
 #include "fix_property_atom.h"
@@ -42,9 +44,11 @@ COHESION_MODEL(COHESION_CAPILLARY_UNSAT,capillary/unsat,21)
 #include "force.h"
 #include "modify.h"
 #include "neighbor.h"
+#include "pair_gran.h"
 #include "update.h"
 
 #include "unsat_bridge.h"
+#include "unsat_water_network.h"
 #include "unsat_water_state.h"
 
 namespace LIGGGHTS {
@@ -55,8 +59,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
  public:
   CohesionModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *cmb)
       : CohesionModelBase(lmp, hsetup, cmb), is_wall_(cmb->is_wall()) {
-    static const char *names[unsat::H_COUNT] = {"unsatVolume", "unsatNeck",  "unsatSuction",
-                                                "unsatForce",  "unsatState", "unsatPendingStep"};
+    static const char *names[unsat::H_COUNT] = {
+        "unsatVolume", "unsatNeck",    "unsatSuction", "unsatForce",   "unsatState",       "unsatPendingStep",
+        "unsatType",   "unsatCluster", "unsatAlphaLo", "unsatAlphaHi", "unsatForceGorge", "unsatForceBoundary"};
     history_offset_ = hsetup->add_history_value(names[0], "0");
     for (int k = 1; k < unsat::H_COUNT; ++k) {
       const int off = hsetup->add_history_value(names[k], "0");
@@ -102,9 +107,19 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (has_gap && !(hf >= 0.0)) fail("unsatFormationGap", "a surface gap >= 0 in m", hf);
     state_.formation_gap = has_gap ? hf : 0.0;
 
-    // per-atom water and bookkeeping (restart and ghost communication on)
-    fix_water_ = ensure_property_atom("unsatWater", 1);
-    fix_aux_ = ensure_property_atom("unsatAtomAux", unsat::A_COUNT);
+    bool has_mb = false;
+    const double mb = scalar_property("unsatMaxBondsPerParticle", false, has_mb);
+    if (has_mb && !(mb >= 4 && mb <= 1000 && mb == std::floor(mb)))
+      fail("unsatMaxBondsPerParticle", "a whole number of wet bonds per particle from 4 to 1000", mb);
+    if (has_mb && fix_bonds_ && static_cast<int>(mb) != state_.max_bonds)
+      error->all(FLERR, "cohesion model capillary/unsat: unsatMaxBondsPerParticle cannot change after the first run");
+    if (has_mb) state_.max_bonds = static_cast<int>(mb);
+
+    // per-atom water and bookkeeping (restart and ghost communication on);
+    // per-atom rows of wet bonds, rebuilt every pass (ghost communication only)
+    fix_water_ = ensure_property_atom("unsatWater", 1, true);
+    fix_aux_ = ensure_property_atom("unsatAtomAux", unsat::A_COUNT, true);
+    fix_bonds_ = ensure_property_atom("unsatBondRows", 1 + 2 * state_.max_bonds, false);
 
     // contact range: every bridge must rupture inside the neighbor range,
     // or its water would be dropped with the contact history.
@@ -121,8 +136,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     }
   }
 
-  void beginPass(SurfacesIntersectData &, ForceData &, ForceData &) {
+  void beginPass(SurfacesIntersectData &sidata, ForceData &, ForceData &) {
     if (is_wall_) return;
+    computeflag_ = sidata.computeflag != 0;
     const int64_t step = update->ntimestep;
     const int nlocal = atom->nlocal;
     double *w = fix_water_->vector_atom;
@@ -143,6 +159,12 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       aux[i][unsat::A_W0] = w[i];
     }
     fix_aux_->do_forward_comm();
+    double **rows = fix_bonds_->array_atom;
+    for (int i = 0; i < nlocal; ++i) rows[i][0] = 0.0;
+    visited_.clear();
+    state_.bond_hist.clear();
+    state_.bond_key.clear();
+    state_.triangles.clear();
     state_.pass.clear();
     state_.pass_step = step;
     range_limit_ = state_.range_factor - 1.0;
@@ -150,6 +172,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {
     if (is_wall_) return;
+    classify_and_apply();
     if (wetting_) {
       state_.wet_request = false;
       state_.wetted_step = update->ntimestep;
@@ -159,27 +182,35 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     state_.cum_formed += state_.pass.n_formed;
   }
 
-  void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
+  void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &, ForceData &) {
     if (is_wall_) return;
-    bond(sidata, true, i_forces, j_forces);
+    bond(sidata, true);
   }
 
   void endSurfacesIntersect(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
-  void surfacesClose(SurfacesCloseData &scdata, ForceData &i_forces, ForceData &j_forces) {
+  void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &) {
     if (is_wall_) return;
-    if (bond(scdata, false, i_forces, j_forces)) scdata.has_force_update = true;
+    // a wet non-touching bond reports a (zero) force update so that LIGGGHTS
+    // lists it in compute pair/gran/local; its force is applied in endPass
+    if (bond(scdata, false)) scdata.has_force_update = true;
   }
 
  private:
-  /* One bond per call; returns true if a capillary force was applied. */
-  bool bond(SurfacesCloseData &data, bool touching, ForceData &i_forces, ForceData &j_forces) {
+  /* One bond per call: update its water (wetting, neck solve, rupture,
+   * formation) and record it for classification; the capillary force is
+   * applied in endPass, once every bond's water is known.  Returns true if
+   * the bond holds water.  Sphere "1" of the
+   * kernel is the larger particle, ties broken by the smaller tag, so that
+   * both ranks that see a cross-rank bond compute it identically. */
+  bool bond(SurfacesCloseData &data, bool touching) {
     double *const hist = &data.contact_history[history_offset_];
     const int i = data.i, j = data.j;
     const int nlocal = atom->nlocal;
     const int *const tag = atom->tag;
     const double ri = data.radi, rj = data.radj;
-    const double R1 = std::max(ri, rj), R2 = std::min(ri, rj);
+    const bool i_is_1 = ri > rj || (ri == rj && tag[i] < tag[j]);
+    const double R1 = i_is_1 ? ri : rj, R2 = i_is_1 ? rj : ri;
     const double r = std::sqrt(data.rsq);
     const double h = r - data.radsum;
     const int64_t step = update->ntimestep;
@@ -190,14 +221,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
     int state = static_cast<int>(hist[unsat::H_STATE]);
+    unsat::Bridge br;  // the bridge's state this step, when it holds water
 
     if (wetting_) {
       // [P] Sec. 2.2 step 1: water volume from the neck Y_b = N R2 at the
       // current gap (or a given volume), for every pair within the formation gap.
-      for (int k = 0; k < unsat::H_COUNT; ++k) hist[k] = 0.0;
+      clear(hist);
       state = unsat::BOND_NONE;
       if (h <= state_.formation_gap) {
-        unsat::Bridge br;
         if (state_.neck_ratio > 0.0) {
           br = unsat::bridge_from_neck_ratio(R1, R2, h, state_.neck_ratio, L);
         } else {
@@ -207,7 +238,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           state_.pass.n_iterations += weight * ns.iterations;
         }
         if (br.exists()) {
-          store(hist, br, br.volume, unsat::BOND_BRIDGE);
+          hist[unsat::H_VOLUME] = br.volume;
           state = unsat::BOND_BRIDGE;
         }
       }
@@ -217,10 +248,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, L, hist[unsat::H_NECK]);
       state_.pass.n_solves += weight;
       state_.pass.n_iterations += weight * ns.iterations;
-      if (ns.bridge.exists()) {
-        store(hist, ns.bridge, V, unsat::BOND_BRIDGE);
-      } else if (ns.bridge.reason == unsat::NoBridge::VolumeTooLarge && ns.bridge.neck > 0.0) {
-        store(hist, ns.bridge, V, unsat::BOND_SATURATED);
+      br = ns.bridge;
+      if (br.exists()) {
+        state = unsat::BOND_BRIDGE;
+      } else if (br.reason == unsat::NoBridge::VolumeTooLarge && br.neck > 0.0) {
+        state = unsat::BOND_SATURATED;
       } else {
         // rupture: the water goes to the two particles' films (docs/model.md),
         // in proportion to their surface areas R^2.  Computed in tag order so
@@ -229,13 +261,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         const double ra = i_first ? ri : rj, rb = i_first ? rj : ri;
         const double share_a = V * (ra * ra) / (ra * ra + rb * rb);
         const double share_b = V - share_a;
-        const double share_i = i_first ? share_a : share_b;
-        const double share_j = i_first ? share_b : share_a;
-        w[i] += share_i;
-        if (j < nlocal) w[j] += share_j;
+        w[i] += i_first ? share_a : share_b;
+        if (j < nlocal) w[j] += i_first ? share_b : share_a;
         state_.pass.n_ruptured += weight;
         state_.pass.v_moved.add(weight * V);
-        for (int k = 0; k < unsat::H_COUNT; ++k) hist[k] = 0.0;
+        clear(hist);
         state = unsat::BOND_NONE;
       }
     } else if (state == unsat::BOND_PENDING) {
@@ -244,10 +274,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         // marked in this same step (a second pass at one step): keep waiting
       } else if (touching && aux[i][unsat::A_CPREV_STEP] == pstep && aux[j][unsat::A_CPREV_STEP] == pstep &&
                  aux[i][unsat::A_CPREV] >= 1.0 && aux[j][unsat::A_CPREV] >= 1.0) {
-        form_from_films(hist, i, j, R1, R2, h, weight, nlocal);
-        state = static_cast<int>(hist[unsat::H_STATE]);
+        state = form_from_films(hist, i, j, R1, R2, h, weight, nlocal, br);
       } else {
-        for (int k = 0; k < unsat::H_COUNT; ++k) hist[k] = 0.0;
+        clear(hist);
         state = unsat::BOND_NONE;
       }
     } else if (touching && (aux[i][unsat::A_W0] > 0.0 || aux[j][unsat::A_W0] > 0.0)) {
@@ -267,28 +296,132 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (state == unsat::BOND_PENDING) state_.pass.n_pending += weight;
     if (state != unsat::BOND_BRIDGE && state != unsat::BOND_SATURATED) return false;
 
-    const double V = hist[unsat::H_VOLUME];
-    state_.pass.n_bridge += weight;
-    if (state == unsat::BOND_SATURATED) state_.pass.n_saturated += weight;
-    if (weight > 0.0) {
-      state_.pass.v_bridge.add(V);
-      state_.pass.vs_bridge.add(V * hist[unsat::H_SUCTION]);
-    }
-    // gorge force, attractive, along the line of centres ([P] Fig. 2)
-    const double F = hist[unsat::H_FORCE];
-    const double rinv = 1.0 / r;
-    for (int k = 0; k < 3; ++k) {
-      const double fk = F * data.delta[k] * rinv;  // delta = x_i - x_j
-      i_forces.delta_F[k] -= fk;
-      j_forces.delta_F[k] += fk;
-    }
+    // store the bridge and enter it in both particles' rows of wet bonds
+    const double alpha_i = i_is_1 ? br.alpha1 : br.alpha2;
+    const double alpha_j = i_is_1 ? br.alpha2 : br.alpha1;
+    const bool i_lo = tag[i] < tag[j];
+    hist[unsat::H_NECK] = br.neck;
+    hist[unsat::H_SUCTION] = br.suction;
+    hist[unsat::H_STATE] = state;
+    hist[unsat::H_PSTEP] = 0.0;
+    hist[unsat::H_ALPHA_LO] = i_lo ? alpha_i : alpha_j;
+    hist[unsat::H_ALPHA_HI] = i_lo ? alpha_j : alpha_i;
+    hist[unsat::H_FGORGE] = br.force_gorge;
+    // boundary method [H74]: the two contact lines give slightly different
+    // forces under the toroidal approximation; the mean acts on both
+    // particles, equal and opposite (docs/model.md, "Bulk water").
+    hist[unsat::H_FBOUND] = 0.5 * (br.force_boundary1 + br.force_boundary2);
+    double **rows = fix_bonds_->array_atom;
+    add_to_row(rows[i], tag[j], alpha_i, tag[i]);
+    if (j < nlocal) add_to_row(rows[j], tag[i], alpha_j, tag[j]);
+    visited_.push_back(Visited{i, j, hist, weight});
     return true;
+  }
+
+  void add_to_row(double *row, int partner, double alpha, int owner) {
+    unsat::BondRow br{row};
+    if (!br.add(static_cast<double>(partner), alpha, state_.max_bonds)) {
+      char msg[256];
+      snprintf(msg, sizeof msg,
+               "cohesion model capillary/unsat: particle %d has more than %d wet bonds; raise fix property/global "
+               "unsatMaxBondsPerParticle", owner, state_.max_bonds);
+      error->one(FLERR, msg);
+    }
+  }
+
+  /* After all bonds of the pass: complete the rows of wet bonds on ghost
+   * atoms, classify every wet bond as bulk or meniscus water ([P] Sec. 2.2
+   * step 2), and apply its capillary force ([P] step 3): gorge force for
+   * meniscus water, boundary method for bulk water. */
+  void classify_and_apply() {
+    const int nlocal = atom->nlocal;
+    const int *const tag = atom->tag;
+    double **x = atom->x;
+    double **f = atom->f;
+    double **rows = fix_bonds_->array_atom;
+    for (int i = 0; i < nlocal; ++i) unsat::BondRow{rows[i]}.sort();
+    fix_bonds_->do_forward_comm();
+
+    PairGran *pg = dynamic_cast<PairGran *>(force->pair);
+    const bool tally = pg && pg->evflag;
+    const bool want_tri = state_.collect_triangles;
+    for (size_t b = 0; b < visited_.size(); ++b) {
+      const Visited &v = visited_[b];
+      const int i = v.i, j = v.j;
+      double *hist = v.hist;
+      const unsat::BondRow row_i{rows[i]}, row_j{rows[j]};
+      const int self_ij = row_i.find(tag[j]), self_ji = row_j.find(tag[i]);
+      bool bulk = false;
+      // common wet neighbours k of i and j: merge of the two sorted rows
+      int p = 0, q = 0;
+      const int ni = row_i.count(), nj = row_j.count();
+      while (p < ni && q < nj && (!bulk || want_tri)) {
+        const double ti = row_i.tag(p), tj = row_j.tag(q);
+        if (ti < tj) { ++p; continue; }
+        if (tj < ti) { ++q; continue; }
+        const int tk = static_cast<int>(ti);
+        const int kmap = atom->map(tk);
+        if (kmap >= 0) {
+          const int k = domain->closest_image(i, kmap);
+          const unsat::BondRow row_k{rows[k]};
+          const int ki = row_k.find(tag[i]), kj = row_k.find(tag[j]);
+          if (ki >= 0 && kj >= 0 &&
+              unsat::bulk_triangle(x[i], x[j], x[k], row_i.alpha(self_ij), row_i.alpha(p), row_j.alpha(self_ji),
+                                   row_j.alpha(q), row_k.alpha(ki), row_k.alpha(kj))) {
+            bulk = true;
+            if (want_tri) record_triangle(tag[i], tag[j], tk, v.weight);
+          }
+        }
+        ++p;
+        ++q;
+      }
+      const double V = hist[unsat::H_VOLUME];
+      const double F = bulk ? hist[unsat::H_FBOUND] : hist[unsat::H_FGORGE];
+      hist[unsat::H_TYPE] = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
+      hist[unsat::H_FORCE] = F;
+      hist[unsat::H_CLUSTER] = 0.0;
+      if (v.weight > 0.0) {
+        state_.pass.n_bridge += 1.0;
+        if (hist[unsat::H_STATE] == unsat::BOND_SATURATED) state_.pass.n_saturated += 1.0;
+        state_.pass.v_bridge.add(V);
+        state_.pass.vs_bridge.add(V * hist[unsat::H_SUCTION]);
+        if (bulk) { state_.pass.n_bulk += 1.0; state_.pass.v_bulk.add(V); }
+        else { state_.pass.n_meniscus += 1.0; state_.pass.v_meniscus.add(V); }
+        if (want_tri) {
+          const int a = std::min(tag[i], tag[j]), c = std::max(tag[i], tag[j]);
+          state_.bond_hist.push_back(hist);
+          state_.bond_key.push_back((static_cast<int64_t>(a) << 32) | static_cast<int64_t>(c));
+        }
+      }
+      if (!computeflag_) continue;
+      // attractive, along the line of centres
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double s = F / std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double fx = -s * dx, fy = -s * dy, fz = -s * dz;  // force on i
+      f[i][0] += fx; f[i][1] += fy; f[i][2] += fz;
+      if (j < nlocal) { f[j][0] -= fx; f[j][1] -= fy; f[j][2] -= fz; }
+      if (tally) pg->ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
+    }
+  }
+
+  /* A bulk triangle is recorded once: from the bond between its two
+   * smallest tags, on the rank that counts that bond. */
+  void record_triangle(int ti, int tj, int tk, double weight) {
+    if (weight <= 0.0) return;
+    const int a = std::min(ti, tj), b = std::max(ti, tj);
+    if (!(b < tk)) return;
+    state_.triangles.push_back(a);
+    state_.triangles.push_back(b);
+    state_.triangles.push_back(tk);
+    state_.pass.n_triangles += 1.0;
   }
 
   /* Pending bond formed from the particles' films: each particle gives an
    * equal share of its start-of-pass film to each bond marked on it in the
-   * previous step, capped so that the bridge ruptures inside the contact range. */
-  void form_from_films(double *hist, int i, int j, double R1, double R2, double h, double weight, int nlocal) {
+   * previous step, capped so that the bridge ruptures inside the contact
+   * range.  Returns the new state; fills br. */
+  int form_from_films(double *hist, int i, int j, double R1, double R2, double h, double weight, int nlocal,
+                      unsat::Bridge &br) {
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
     double take_i = aux[i][unsat::A_W0] / aux[i][unsat::A_CPREV];
@@ -301,29 +434,26 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       take_j *= f;
       V = take_i + take_j;
     }
-    for (int k = 0; k < unsat::H_COUNT; ++k) hist[k] = 0.0;
-    if (!(V > 0.0)) return;
+    clear(hist);
+    if (!(V > 0.0)) return unsat::BOND_NONE;
     const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, state_.liquid);
     state_.pass.n_solves += weight;
     state_.pass.n_iterations += weight * ns.iterations;
     int st;
     if (ns.bridge.exists()) st = unsat::BOND_BRIDGE;
     else if (ns.bridge.reason == unsat::NoBridge::VolumeTooLarge && ns.bridge.neck > 0.0) st = unsat::BOND_SATURATED;
-    else return;  // no bridge possible here: the water stays on the particles
+    else return unsat::BOND_NONE;  // no bridge possible here: the water stays on the particles
     w[i] -= take_i;
     if (j < nlocal) w[j] -= take_j;
-    store(hist, ns.bridge, V, st);
+    hist[unsat::H_VOLUME] = V;
+    br = ns.bridge;
     state_.pass.n_formed += weight;
     state_.pass.v_moved.add(weight * V);
+    return st;
   }
 
-  static void store(double *hist, const unsat::Bridge &br, double V, int st) {
-    hist[unsat::H_VOLUME] = V;
-    hist[unsat::H_NECK] = br.neck;
-    hist[unsat::H_SUCTION] = br.suction;
-    hist[unsat::H_FORCE] = br.force_gorge;
-    hist[unsat::H_STATE] = st;
-    hist[unsat::H_PSTEP] = 0.0;
+  static void clear(double *hist) {
+    for (int k = 0; k < unsat::H_COUNT; ++k) hist[k] = 0.0;
   }
 
   double scalar_property(const char *name, bool required, bool &found) {
@@ -348,26 +478,17 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     error->all(FLERR, msg);
   }
 
-  FixPropertyAtom *ensure_property_atom(const char *name, int nvalues) {
-    Fix *f = modify->find_fix_property(name, "property/atom", nvalues == 1 ? "scalar" : "vector", nvalues, 0,
-                                       "cohesion model capillary/unsat", false);
+  FixPropertyAtom *ensure_property_atom(const char *name, int nvalues, bool restart) {
+    const char *kind = nvalues == 1 ? "scalar" : "vector";
+    Fix *f = modify->find_fix_property(name, "property/atom", kind, nvalues, 0, "cohesion model capillary/unsat", false);
     if (f) return static_cast<FixPropertyAtom *>(f);
-    std::string args[8 + unsat::A_COUNT];
-    args[0] = name;
-    args[1] = "all";
-    args[2] = "property/atom";
-    args[3] = name;
-    args[4] = nvalues == 1 ? "scalar" : "vector";
-    args[5] = "yes";  // restart
-    args[6] = "yes";  // communicate ghost
-    args[7] = "no";   // reverse communication
-    for (int k = 0; k < nvalues; ++k) args[8 + k] = "0";
-    const char *argv[8 + unsat::A_COUNT];
-    for (int k = 0; k < 8 + nvalues; ++k) argv[k] = args[k].c_str();
-    modify->add_fix(8 + nvalues, const_cast<char **>(argv));
-    return static_cast<FixPropertyAtom *>(modify->find_fix_property(name, "property/atom",
-                                                                    nvalues == 1 ? "scalar" : "vector", nvalues, 0,
-                                                                    "cohesion model capillary/unsat"));
+    std::vector<std::string> args = {name, "all", "property/atom", name, kind, restart ? "yes" : "no", "yes", "no"};
+    for (int k = 0; k < nvalues; ++k) args.push_back("0");
+    std::vector<const char *> argv;
+    for (size_t k = 0; k < args.size(); ++k) argv.push_back(args[k].c_str());
+    modify->add_fix(static_cast<int>(argv.size()), const_cast<char **>(argv.data()));
+    return static_cast<FixPropertyAtom *>(
+        modify->find_fix_property(name, "property/atom", kind, nvalues, 0, "cohesion model capillary/unsat"));
   }
 
   /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over
@@ -415,13 +536,22 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   static constexpr double kRangeMargin = 1.05;  // contact range / largest rupture gap [-]
 
+  struct Visited {
+    int i, j;        // atom indices as in the neighbour list (i local)
+    double *hist;    // this model's contact history values
+    double weight;   // 1 on the rank that counts the bond
+  };
+
   unsat::WaterState state_;
+  std::vector<Visited> visited_;  // wet bonds of this pass (capacity kept between passes)
   bool is_wall_;
+  bool computeflag_ = true;
   bool wetting_ = false;
   int history_offset_ = 0;
   double range_limit_ = 0.0;
   FixPropertyAtom *fix_water_ = NULL;
   FixPropertyAtom *fix_aux_ = NULL;
+  FixPropertyAtom *fix_bonds_ = NULL;
 };
 
 }  // namespace ContactModels

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <map>
+#include <vector>
 
 #include "unsat_bridge.h"
 #include "unsat_exact_sum.h"
@@ -23,14 +24,23 @@ enum BondState : int { BOND_NONE = 0, BOND_BRIDGE = 1, BOND_PENDING = 2, BOND_SA
 
 /** Layout of the per-bond contact history (offsets from the model's first value). */
 enum HistoryIndex : int {
-  H_VOLUME = 0,   // bridge water volume [m^3], constant between formation and rupture
-  H_NECK = 1,     // neck radius Y_b [m] (secant warm start)
-  H_SUCTION = 2,  // suction s [Pa]
-  H_FORCE = 3,    // capillary force magnitude, attractive [N]
-  H_STATE = 4,    // BondState
-  H_PSTEP = 5,    // timestep at which a pending bond was marked
-  H_COUNT = 6
+  H_VOLUME = 0,    // bridge water volume [m^3], constant between formation and rupture
+  H_NECK = 1,      // neck radius Y_b [m] (secant warm start)
+  H_SUCTION = 2,   // suction s [Pa]
+  H_FORCE = 3,     // capillary force applied, attractive [N]: gorge (meniscus) or boundary (bulk)
+  H_STATE = 4,     // BondState
+  H_PSTEP = 5,     // timestep at which a pending bond was marked
+  H_TYPE = 6,      // WaterType of the last pass
+  H_CLUSTER = 7,   // bulk cluster id (0: none or not computed this step)
+  H_ALPHA_LO = 8,  // half-filling angle on the atom with the smaller tag [rad]
+  H_ALPHA_HI = 9,  // half-filling angle on the atom with the larger tag [rad]
+  H_FGORGE = 10,   // gorge force [N]
+  H_FBOUND = 11,   // boundary-method force, mean of the two contact lines [N]
+  H_COUNT = 12
 };
+
+/** Water type of a wet bond (history value H_TYPE). */
+enum WaterType : int { WATER_NONE = 0, WATER_MENISCUS = 1, WATER_BULK = 2 };
 
 /** Layout of the per-atom auxiliary array (fix property/atom unsatAtomAux). */
 enum AuxIndex : int {
@@ -46,13 +56,17 @@ enum AuxIndex : int {
 struct PassTally {
   ExactSum v_bridge;    // bridge water [m^3]
   ExactSum vs_bridge;   // sum of volume x suction [m^3 Pa]
+  ExactSum v_meniscus;  // water of meniscus bonds [m^3]
+  ExactSum v_bulk;      // water of bulk bonds [m^3]
   ExactSum v_moved;     // water moved between bridges and particles this pass [m^3]
   double n_bridge = 0, n_saturated = 0, n_pending = 0;
+  double n_meniscus = 0, n_bulk = 0, n_triangles = 0;
   double n_solves = 0, n_iterations = 0;
   double n_ruptured = 0, n_formed = 0;
   void clear() {
-    v_bridge.clear(); vs_bridge.clear(); v_moved.clear();
-    n_bridge = n_saturated = n_pending = n_solves = n_iterations = n_ruptured = n_formed = 0;
+    v_bridge.clear(); vs_bridge.clear(); v_meniscus.clear(); v_bulk.clear(); v_moved.clear();
+    n_bridge = n_saturated = n_pending = n_meniscus = n_bulk = n_triangles = 0;
+    n_solves = n_iterations = n_ruptured = n_formed = 0;
   }
 };
 
@@ -63,6 +77,17 @@ struct WaterState {
   double bridge_volume = 0.0;  // V at wetting [m^3], 0 in neck-ratio mode
   double formation_gap = 0.0;  // surface gap below which wetting forms a bridge [m]
   double range_factor = 1.0;   // contact distance factor registered with the neighbor list [-]
+
+  int max_bonds = 32;          // wet bonds per particle that the bond rows hold
+
+  // bulk triangles (tags a < b < c) of the last pass, collected only when
+  // collect_triangles is set (fix unsat/water computes clusters from them)
+  bool collect_triangles = false;
+  std::vector<int64_t> triangles;
+  // wet bonds of the last pass counted on this rank: history pointer and
+  // key (smaller tag << 32 | larger tag), for writing cluster ids back
+  std::vector<double *> bond_hist;
+  std::vector<int64_t> bond_key;
 
   // wetting request, posted by fix unsat/water, served by the next pass
   bool wet_request = false;

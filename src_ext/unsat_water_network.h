@@ -1,0 +1,97 @@
+/* LIGGGHTS-Unsat -- bulk / meniscus classification of wet bonds.
+ *
+ * Pure functions, no LIGGGHTS dependency (tested in tests/kernel).
+ *
+ * [P] Sec. 2.2 step 2: three particles A, B, C with wet bonds AB, AC, BC
+ * whose water overlaps form a triangle of bulk water; every other wet bond
+ * holds meniscus water.  [PH] Sec. 2: two bridges on the same particle
+ * overlap when their wetted caps on it intersect: the angle between the two
+ * branch vectors is less than the sum of their half-filling angles there.
+ */
+#ifndef LIGGGHTS_UNSAT_WATER_NETWORK_H
+#define LIGGGHTS_UNSAT_WATER_NETWORK_H
+
+#include <cmath>
+
+namespace unsat {
+
+/** Do two wetted caps on one particle intersect?  u, v: branch vectors from
+ *  the particle's centre to the two partners (any length); a1, a2: the two
+ *  half-filling angles on this particle [rad].  angle(u, v) < a1 + a2, tested
+ *  on cosines (no acos): a1 + a2 >= pi always overlaps. */
+inline bool caps_overlap(const double *u, const double *v, double a1, double a2) {
+  const double s = a1 + a2;
+  if (s >= 3.14159265358979323846) return true;
+  const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  const double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  // cos(angle) > cos(s)  <=>  uv > cos(s) |u||v|
+  return uv > std::cos(s) * std::sqrt(uu * vv);
+}
+
+/** Is triangle (a, b, c) bulk water?  x*: centres; alpha_xy: half-filling
+ *  angle on x of the bridge between x and y [rad].  All three bonds must be
+ *  wet (the caller checks); the water must overlap pairwise at every corner. */
+inline bool bulk_triangle(const double *xa, const double *xb, const double *xc, double alpha_ab, double alpha_ac,
+                          double alpha_ba, double alpha_bc, double alpha_ca, double alpha_cb) {
+  double ab[3], ac[3], bc[3], ba[3], ca[3], cb[3];
+  for (int k = 0; k < 3; ++k) {
+    ab[k] = xb[k] - xa[k];
+    ac[k] = xc[k] - xa[k];
+    bc[k] = xc[k] - xb[k];
+    ba[k] = -ab[k];
+    ca[k] = -ac[k];
+    cb[k] = -bc[k];
+  }
+  return caps_overlap(ab, ac, alpha_ab, alpha_ac) && caps_overlap(ba, bc, alpha_ba, alpha_bc) &&
+         caps_overlap(ca, cb, alpha_ca, alpha_cb);
+}
+
+/** A particle's wet bonds: count, then (partner tag, half-filling angle on
+ *  this particle) pairs sorted by tag, stored in one row of doubles (tags are
+ *  exact in a double up to 2^53). */
+struct BondRow {
+  double *row;
+  int count() const { return static_cast<int>(row[0]); }
+  double tag(int k) const { return row[1 + 2 * k]; }
+  double alpha(int k) const { return row[2 + 2 * k]; }
+  /** index of partner tag t, or -1 (binary search) */
+  int find(double t) const {
+    int lo = 0, hi = count() - 1;
+    while (lo <= hi) {
+      const int mid = (lo + hi) / 2;
+      const double m = tag(mid);
+      if (m == t) return mid;
+      if (m < t) lo = mid + 1; else hi = mid - 1;
+    }
+    return -1;
+  }
+  /** append; returns false when the row is full */
+  bool add(double t, double a, int capacity) {
+    const int n = count();
+    if (n >= capacity) return false;
+    row[1 + 2 * n] = t;
+    row[2 + 2 * n] = a;
+    row[0] = n + 1;
+    return true;
+  }
+  /** insertion sort by tag (rows are short) */
+  void sort() {
+    const int n = count();
+    for (int k = 1; k < n; ++k) {
+      const double t = tag(k), a = alpha(k);
+      int m = k - 1;
+      while (m >= 0 && tag(m) > t) {
+        row[1 + 2 * (m + 1)] = row[1 + 2 * m];
+        row[2 + 2 * (m + 1)] = row[2 + 2 * m];
+        --m;
+      }
+      row[1 + 2 * (m + 1)] = t;
+      row[2 + 2 * (m + 1)] = a;
+    }
+  }
+};
+
+}  // namespace unsat
+
+#endif  // LIGGGHTS_UNSAT_WATER_NETWORK_H
