@@ -379,7 +379,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       const double F = bulk ? hist[unsat::H_FBOUND] : hist[unsat::H_FGORGE];
       hist[unsat::H_TYPE] = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
       hist[unsat::H_FORCE] = F;
-      hist[unsat::H_CLUSTER] = 0.0;
+      if (!bulk) hist[unsat::H_CLUSTER] = 0.0;
       if (v.weight > 0.0) {
         state_.pass.n_bridge += 1.0;
         if (hist[unsat::H_STATE] == unsat::BOND_SATURATED) state_.pass.n_saturated += 1.0;
@@ -387,11 +387,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         state_.pass.vs_bridge.add(V * hist[unsat::H_SUCTION]);
         if (bulk) { state_.pass.n_bulk += 1.0; state_.pass.v_bulk.add(V); }
         else { state_.pass.n_meniscus += 1.0; state_.pass.v_meniscus.add(V); }
-        if (want_tri) {
-          const int a = std::min(tag[i], tag[j]), c = std::max(tag[i], tag[j]);
-          state_.bond_hist.push_back(hist);
-          state_.bond_key.push_back((static_cast<int64_t>(a) << 32) | static_cast<int64_t>(c));
-        }
+      }
+      if (want_tri) {  // every copy of the bond gets its cluster id
+        state_.bond_hist.push_back(hist);
+        state_.bond_key.push_back(unsat::bond_key(tag[i], tag[j]));
       }
       if (!computeflag_) continue;
       // attractive, along the line of centres

@@ -6,13 +6,18 @@
 #include <cstring>
 #include <string>
 
+#include <algorithm>
+#include <vector>
+
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "fix_property_atom.h"
 #include "force.h"
 #include "modify.h"
 #include "update.h"
+#include "unsat_water_network.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -47,7 +52,8 @@ void sum_exact(unsat::ExactSum &s, MPI_Comm world) {
 }  // namespace
 
 FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), void_volume_(0.0), drift_tol_(1e-10),
+    : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), void_volume_(0.0), void_auto_(false),
+      cluster_every_(0), collecting_(false), n_clusters_(0), largest_cluster_(0), n_triangles_(0), drift_tol_(1e-10),
       drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   int iarg = 3;
@@ -57,8 +63,17 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "fix unsat/water: keyword 'wet' expects 'yes' or 'no'");
       wet_ = strcmp(arg[iarg + 1], "yes") == 0;
       iarg += 2;
+    } else if (strcmp(arg[iarg], "void_volume") == 0 && iarg + 1 < narg && strcmp(arg[iarg + 1], "auto") == 0) {
+      void_auto_ = true;
+      iarg += 2;
+    } else if (strcmp(arg[iarg], "clusters") == 0) {
+      const double n = parse_double(error, "clusters", "a whole number of steps >= 0", narg, arg, iarg);
+      if (!(n >= 0 && n == static_cast<int>(n)))
+        error->all(FLERR, "fix unsat/water: keyword 'clusters' expects a whole number of steps >= 0");
+      cluster_every_ = static_cast<int>(n);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "void_volume") == 0) {
-      void_volume_ = parse_double(error, "void_volume", "a void volume > 0 in m^3", narg, arg, iarg);
+      void_volume_ = parse_double(error, "void_volume", "a void volume > 0 in m^3 or 'auto'", narg, arg, iarg);
       if (!(void_volume_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'void_volume' expects a void volume > 0 in m^3");
       iarg += 2;
     } else if (strcmp(arg[iarg], "drift_warning") == 0) {
@@ -67,7 +82,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
-                      "' (expected wet, void_volume or drift_warning)";
+                      "' (expected wet, void_volume, clusters or drift_warning)";
       error->all(FLERR, m.c_str());
     }
   }
@@ -78,7 +93,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
   restart_global = 1;
 }
 
-int FixUnsatWater::setmask() { return 0; }
+int FixUnsatWater::setmask() { return PRE_FORCE | END_OF_STEP; }
 
 unsat::WaterState *FixUnsatWater::state() {
   std::map<const void *, unsat::WaterState *> &reg = unsat::water_state_registry();
@@ -97,7 +112,75 @@ void FixUnsatWater::init() {
   }
 }
 
+void FixUnsatWater::setup_pre_force(int) {
+  // bulk clusters are always computed for the setup pass (so 'run 0' has them)
+  unsat::WaterState *s = state();
+  if (s) s->collect_triangles = collecting_ = true;
+}
+
+void FixUnsatWater::pre_force(int) {
+  if (cluster_every_ > 0 && update->ntimestep % cluster_every_ == 0) {
+    unsat::WaterState *s = state();
+    if (s) s->collect_triangles = collecting_ = true;
+  }
+}
+
+void FixUnsatWater::end_of_step() {
+  if (collecting_) {
+    compute_clusters();
+    cached_step_ = -1;
+  }
+}
+
+/* Bulk clusters from the triangles of the last pass: gathered on rank 0,
+   joined there (unsat::bulk_clusters), and the cluster ids broadcast back to
+   the bonds' contact history.  Cost: one gather of the triangles. */
+void FixUnsatWater::compute_clusters() {
+  unsat::WaterState *s = state();
+  collecting_ = false;
+  if (!s) return;
+  s->collect_triangles = false;
+  int n = static_cast<int>(s->triangles.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs, 0);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
+  std::vector<int64_t> all;
+  if (comm->me == 0) {
+    for (int p = 1; p < comm->nprocs; ++p) displs[p] = displs[p - 1] + counts[p - 1];
+    all.resize(displs[comm->nprocs - 1] + counts[comm->nprocs - 1]);
+  }
+  MPI_Gatherv(s->triangles.data(), n, MPI_INT64_T, all.data(), counts.data(), displs.data(), MPI_INT64_T, 0, world);
+  unsat::Clusters cl;
+  if (comm->me == 0) cl = unsat::bulk_clusters(all);
+  int meta[4] = {static_cast<int>(cl.keys.size()), cl.count, cl.largest, static_cast<int>(all.size() / 3)};
+  MPI_Bcast(meta, 4, MPI_INT, 0, world);
+  cl.keys.resize(meta[0]);
+  cl.id.resize(meta[0]);
+  MPI_Bcast(cl.keys.data(), meta[0], MPI_INT64_T, 0, world);
+  MPI_Bcast(cl.id.data(), meta[0], MPI_INT, 0, world);
+  n_clusters_ = meta[1];
+  largest_cluster_ = meta[2];
+  n_triangles_ = meta[3];
+  for (size_t b = 0; b < s->bond_key.size(); ++b) {
+    const std::vector<int64_t>::const_iterator it = std::lower_bound(cl.keys.begin(), cl.keys.end(), s->bond_key[b]);
+    const bool found = it != cl.keys.end() && *it == s->bond_key[b];
+    s->bond_hist[b][unsat::H_CLUSTER] = found ? cl.id[it - cl.keys.begin()] : 0.0;
+  }
+}
+
+/* Void volume: the given one, or (auto) the box volume minus the exact
+   volume of the group's spheres. */
+double FixUnsatWater::void_volume() {
+  if (!void_auto_) return void_volume_;
+  unsat::ExactSum solids;
+  const double *r = atom->radius;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) solids.add(4.0 / 3.0 * unsat::kPi * r[i] * r[i] * r[i]);
+  sum_exact(solids, world);
+  return domain->xprd * domain->yprd * domain->zprd - solids.value();
+}
+
 void FixUnsatWater::setup(int) {
+  if (collecting_) compute_clusters();
   cached_step_ = -1;
   gather();
   if (!have_w0_) {
@@ -112,7 +195,7 @@ void FixUnsatWater::gather() {
   if (cached_step_ == update->ntimestep) return;
   unsat::WaterState *s = state();
   if (!s) error->all(FLERR, "fix unsat/water: the capillary/unsat pair style was removed");
-  unsat::ExactSum vb = s->pass.v_bridge, vs = s->pass.vs_bridge, vp;
+  unsat::ExactSum vb = s->pass.v_bridge, vs = s->pass.vs_bridge, vm = s->pass.v_meniscus, vk = s->pass.v_bulk, vp;
   FixPropertyAtom *fw = static_cast<FixPropertyAtom *>(
       modify->find_fix_property("unsatWater", "property/atom", "scalar", 0, 0, "fix unsat/water", false));
   if (fw) {
@@ -122,25 +205,36 @@ void FixUnsatWater::gather() {
   sum_exact(vb, world);
   sum_exact(vs, world);
   sum_exact(vp, world);
+  sum_exact(vm, world);
+  sum_exact(vk, world);
   unsat::ExactSum tot = vb;
   tot.add(vp);
-  double loc[7] = {s->pass.n_bridge,   s->cum_ruptured,   s->cum_formed,        s->pass.n_saturated,
-                   s->pass.n_pending,  s->pass.n_solves,  s->pass.n_iterations};
-  double glob[7];
-  MPI_Allreduce(loc, glob, 7, MPI_DOUBLE, MPI_SUM, world);
+  double loc[10] = {s->pass.n_bridge,  s->cum_ruptured,     s->cum_formed,      s->pass.n_saturated,
+                    s->pass.n_pending, s->pass.n_solves,     s->pass.n_iterations, s->pass.n_meniscus,
+                    s->pass.n_bulk,    s->pass.n_triangles};
+  double glob[10];
+  MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
+  const double vvoid = void_volume();
   const double Vb = vb.value(), W = tot.value();
   out_[0] = glob[0];
   out_[1] = Vb;
   out_[2] = vp.value();
   out_[3] = W;
   out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
-  out_[5] = void_volume_ > 0.0 ? W / void_volume_ : 0.0;
+  out_[5] = vvoid > 0.0 ? W / vvoid : 0.0;
   out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
   out_[7] = glob[1];
   out_[8] = glob[2];
   out_[9] = glob[3];
   out_[10] = glob[4];
   out_[11] = glob[5] > 0.0 ? glob[6] / glob[5] : 0.0;
+  out_[12] = glob[7];
+  out_[13] = glob[8];
+  out_[14] = vm.value();
+  out_[15] = vk.value();
+  out_[16] = n_triangles_;
+  out_[17] = n_clusters_;
+  out_[18] = largest_cluster_;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
   if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
     char msg[256];

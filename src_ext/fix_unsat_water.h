@@ -1,6 +1,7 @@
 /* LIGGGHTS-Unsat -- fix unsat/water
  *
- *   fix ID group unsat/water [wet yes|no] [void_volume V] [drift_warning TOL]
+ *   fix ID group unsat/water [wet yes|no] [void_volume V|auto] [clusters N]
+ *                            [drift_warning TOL]
  *
  * Wets the packing (once, at the start of the next run) with the water
  * parameters of cohesion model capillary/unsat, and reports the water
@@ -11,6 +12,10 @@
  *   f_ID[4]  total water W [m^3]            f_ID[10] saturated bridges [-]
  *   f_ID[5]  volume-weighted suction [Pa]   f_ID[11] pending new contacts [-]
  *   f_ID[6]  Sr = W / void_volume [-]       f_ID[12] mean secant iterations [-]
+ *   f_ID[13] meniscus bonds [-]             f_ID[17] bulk triangles [-]
+ *   f_ID[14] bulk bonds [-]                 f_ID[18] bulk clusters [-]
+ *   f_ID[15] meniscus water [m^3]           f_ID[19] bonds in the largest cluster [-]
+ *   f_ID[16] bulk water [m^3]
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * Documentation: docs/fix_unsat_water.md.  GPL-2.0-or-later.
  */
@@ -32,20 +37,29 @@ class FixUnsatWater : public Fix {
   FixUnsatWater(class LAMMPS *, int, char **);
   int setmask();
   void init();
+  void setup_pre_force(int);
   void setup(int);
+  void pre_force(int);
+  void end_of_step();
   double compute_vector(int);
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 12 };
+  enum { NOUT = 19 };
 
  private:
   unsat::WaterState *state();
   void gather();
+  void compute_clusters();
+  double void_volume();
 
   bool wet_;           // wetting requested by the user
   bool wet_posted_;    // request handed to the model
   double void_volume_; // m^3, 0 = unknown
+  bool void_auto_;     // void volume = box volume - solids of the group
+  int cluster_every_;  // compute bulk clusters every this many steps (0: at setup only)
+  bool collecting_;    // triangles requested for the current pass
+  int n_clusters_, largest_cluster_, n_triangles_;
   double drift_tol_;   // relative drift that triggers a warning
   bool drift_warned_;
   double w0_;          // total water at wetting (or first setup) [m^3]

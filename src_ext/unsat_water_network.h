@@ -11,7 +11,12 @@
 #ifndef LIGGGHTS_UNSAT_WATER_NETWORK_H
 #define LIGGGHTS_UNSAT_WATER_NETWORK_H
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <unordered_map>
+#include <vector>
 
 namespace unsat {
 
@@ -91,6 +96,67 @@ struct BondRow {
     }
   }
 };
+
+/** Key of the bond between two particle tags, independent of their order. */
+inline int64_t bond_key(int64_t ta, int64_t tb) {
+  return ta < tb ? ((ta << 32) | tb) : ((tb << 32) | ta);
+}
+
+/** Bulk clusters: triangles that share a bond join ([P] Fig. 11; issue 3).
+ *  Input: triangles as tag triples (a, b, c).  Output: the bulk bonds,
+ *  sorted by key, with their cluster ids 1..n, numbered in the order of each
+ *  cluster's smallest bond key (so the numbering does not depend on the
+ *  order of the input, nor on the MPI decomposition that produced it). */
+struct Clusters {
+  std::vector<int64_t> keys;  // sorted bond keys
+  std::vector<int> id;        // cluster id of keys[k]
+  int count = 0;              // number of clusters
+  int largest = 0;            // bonds in the largest cluster
+};
+
+inline Clusters bulk_clusters(const std::vector<int64_t> &triangles) {
+  Clusters out;
+  const size_t nt = triangles.size() / 3;
+  std::vector<int64_t> keys;
+  keys.reserve(3 * nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const int64_t a = triangles[3 * t], b = triangles[3 * t + 1], c = triangles[3 * t + 2];
+    keys.push_back(bond_key(a, b));
+    keys.push_back(bond_key(a, c));
+    keys.push_back(bond_key(b, c));
+  }
+  std::vector<int64_t> uniq(keys);
+  std::sort(uniq.begin(), uniq.end());
+  uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
+  auto index = [&](int64_t k) { return static_cast<int>(std::lower_bound(uniq.begin(), uniq.end(), k) - uniq.begin()); };
+  std::vector<int> parent(uniq.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) { parent[x] = parent[parent[x]]; x = parent[x]; }
+    return x;
+  };
+  auto unite = [&](int x, int y) {
+    x = find(x); y = find(y);
+    if (x != y) { if (x < y) parent[y] = x; else parent[x] = y; }  // root = smallest key
+  };
+  for (size_t t = 0; t < nt; ++t) {
+    const int i0 = index(keys[3 * t]), i1 = index(keys[3 * t + 1]), i2 = index(keys[3 * t + 2]);
+    unite(i0, i1);
+    unite(i0, i2);
+  }
+  // roots are the clusters' smallest keys; number them in key order
+  std::vector<int> number(uniq.size(), 0), size;
+  out.keys = uniq;
+  out.id.resize(uniq.size());
+  for (size_t k = 0; k < uniq.size(); ++k) {
+    const int r = find(static_cast<int>(k));
+    if (number[r] == 0) { number[r] = ++out.count; size.push_back(0); }
+    out.id[k] = number[r];
+    ++size[number[r] - 1];
+  }
+  for (int s : size) out.largest = std::max(out.largest, s);
+  return out;
+}
 
 }  // namespace unsat
 

@@ -1,0 +1,108 @@
+"""Bulk and meniscus water on a few spheres (issue 3, section 6).
+
+Reference numbers: the kernel through build/unsat-bridge (a separate
+program) and plane geometry.  Equal spheres R = 1 mm, gap 2 um, N = 0.62
+(the paper's value), theta = 0.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, run_lmp
+from unsatpost.bridge import bridge
+from unsatpost.readers import read_dump_local, read_table
+
+DECK = ROOT / "tests" / "decks" / "few_spheres.in"
+R, G = 1.0e-3, 2.0e-6
+L = 2 * R + G  # centre distance of touching-but-for-the-gap neighbours
+# dump local columns (compute pair/gran/local pos id history)
+COL = {"x1": 1, "y1": 2, "x2": 4, "y2": 5, "id1": 7, "id2": 8, "volume": 10, "force": 13, "type": 16,
+       "cluster": 17, "f_gorge": 20, "f_boundary": 21}
+
+
+def atoms(path, positions, held, mover):
+    lines = [f"create_atoms 1 single {x!r} {y!r} 0 units box" for x, y in positions]
+    lines.append("group held id " + " ".join(map(str, held)))
+    lines.append("group mover id " + (" ".join(map(str, mover)) if mover else "0"))  # id 0: no atom
+    (path / "few_atoms.in").write_text("\n".join(lines) + "\n")
+
+
+def run(tmp_path, positions, held, mover, np_ranks=0, **var):
+    atoms(tmp_path, positions, held, mover)
+    run_lmp(DECK, tmp_path, np_ranks, dict(out=tmp_path, **var))
+    return read_table(tmp_path / "water.txt"), read_dump_local(tmp_path / "bonds.local")
+
+
+def col(table, name):
+    return table[f"c_bonds[{COL[name]}]"]
+
+
+def bond(table, a, b):
+    ids = list(zip(col(table, "id1").astype(int), col(table, "id2").astype(int)))
+    return ids.index((a, b)) if (a, b) in ids else ids.index((b, a))
+
+
+TRIANGLE = [(-L / 2, 0.0), (L / 2, 0.0), (0.0, L * math.sqrt(3) / 2)]
+KERNEL = bridge(R, R, G, neck_ratio=0.62)  # every bond of the triangle at wetting
+
+
+def test_triangle_is_bulk(tmp_path, built):
+    water, snaps = run(tmp_path, TRIANGLE, [1, 2, 3], [], nsteps=10, dumpevery=10)
+    assert list(water["bulk"]) == [3] * len(water) and np.all(water["meniscus"] == 0)
+    assert np.all(water["triangles"] == 1) and np.all(water["clusters"] == 1) and np.all(water["largest"] == 3)
+    step, b = snaps[-1]
+    assert np.all(col(b, "type") == 2) and np.all(col(b, "cluster") == 1)
+    # bulk bonds carry the boundary-method force: the mean of the two contact lines
+    fb = 0.5 * (KERNEL["force_boundary_1"] + KERNEL["force_boundary_2"])
+    np.testing.assert_allclose(col(b, "force"), fb, rtol=1e-12)
+    np.testing.assert_allclose(col(b, "f_gorge"), KERNEL["force_gorge"], rtol=1e-12)
+    assert water["bulk_water"][0] == pytest.approx(3 * KERNEL["volume"], rel=1e-12)
+
+
+def test_triangle_opens_to_meniscus(tmp_path, built):
+    """Sphere 3 is rotated about sphere 2 (its bridge to 2 keeps its gap) until
+    the wetted caps on sphere 2 stop overlapping: at the angle alpha_21 +
+    alpha_23 = 2 alpha (kernel).  The triangle then holds meniscus water: all
+    three bonds switch to the gorge force; no water is lost."""
+    period = 0.24  # s per turn; dt = 1e-6 s
+    water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=30000, dumpevery=1000, rotate=1, px=L / 2,
+                       period=period)
+    bulk = water["bulk"]
+    k = int(np.flatnonzero(bulk == 0)[0])
+    assert np.all(bulk[:k] == 3) and np.all(bulk[k:] == 0) and np.all(water["meniscus"][k:] == 3)
+    assert np.all(water["bridges"] == 3)  # nothing ruptured: only the classification changed
+    # angle at sphere 2 between 2->1 and 2->3 when the switch happened
+    omega = 2 * math.pi / period
+    angle = lambda step: math.pi / 3 + omega * step * 1e-6
+    alpha_sum = 2 * math.radians(KERNEL["filling_angle_1"])
+    assert angle(water["step"][k - 1]) <= alpha_sum <= angle(water["step"][k]) + 1e-12
+    # bond 1-2 does not move: its force is the boundary one before, the gorge one after
+    fb = 0.5 * (KERNEL["force_boundary_1"] + KERNEL["force_boundary_2"])
+    before = [b for s, b in snaps if s < water["step"][k - 1]][-1]
+    after = [b for s, b in snaps if s > water["step"][k]][0]
+    assert col(before, "force")[bond(before, 1, 2)] == pytest.approx(fb, rel=1e-12)
+    assert col(after, "force")[bond(after, 1, 2)] == pytest.approx(KERNEL["force_gorge"], rel=1e-12)
+    assert np.all(col(after, "type") == 1) and np.all(col(after, "cluster") == 0)
+    np.testing.assert_array_equal(water["total_water"], water["total_water"][0])
+
+
+@pytest.mark.parametrize("shape", ["chain", "square"])
+def test_no_triangle_no_bulk(tmp_path, built, shape):
+    """Four spheres in a chain or a square (diagonals too far apart to be
+    wet): wet bonds whose caps overlap pairwise on the shared spheres (N = 0.9:
+    alpha > 45 deg, the square's corner angle is 90), but no wet triangle."""
+    if shape == "chain":
+        pos = [(k * L, 0.0) for k in range(4)]
+    else:
+        pos = [(0.0, 0.0), (L, 0.0), (L, L), (0.0, L)]
+    water, snaps = run(tmp_path, pos, [1, 2, 3, 4], [], nsteps=10, dumpevery=10, N=0.9)
+    k09 = bridge(R, R, G, neck_ratio=0.9)
+    assert 2 * k09["filling_angle_1"] > 90.0  # the caps do overlap at the square's corners
+    assert np.all(water["bridges"] == (3 if shape == "chain" else 4))
+    assert np.all(water["bulk"] == 0) and np.all(water["triangles"] == 0) and np.all(water["clusters"] == 0)
+    _, b = snaps[-1]
+    assert np.all(col(b, "type") == 1)
+    np.testing.assert_allclose(col(b, "force"), k09["force_gorge"], rtol=1e-12)
