@@ -1,0 +1,88 @@
+"""A wet packing of 2048 spheres with bulk water (issue 3, section 6).
+
+fcc packing (nearest-neighbour distance 1 mm, radii 0.45-0.5 mm), wetted at
+N = 0.6 (Sr about 40 %), shaken.  Bulk/meniscus counts, cluster counts and
+water totals identical on 1, 2 and 4 ranks, and per-particle forces equal
+to 1e-10 relative, after 'run 0' and after 100 steps.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import INPUTS, run_lmp
+from unsatpost.readers import read_thermo
+
+FCC = dict(n=8, lat="fcc", alat=1.4142135623730951e-3, N=0.6, vauto=1, v0=0.05, nsteps=100, every=100,
+           thermo=100, tfmt="%.17g", fdump=100)
+
+
+def read_forces(path):
+    """{step: array (natoms, 7) of id x y z fx fy fz} from a dump custom file."""
+    out, lines, k = {}, path.read_text().splitlines(), 0
+    while k < len(lines):
+        step = int(lines[k + 1]); n = int(lines[k + 3])
+        out[step] = np.array([[float(v) for v in l.split()] for l in lines[k + 9:k + 9 + n]])
+        k += 9 + n
+    return out
+
+
+def by_position(snaps):
+    """Rows of every snapshot ordered by the particles' initial lattice
+    position (create_atoms numbers atoms differently on different numbers
+    of ranks)."""
+    first = snaps[0]
+    order = np.lexsort(np.round(first[:, 1:4] / 1e-7).T[::-1])
+    ids = first[order, 0]
+    out = {}
+    for step, a in snaps.items():
+        pos = {int(i): r for r, i in enumerate(a[:, 0])}
+        out[step] = a[[pos[int(i)] for i in ids]]
+    return out
+
+
+def col(block, k):
+    """Thermo column k of fix water (LIGGGHTS cuts long headers to 8 characters)."""
+    name = f"water[{k}]"
+    return block[name if name in block else name[:8]]
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory, built):
+    res = {}
+    for np_ranks in (1, 2, 4):
+        work = tmp_path_factory.mktemp(f"fcc{np_ranks}")
+        run_lmp(INPUTS / "wet_packing.in", work, np_ranks, dict(out=work, **FCC))
+        (block,) = read_thermo(work / "log.liggghts")
+        res[np_ranks] = (block, by_position(read_forces(work / "forces.dump")))
+    return res
+
+
+def test_packing_has_both_kinds_of_water(runs):
+    block, _ = runs[1]
+    assert block["Atoms"][0] == 2048
+    assert col(block, 13)[0] > 100 and col(block, 14)[0] > 1000  # meniscus and bulk bonds
+    assert col(block, 18)[0] >= 1 and col(block, 19)[0] > 100    # clusters, largest
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 4, 13, 14, 15, 16, 17, 18, 19])
+def test_counts_and_totals_rank_independent(runs, k):
+    ref = runs[1][0]
+    assert list(ref["Step"]) == [0, 100]
+    for np_ranks in (2, 4):
+        np.testing.assert_array_equal(col(runs[np_ranks][0], k), col(ref, k), err_msg=f"{np_ranks} ranks")
+
+
+@pytest.mark.parametrize("step", [0, 100])
+def test_forces_rank_independent(runs, step):
+    ref = runs[1][1][step]
+    f = ref[:, 4:7]
+    scale = np.max(np.abs(f))
+    for np_ranks in (2, 4):
+        other = runs[np_ranks][1][step]
+        np.testing.assert_allclose(other[:, 1:4], ref[:, 1:4], rtol=0, atol=1e-12)  # same particle
+        # 1e-10 relative per particle; components much smaller than the
+        # particle's force magnitude are compared relative to that magnitude
+        mag = np.linalg.norm(f, axis=1, keepdims=True)
+        err = np.abs(other[:, 4:7] - f) / np.maximum(mag, 1e-12 * scale)
+        assert err.max() < 1e-10, f"{np_ranks} ranks, step {step}: {err.max():.2e}"
