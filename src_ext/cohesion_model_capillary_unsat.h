@@ -82,6 +82,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void connectToProperties(PropertyRegistry &) {
     if (is_wall_) return;
     static const char *who = "cohesion model capillary/unsat";
+    // bulk water needs the third particle of a triangle by its tag
+    if (atom->map_style == 0)
+      error->all(FLERR, "cohesion model capillary/unsat requires 'atom_modify map array' (or 'map hash') before the "
+                        "box is created (or before read_restart)");
     bool found = false;
     const double gamma = scalar_property("unsatSurfaceTension", true, found);
     if (!(gamma > 0.0))

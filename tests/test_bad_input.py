@@ -38,12 +38,16 @@ GOOD = {
 }
 
 
-def deck(tmp_path, props=None, drop=(), cohesion=" cohesion capillary/unsat", fix="fix water all unsat/water wet yes"):
+def deck(tmp_path, props=None, drop=(), cohesion=" cohesion capillary/unsat", fix="fix water all unsat/water wet yes",
+         nomap=False):
     p = dict(GOOD)
     p.update(props or {})
     lines = [f"fix p_{k} all property/global {k} scalar {v}" for k, v in p.items() if k not in drop]
     path = tmp_path / "in.bad"
-    path.write_text(BASE.format(props="\n".join(lines), cohesion=cohesion, fix=fix))
+    text = BASE.format(props="\n".join(lines), cohesion=cohesion, fix=fix)
+    if nomap:
+        text = text.replace("atom_modify map array\n", "")
+    path.write_text(text)
     return path
 
 
@@ -67,6 +71,10 @@ CASES = [
     ("fix_void_volume_missing", dict(fix="fix water all unsat/water void_volume"), "void_volume"),
     ("fix_drift_warning_zero", dict(fix="fix water all unsat/water drift_warning 0"), "drift_warning"),
     ("fix_without_model", dict(cohesion=""), "capillary/unsat"),
+    ("fix_clusters_negative", dict(fix="fix water all unsat/water clusters -1"), "clusters"),
+    ("fix_clusters_fraction", dict(fix="fix water all unsat/water clusters 2.5"), "clusters"),
+    ("max_bonds_too_small", dict(props={"unsatMaxBondsPerParticle": "2"}), "unsatMaxBondsPerParticle"),
+    ("no_atom_map", dict(nomap=True), "atom_modify map"),
 ]
 
 
