@@ -165,6 +165,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     fix_aux_->do_forward_comm();
     double **rows = fix_bonds_->array_atom;
     for (int i = 0; i < nlocal; ++i) rows[i][0] = 0.0;
+    if (static_cast<int>(state_.bridge_share.size()) < atom->nmax) state_.bridge_share.resize(atom->nmax);
+    std::fill(state_.bridge_share.begin(), state_.bridge_share.begin() + nlocal, 0.0);
     visited_.clear();
     state_.bond_hist.clear();
     state_.bond_key.clear();
@@ -381,6 +383,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       }
       const double V = hist[unsat::H_VOLUME];
       const double F = bulk ? hist[unsat::H_FBOUND] : hist[unsat::H_FGORGE];
+      state_.bridge_share[i] += 0.5 * V;
+      if (j < nlocal) state_.bridge_share[j] += 0.5 * V;
       hist[unsat::H_TYPE] = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
       hist[unsat::H_FORCE] = F;
       if (!bulk) hist[unsat::H_CLUSTER] = 0.0;

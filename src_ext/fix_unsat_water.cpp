@@ -66,6 +66,32 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(arg[iarg], "void_volume") == 0 && iarg + 1 < narg && strcmp(arg[iarg + 1], "auto") == 0) {
       void_auto_ = true;
       iarg += 2;
+    } else if (strcmp(arg[iarg], "sr_region") == 0) {
+      if (iarg + 1 >= narg) error->all(FLERR, "fix unsat/water: keyword 'sr_region' expects 'block' or 'zcylinder'");
+      if (strcmp(arg[iarg + 1], "block") == 0) {
+        region_.kind = unsat::SrRegion::BLOCK;
+        const char *names[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
+        for (int k = 0; k < 6; ++k) {
+          const double v = parse_double(error, "sr_region block", "xlo xhi ylo yhi zlo zhi in m", narg, arg, iarg + 1 + k);
+          (k % 2 ? region_.hi : region_.lo)[k / 2] = v;
+          (void)names;
+        }
+        for (int k = 0; k < 3; ++k)
+          if (!(region_.hi[k] > region_.lo[k]))
+            error->all(FLERR, "fix unsat/water: keyword 'sr_region block' expects xlo < xhi, ylo < yhi, zlo < zhi");
+        iarg += 8;
+      } else if (strcmp(arg[iarg + 1], "zcylinder") == 0) {
+        region_.kind = unsat::SrRegion::ZCYLINDER;
+        double v[5];
+        for (int k = 0; k < 5; ++k)
+          v[k] = parse_double(error, "sr_region zcylinder", "xc yc R zlo zhi in m", narg, arg, iarg + 1 + k);
+        region_.xc = v[0]; region_.yc = v[1]; region_.R = v[2]; region_.zlo = v[3]; region_.zhi = v[4];
+        if (!(region_.R > 0.0) || !(region_.zhi > region_.zlo))
+          error->all(FLERR, "fix unsat/water: keyword 'sr_region zcylinder' expects R > 0 and zlo < zhi");
+        iarg += 7;
+      } else {
+        error->all(FLERR, "fix unsat/water: keyword 'sr_region' expects 'block' or 'zcylinder'");
+      }
     } else if (strcmp(arg[iarg], "clusters") == 0) {
       const double n = parse_double(error, "clusters", "a whole number of steps >= 0", narg, arg, iarg);
       if (!(n >= 0 && n == static_cast<int>(n)))
@@ -82,10 +108,12 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
-                      "' (expected wet, void_volume, clusters or drift_warning)";
+                      "' (expected wet, void_volume, sr_region, clusters or drift_warning)";
       error->all(FLERR, m.c_str());
     }
   }
+  if (region_.kind != unsat::SrRegion::NONE && (void_auto_ || void_volume_ > 0.0))
+    error->all(FLERR, "fix unsat/water: give either 'void_volume' or 'sr_region', not both");
   vector_flag = 1;
   size_vector = NOUT;
   global_freq = 1;
@@ -179,6 +207,31 @@ double FixUnsatWater::void_volume() {
   return domain->xprd * domain->yprd * domain->zprd - solids.value();
 }
 
+/* Sr of the specimen region: water of the particles whose centres are in
+   it (their films and half of each of their bridges) over the region's
+   volume less the exact volume of the spheres inside it (cut spheres by
+   their share).  Returns Sr; sets vvoid. */
+double FixUnsatWater::region_saturation(double &vvoid) {
+  unsat::WaterState *s = state();
+  unsat::ExactSum water, solids;
+  double **x = atom->x;
+  const double *r = atom->radius;
+  FixPropertyAtom *fw = static_cast<FixPropertyAtom *>(
+      modify->find_fix_property("unsatWater", "property/atom", "scalar", 0, 0, "fix unsat/water", false));
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    solids.add(region_.solid(x[i], r[i]));
+    if (region_.inside(x[i])) {
+      if (fw) water.add(fw->vector_atom[i]);
+      if (s && i < static_cast<int>(s->bridge_share.size())) water.add(s->bridge_share[i]);
+    }
+  }
+  sum_exact(water, world);
+  sum_exact(solids, world);
+  vvoid = region_.volume() - solids.value();
+  return vvoid > 0.0 ? water.value() / vvoid : 0.0;
+}
+
 void FixUnsatWater::setup(int) {
   if (collecting_) compute_clusters();
   cached_step_ = -1;
@@ -214,14 +267,16 @@ void FixUnsatWater::gather() {
                     s->pass.n_bulk,    s->pass.n_triangles};
   double glob[10];
   MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
-  const double vvoid = void_volume();
+  double vvoid = 0.0, sr_region = 0.0;
+  if (region_.kind != unsat::SrRegion::NONE) sr_region = region_saturation(vvoid);
+  else vvoid = void_volume();
   const double Vb = vb.value(), W = tot.value();
   out_[0] = glob[0];
   out_[1] = Vb;
   out_[2] = vp.value();
   out_[3] = W;
   out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
-  out_[5] = vvoid > 0.0 ? W / vvoid : 0.0;
+  out_[5] = region_.kind != unsat::SrRegion::NONE ? sr_region : (vvoid > 0.0 ? W / vvoid : 0.0);
   out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
   out_[7] = glob[1];
   out_[8] = glob[2];
@@ -235,6 +290,7 @@ void FixUnsatWater::gather() {
   out_[16] = n_triangles_;
   out_[17] = n_clusters_;
   out_[18] = largest_cluster_;
+  out_[19] = vvoid;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
   if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
     char msg[256];

@@ -1,7 +1,8 @@
 /* LIGGGHTS-Unsat -- fix unsat/water
  *
- *   fix ID group unsat/water [wet yes|no] [void_volume V|auto] [clusters N]
- *                            [drift_warning TOL]
+ *   fix ID group unsat/water [wet yes|no] [void_volume V|auto]
+ *        [sr_region block xlo xhi ylo yhi zlo zhi | sr_region zcylinder xc yc R zlo zhi]
+ *        [clusters N] [drift_warning TOL]
  *
  * Wets the packing (once, at the start of the next run) with the water
  * parameters of cohesion model capillary/unsat, and reports the water
@@ -15,7 +16,7 @@
  *   f_ID[13] meniscus bonds [-]             f_ID[17] bulk triangles [-]
  *   f_ID[14] bulk bonds [-]                 f_ID[18] bulk clusters [-]
  *   f_ID[15] meniscus water [m^3]           f_ID[19] bonds in the largest cluster [-]
- *   f_ID[16] bulk water [m^3]
+ *   f_ID[16] bulk water [m^3]              f_ID[20] void volume used for Sr [m^3]
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * Documentation: docs/fix_unsat_water.md.  GPL-2.0-or-later.
  */
@@ -28,6 +29,7 @@ FixStyle(unsat/water,FixUnsatWater)
 
 #include "fix.h"
 #include "unsat_exact_sum.h"
+#include "unsat_region_volume.h"
 #include "unsat_water_state.h"
 
 namespace LAMMPS_NS {
@@ -45,18 +47,20 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 19 };
+  enum { NOUT = 20 };
 
  private:
   unsat::WaterState *state();
   void gather();
   void compute_clusters();
   double void_volume();
+  double region_saturation(double &vvoid);
 
   bool wet_;           // wetting requested by the user
   bool wet_posted_;    // request handed to the model
   double void_volume_; // m^3, 0 = unknown
   bool void_auto_;     // void volume = box volume - solids of the group
+  unsat::SrRegion region_;  // specimen region for Sr (kind NONE: not used)
   int cluster_every_;  // compute bulk clusters every this many steps (0: at setup only)
   bool collecting_;    // triangles requested for the current pass
   int n_clusters_, largest_cluster_, n_triangles_;

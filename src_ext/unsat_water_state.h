@@ -88,6 +88,8 @@ struct WaterState {
   // key (smaller tag << 32 | larger tag), for writing cluster ids back
   std::vector<double *> bond_hist;
   std::vector<int64_t> bond_key;
+  // per local atom: half the water of each of its bridges [m^3] (last pass)
+  std::vector<double> bridge_share;
 
   // wetting request, posted by fix unsat/water, served by the next pass
   bool wet_request = false;

@@ -75,6 +75,12 @@ CASES = [
     ("fix_clusters_fraction", dict(fix="fix water all unsat/water clusters 2.5"), "clusters"),
     ("max_bonds_too_small", dict(props={"unsatMaxBondsPerParticle": "2"}), "unsatMaxBondsPerParticle"),
     ("no_atom_map", dict(nomap=True), "atom_modify map"),
+    ("fix_sr_region_kind", dict(fix="fix water all unsat/water sr_region sphere 0 0 0 1"), "sr_region"),
+    ("fix_sr_region_short", dict(fix="fix water all unsat/water sr_region block 0 1 0 1 0"), "sr_region"),
+    ("fix_sr_region_inverted", dict(fix="fix water all unsat/water sr_region block 1 0 0 1 0 1"), "sr_region"),
+    ("fix_sr_region_radius", dict(fix="fix water all unsat/water sr_region zcylinder 0 0 -1 0 1"), "sr_region"),
+    ("fix_sr_region_and_void", dict(fix="fix water all unsat/water void_volume 1 sr_region block 0 1 0 1 0 1"),
+     "sr_region"),
 ]
 
 
