@@ -148,6 +148,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
     wetting_ = state_.wet_request;
+    if (wetting_) {
+      wet_N_ = state_.wet_neck_ratio > 0.0 ? std::min(state_.wet_neck_ratio, state_.neck_ratio) : state_.neck_ratio;
+      state_.last_wet_neck_ratio = wet_N_;
+    }
     for (int i = 0; i < nlocal; ++i) {
       if (wetting_) {
         w[i] = 0.0;
@@ -236,7 +240,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       state = unsat::BOND_NONE;
       if (h <= state_.formation_gap) {
         if (state_.neck_ratio > 0.0) {
-          br = unsat::bridge_from_neck_ratio(R1, R2, h, state_.neck_ratio, L);
+          br = unsat::bridge_from_neck_ratio(R1, R2, h, wet_N_, L);
         } else {
           const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, state_.bridge_volume, L);
           br = ns.bridge;
@@ -554,6 +558,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   bool is_wall_;
   bool computeflag_ = true;
   bool wetting_ = false;
+  double wet_N_ = 0.0;  // neck ratio of the current wetting pass
   int history_offset_ = 0;
   double range_limit_ = 0.0;
   FixPropertyAtom *fix_water_ = NULL;

@@ -16,6 +16,7 @@
 #include "fix_property_atom.h"
 #include "force.h"
 #include "modify.h"
+#include "pair.h"
 #include "update.h"
 #include "unsat_water_network.h"
 
@@ -52,7 +53,8 @@ void sum_exact(unsat::ExactSum &s, MPI_Comm world) {
 }  // namespace
 
 FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), void_volume_(0.0), void_auto_(false),
+    : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), target_sr_(0.0), target_iterations_(0),
+      void_volume_(0.0), void_auto_(false),
       cluster_every_(0), collecting_(false), n_clusters_(0), largest_cluster_(0), n_triangles_(0), drift_tol_(1e-10),
       drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
@@ -92,6 +94,11 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       } else {
         error->all(FLERR, "fix unsat/water: keyword 'sr_region' expects 'block' or 'zcylinder'");
       }
+    } else if (strcmp(arg[iarg], "target_sr") == 0) {
+      target_sr_ = parse_double(error, "target_sr", "a degree of saturation 0 < Sr < 1", narg, arg, iarg);
+      if (!(target_sr_ > 0.0 && target_sr_ < 1.0))
+        error->all(FLERR, "fix unsat/water: keyword 'target_sr' expects a degree of saturation 0 < Sr < 1");
+      iarg += 2;
     } else if (strcmp(arg[iarg], "clusters") == 0) {
       const double n = parse_double(error, "clusters", "a whole number of steps >= 0", narg, arg, iarg);
       if (!(n >= 0 && n == static_cast<int>(n)))
@@ -108,10 +115,14 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
-                      "' (expected wet, void_volume, sr_region, clusters or drift_warning)";
+                      "' (expected wet, void_volume, sr_region, target_sr, clusters or drift_warning)";
       error->all(FLERR, m.c_str());
     }
   }
+  if (target_sr_ > 0.0 && !wet_)
+    error->all(FLERR, "fix unsat/water: keyword 'target_sr' needs 'wet yes'");
+  if (target_sr_ > 0.0 && region_.kind == unsat::SrRegion::NONE && !void_auto_ && !(void_volume_ > 0.0))
+    error->all(FLERR, "fix unsat/water: keyword 'target_sr' needs 'void_volume' or 'sr_region' to define Sr");
   if (region_.kind != unsat::SrRegion::NONE && (void_auto_ || void_volume_ > 0.0))
     error->all(FLERR, "fix unsat/water: give either 'void_volume' or 'sr_region', not both");
   vector_flag = 1;
@@ -141,9 +152,68 @@ void FixUnsatWater::init() {
 }
 
 void FixUnsatWater::setup_pre_force(int) {
-  // bulk clusters are always computed for the setup pass (so 'run 0' has them)
   unsat::WaterState *s = state();
+  if (s && s->wet_request && target_sr_ > 0.0) wet_to_target();
+  // bulk clusters are always computed for the setup pass (so 'run 0' has them)
   if (s) s->collect_triangles = collecting_ = true;
+}
+
+/* Wet at neck ratio N with a full pair pass and return the Sr it gives. */
+double FixUnsatWater::wet_at(double N) {
+  unsat::WaterState *s = state();
+  s->wet_neck_ratio = N;
+  s->wet_request = true;
+  force->pair->compute(0, 0);
+  ++target_iterations_;
+  cached_step_ = -1;
+  gather();
+  return out_[5];
+}
+
+/* Target-Sr wetting: Sr(N) increases with N; find N in (0, N_max] (N_max =
+   unsatNeckRatio, for which the contact range was sized) with Sr within
+   1e-4 of the target by bracketed Illinois regula falsi on full wetting
+   passes, during setup and before the setup force computation; the forces
+   of the trial passes are then cleared. */
+void FixUnsatWater::wet_to_target() {
+  unsat::WaterState *s = state();
+  if (!(s->neck_ratio > 0.0))
+    error->all(FLERR, "fix unsat/water: keyword 'target_sr' needs fix property/global unsatNeckRatio (the largest N)");
+  const double nmax = s->neck_ratio, tol = 1e-4;
+  double lo = 0.0, flo = -target_sr_;  // Sr -> 0 as N -> 0
+  double hi = nmax, fhi = wet_at(hi) - target_sr_;
+  if (fhi < 0.0) {
+    char msg[256];
+    snprintf(msg, sizeof msg,
+             "fix unsat/water: target_sr %g is above the Sr %g reached at the largest neck ratio unsatNeckRatio = %g",
+             target_sr_, fhi + target_sr_, nmax);
+    error->all(FLERR, msg);
+  }
+  double N = hi, fN = fhi;
+  int side = 0;
+  for (int k = 0; k < 60 && std::fabs(fN) > tol; ++k) {
+    N = hi - fhi * (hi - lo) / (fhi - flo);
+    if (!(N > lo && N < hi)) N = 0.5 * (lo + hi);
+    fN = wet_at(N) - target_sr_;
+    if (fN < 0.0) { lo = N; flo = fN; if (side == -1) fhi *= 0.5; side = -1; }
+    else { hi = N; fhi = fN; if (side == 1) flo *= 0.5; side = 1; }
+  }
+  if (std::fabs(fN) > tol) error->all(FLERR, "fix unsat/water: target_sr wetting did not converge");
+  // the last trial pass did the wetting; clear the forces it added
+  const int nall = atom->nlocal + atom->nghost;
+  for (int i = 0; i < nall; ++i)
+    for (int k = 0; k < 3; ++k) {
+      atom->f[i][k] = 0.0;
+      if (atom->torque) atom->torque[i][k] = 0.0;
+    }
+  s->wet_neck_ratio = 0.0;
+  if (comm->me == 0) {
+    char msg[256];
+    snprintf(msg, sizeof msg, "fix unsat/water: wetted to Sr %.6f (target %.6f) at neck ratio N = %.8f, %d passes\n",
+             fN + target_sr_, target_sr_, N, target_iterations_);
+    if (screen) fputs(msg, screen);
+    if (logfile) fputs(msg, logfile);
+  }
 }
 
 void FixUnsatWater::pre_force(int) {
@@ -291,6 +361,7 @@ void FixUnsatWater::gather() {
   out_[17] = n_clusters_;
   out_[18] = largest_cluster_;
   out_[19] = vvoid;
+  out_[20] = s->last_wet_neck_ratio;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
   if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
     char msg[256];

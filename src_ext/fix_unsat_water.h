@@ -2,7 +2,7 @@
  *
  *   fix ID group unsat/water [wet yes|no] [void_volume V|auto]
  *        [sr_region block xlo xhi ylo yhi zlo zhi | sr_region zcylinder xc yc R zlo zhi]
- *        [clusters N] [drift_warning TOL]
+ *        [target_sr S] [clusters N] [drift_warning TOL]
  *
  * Wets the packing (once, at the start of the next run) with the water
  * parameters of cohesion model capillary/unsat, and reports the water
@@ -17,6 +17,7 @@
  *   f_ID[14] bulk bonds [-]                 f_ID[18] bulk clusters [-]
  *   f_ID[15] meniscus water [m^3]           f_ID[19] bonds in the largest cluster [-]
  *   f_ID[16] bulk water [m^3]              f_ID[20] void volume used for Sr [m^3]
+ *                                          f_ID[21] neck ratio N of the last wetting [-]
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * Documentation: docs/fix_unsat_water.md.  GPL-2.0-or-later.
  */
@@ -47,7 +48,7 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 20 };
+  enum { NOUT = 21 };
 
  private:
   unsat::WaterState *state();
@@ -55,9 +56,13 @@ class FixUnsatWater : public Fix {
   void compute_clusters();
   double void_volume();
   double region_saturation(double &vvoid);
+  void wet_to_target();
+  double wet_at(double N);
 
   bool wet_;           // wetting requested by the user
   bool wet_posted_;    // request handed to the model
+  double target_sr_;   // wet to this degree of saturation [-] (0: no target)
+  int target_iterations_;
   double void_volume_; // m^3, 0 = unknown
   bool void_auto_;     // void volume = box volume - solids of the group
   unsat::SrRegion region_;  // specimen region for Sr (kind NONE: not used)

@@ -91,8 +91,11 @@ struct WaterState {
   // per local atom: half the water of each of its bridges [m^3] (last pass)
   std::vector<double> bridge_share;
 
-  // wetting request, posted by fix unsat/water, served by the next pass
+  // wetting request, posted by fix unsat/water, served by the next pass;
+  // wet_neck_ratio > 0 overrides neck_ratio for it (target-Sr wetting)
   bool wet_request = false;
+  double wet_neck_ratio = 0.0;
+  double last_wet_neck_ratio = 0.0;  // N used by the last wetting [-]
   int64_t wetted_step = -1;    // timestep of the last wetting pass
 
   // tallies of the last pass, and running totals since the model was created

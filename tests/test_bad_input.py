@@ -79,6 +79,12 @@ CASES = [
     ("fix_sr_region_short", dict(fix="fix water all unsat/water sr_region block 0 1 0 1 0"), "sr_region"),
     ("fix_sr_region_inverted", dict(fix="fix water all unsat/water sr_region block 1 0 0 1 0 1"), "sr_region"),
     ("fix_sr_region_radius", dict(fix="fix water all unsat/water sr_region zcylinder 0 0 -1 0 1"), "sr_region"),
+    ("fix_target_without_wet", dict(fix="fix water all unsat/water target_sr 0.3 void_volume 1e-6"), "target_sr"),
+    ("fix_target_without_sr", dict(fix="fix water all unsat/water wet yes target_sr 0.3"), "target_sr"),
+    ("fix_target_out_of_range", dict(fix="fix water all unsat/water wet yes target_sr 1.2 void_volume 1e-6"),
+     "target_sr"),
+    ("fix_target_unreachable", dict(fix="fix water all unsat/water wet yes target_sr 0.9 void_volume 1"),
+     "target_sr"),
     ("fix_sr_region_and_void", dict(fix="fix water all unsat/water void_volume 1 sr_region block 0 1 0 1 0 1"),
      "sr_region"),
 ]

@@ -86,3 +86,20 @@ def test_forces_rank_independent(runs, step):
         mag = np.linalg.norm(f, axis=1, keepdims=True)
         err = np.abs(other[:, 4:7] - f) / np.maximum(mag, 1e-12 * scale)
         assert err.max() < 1e-10, f"{np_ranks} ranks, step {step}: {err.max():.2e}"
+
+
+@pytest.mark.parametrize("target", [0.10, 0.40])
+def test_wetting_to_target_sr(tmp_path, built, target):
+    """fix unsat/water ... target_sr: N is chosen (N <= unsatNeckRatio = 0.9)
+    so that Sr hits the target within 0.5 percentage points (it converges to
+    1e-4); Sr = total water / (box volume - exact solid volume)."""
+    from unsatpost.readers import read_table
+
+    run_lmp(INPUTS / "wet_packing.in", tmp_path, 2,
+            dict(out=tmp_path, n=8, lat="fcc", alat=1.4142135623730951e-3, N=0.9, target=target, v0=0.0,
+                 nsteps=1, every=1))
+    t = read_table(tmp_path / "water.txt")
+    assert abs(t["Sr"][0] - target) < 0.005
+    assert abs(t["Sr"][0] - target) < 1e-4
+    log = (tmp_path / "log.liggghts").read_text()
+    assert "wetted to Sr" in log
