@@ -23,6 +23,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     r.add_argument("--steps", type=int, default=10000, help="time steps")
     w = sub.add_parser("water", help="summarise a water table written by fix unsat/water + fix print")
     w.add_argument("table", type=Path)
+    sw = sub.add_parser("swcc", help="wetting series (log of inputs/swcc_series.in) -> table, Eq. (2) fit, plot")
+    sw.add_argument("log", type=Path)
+    sw.add_argument("--out", type=Path, default=Path("."), help="output directory")
     b = sub.add_parser("bridge", help="one bridge through build/unsat-bridge (JSON)")
     b.add_argument("--r1", type=float, required=True)
     b.add_argument("--r2", type=float, required=True)
@@ -40,6 +43,17 @@ def main(argv: Optional[List[str]] = None) -> int:
             if a.np < 1:
                 p.error("--np must be >= 1")
             main_run(a.np, a.out, lmp=a.lmp, n=a.n, nsteps=a.steps)
+        elif a.cmd == "swcc":
+            from .swcc import fit_sr_polynomial, plot_series, read_series
+
+            series = read_series(a.log)
+            a.out.mkdir(parents=True, exist_ok=True)
+            series.table.to_csv(a.out / "swcc.csv")
+            fit = fit_sr_polynomial(series["N"], 100 * series["Sr"])
+            plot_series(series, fit, a.out / "swcc.png")
+            (a.out / "swcc_fit.json").write_text(json.dumps({"fit_Sr_percent_of_N": fit,
+                                                             "swcc": series.records()}, indent=2) + "\n")
+            print(json.dumps(fit, indent=2))
         elif a.cmd == "water":
             print(json.dumps(water_budget(read_table(a.table)), indent=2))
         else:

@@ -1,0 +1,58 @@
+"""Wetting series on one packing and the Sr(N) fit (issue 3, section 4)."""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from conftest import INPUTS, run_lmp
+from unsatpost.cli import main as cli
+from unsatpost.swcc import PAPER_EQ2, fit_sr_polynomial, read_series
+
+
+def test_fit_recovers_an_exact_polynomial():
+    N = np.linspace(0.05, 0.95, 13)
+    coef = [3.0, -2.0, 10.0, 40.0, 1.0, 0.5]
+    fit = fit_sr_polynomial(N, np.polyval(coef, N))
+    np.testing.assert_allclose(fit["coefficients"], coef, rtol=1e-8, atol=1e-8)
+    assert fit["rmse"] < 1e-9
+
+
+def test_paper_eq2_as_printed():
+    # docs/model.md: the printed Eq. (2) gives 14.5 at N = 0.62, not the 40 % of the text
+    assert np.polyval(PAPER_EQ2, 0.62) == pytest.approx(14.5, abs=0.05)
+
+
+@pytest.fixture(scope="module")
+def series(tmp_path_factory, built):
+    work = tmp_path_factory.mktemp("swcc")
+    run_lmp(INPUTS / "swcc_series.in", work, 2, dict(out=work, n=5))
+    return work, read_series(work / "log.liggghts")
+
+
+def test_series_covers_n_and_splits_water(series):
+    work, s = series
+    N, Sr = s["N"], s["Sr"]
+    assert len(N) >= 12 and N.min() <= 0.05 and N.max() >= 0.9
+    assert np.all(np.diff(Sr) > 0)                 # more water at every larger neck
+    assert Sr[0] < 0.02                            # below 2 % at the smallest N
+    # meniscus water only at small N; bulk water once the caps overlap in triangles
+    assert s["bulk_bonds"][0] == 0 and s["bulk_bonds"][-1] > 0
+    assert np.all(s["meniscus_bonds"] + s["bulk_bonds"] == s["bridges"])
+    # the log prints 12 significant digits: the parts add up to that precision
+    np.testing.assert_allclose(s["meniscus_water_m3"] + s["bulk_water_m3"], s["bridge_water_m3"], rtol=2e-11)
+    crossing = N[np.argmax(s.bulk_fraction > 0.5)]
+    assert 0.3 < crossing < 0.7
+
+
+def test_cli_writes_table_fit_and_plot(series, tmp_path):
+    work, s = series
+    assert cli(["swcc", str(work / "log.liggghts"), "--out", str(tmp_path)]) == 0
+    fit = json.loads((tmp_path / "swcc_fit.json").read_text())
+    assert len(fit["fit_Sr_percent_of_N"]["coefficients"]) == 6
+    assert fit["fit_Sr_percent_of_N"]["max_abs_residual"] < 1.0  # per cent points, 13 points, 6 coefficients
+    assert len(fit["swcc"]) == len(s["N"]) and {"N", "Sr", "suction_kPa", "meniscus_fraction",
+                                                 "bulk_fraction"} <= set(fit["swcc"][0])
+    assert (tmp_path / "swcc.png").stat().st_size > 10000
+    assert (tmp_path / "swcc.csv").read_text().startswith("N,Sr,")
