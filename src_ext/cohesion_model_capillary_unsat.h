@@ -50,6 +50,7 @@ COHESION_MODEL(COHESION_CAPILLARY_UNSAT,capillary/unsat,21)
 #include "unsat_bridge.h"
 #include "unsat_water_network.h"
 #include "unsat_water_state.h"
+#include "unsat_water_union.h"
 
 namespace LIGGGHTS {
 namespace ContactModels {
@@ -67,7 +68,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       const int off = hsetup->add_history_value(names[k], "0");
       if (off != history_offset_ + k) error->all(FLERR, "cohesion model capillary/unsat: history values not contiguous");
     }
-    if (!is_wall_) unsat::water_state_registry()[lmp] = &state_;
+    if (!is_wall_) {
+      unsat::water_state_registry()[lmp] = &state_;
+      state_.compute_union = [this](int samples) { compute_union(samples); };
+    }
   }
 
   ~CohesionModel() {
@@ -123,7 +127,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // per-atom rows of wet bonds, rebuilt every pass (ghost communication only)
     fix_water_ = ensure_property_atom("unsatWater", 1, true);
     fix_aux_ = ensure_property_atom("unsatAtomAux", unsat::A_COUNT, true);
-    fix_bonds_ = ensure_property_atom("unsatBondRows", 1 + 2 * state_.max_bonds, false);
+    fix_bonds_ = ensure_property_atom("unsatBondRows", 1 + unsat::BondRow::STRIDE * state_.max_bonds, false);
 
     // contact range: every bridge must rupture inside the neighbor range,
     // or its water would be dropped with the contact history.
@@ -322,15 +326,15 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // particles, equal and opposite (docs/model.md, "Bulk water").
     hist[unsat::H_FBOUND] = 0.5 * (br.force_boundary1 + br.force_boundary2);
     double **rows = fix_bonds_->array_atom;
-    add_to_row(rows[i], tag[j], alpha_i, tag[i]);
-    if (j < nlocal) add_to_row(rows[j], tag[i], alpha_j, tag[j]);
+    add_to_row(rows[i], tag[j], alpha_i, br.neck, tag[i]);
+    if (j < nlocal) add_to_row(rows[j], tag[i], alpha_j, br.neck, tag[j]);
     visited_.push_back(Visited{i, j, hist, weight});
     return true;
   }
 
-  void add_to_row(double *row, int partner, double alpha, int owner) {
+  void add_to_row(double *row, int partner, double alpha, double neck, int owner) {
     unsat::BondRow br{row};
-    if (!br.add(static_cast<double>(partner), alpha, state_.max_bonds)) {
+    if (!br.add(static_cast<double>(partner), alpha, neck, state_.max_bonds)) {
       char msg[256];
       snprintf(msg, sizeof msg,
                "cohesion model capillary/unsat: particle %d has more than %d wet bonds; raise fix property/global "
@@ -413,6 +417,60 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       if (j < nlocal) { f[j][0] -= fx; f[j][1] -= fy; f[j][2] -= fz; }
       if (tally) pg->ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
     }
+  }
+
+  /* Water counted once (unsat_water_union.h) for the bonds of the last
+   * pass.  Each half of a bridge is estimated on the rank that owns its
+   * particle, against the bridges and neighbours of that particle (which
+   * that rank always has); no communication. */
+  void compute_union(int samples) {
+    const int nlocal = atom->nlocal;
+    const int *const tag = atom->tag;
+    double **x = atom->x;
+    const double *rad = atom->radius;
+    double **rows = fix_bonds_->array_atom;
+    if (static_cast<int>(state_.union_share.size()) < atom->nmax) state_.union_share.resize(atom->nmax);
+    std::fill(state_.union_share.begin(), state_.union_share.begin() + nlocal, 0.0);
+    state_.union_bridge.clear();
+    for (size_t b = 0; b < visited_.size(); ++b) {
+      const Visited &v = visited_[b];
+      const double V = v.hist[unsat::H_VOLUME];
+      const unsat::BridgeShape self = shape(v.i, v.j, v.hist[unsat::H_NECK]);
+      for (int side = 0; side < 2; ++side) {
+        const int a = side == 0 ? v.i : v.j, other = side == 0 ? v.j : v.i;
+        if (a >= nlocal) continue;  // the owner of a does this half
+        shapes_.clear();
+        balls_.clear();
+        const unsat::BondRow row{rows[a]};
+        for (int k = 0; k < row.count(); ++k) {
+          const int tk = static_cast<int>(row.tag(k));
+          if (tk == tag[other]) continue;
+          const int km = atom->map(tk);
+          if (km < 0) continue;
+          const int kk = domain->closest_image(a, km);
+          shapes_.push_back(shape(a, kk, row.neck(k)));
+          unsat::Ball ball;
+          for (int c = 0; c < 3; ++c) ball.x[c] = x[kk][c];
+          ball.r = rad[kk];
+          balls_.push_back(ball);
+        }
+        // a is the kernel's sphere 1 when it is the larger (ties: smaller tag)
+        const bool a_is_1 = rad[a] > rad[other] || (rad[a] == rad[other] && tag[a] < tag[other]);
+        const double w = unsat::union_weight_half(self, a_is_1, shapes_.data(), static_cast<int>(shapes_.size()),
+                                                  balls_.data(), static_cast<int>(balls_.size()), samples);
+        state_.union_share[a] += V * w;
+        state_.union_bridge.add(V * w);
+      }
+    }
+  }
+
+  /* The liquid region of the bridge between atoms a and b (canonical order:
+   * the larger sphere first, ties by the smaller tag). */
+  unsat::BridgeShape shape(int a, int b, double neck) {
+    const double ra = atom->radius[a], rb = atom->radius[b];
+    const bool a1 = ra > rb || (ra == rb && atom->tag[a] < atom->tag[b]);
+    return a1 ? unsat::bridge_shape(atom->x[a], ra, atom->x[b], rb, neck, state_.liquid)
+              : unsat::bridge_shape(atom->x[b], rb, atom->x[a], ra, neck, state_.liquid);
   }
 
   /* A bulk triangle is recorded once: from the bond between its two
@@ -555,6 +613,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   unsat::WaterState state_;
   std::vector<Visited> visited_;  // wet bonds of this pass (capacity kept between passes)
+  std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union
+  std::vector<unsat::Ball> balls_;
   bool is_wall_;
   bool computeflag_ = true;
   bool wetting_ = false;

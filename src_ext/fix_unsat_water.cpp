@@ -54,6 +54,7 @@ void sum_exact(unsat::ExactSum &s, MPI_Comm world) {
 
 FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), target_sr_(0.0), target_iterations_(0),
+      overlap_samples_(0),
       void_volume_(0.0), void_auto_(false),
       cluster_every_(0), collecting_(false), n_clusters_(0), largest_cluster_(0), n_triangles_(0), drift_tol_(1e-10),
       drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {
@@ -99,6 +100,12 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       if (!(target_sr_ > 0.0 && target_sr_ < 1.0))
         error->all(FLERR, "fix unsat/water: keyword 'target_sr' expects a degree of saturation 0 < Sr < 1");
       iarg += 2;
+    } else if (strcmp(arg[iarg], "overlap_samples") == 0) {
+      const double n = parse_double(error, "overlap_samples", "a whole number of points per bond >= 0", narg, arg, iarg);
+      if (!(n >= 0 && n <= 1e6 && n == static_cast<int>(n)))
+        error->all(FLERR, "fix unsat/water: keyword 'overlap_samples' expects a whole number of points per bond >= 0");
+      overlap_samples_ = static_cast<int>(n);
+      iarg += 2;
     } else if (strcmp(arg[iarg], "clusters") == 0) {
       const double n = parse_double(error, "clusters", "a whole number of steps >= 0", narg, arg, iarg);
       if (!(n >= 0 && n == static_cast<int>(n)))
@@ -115,7 +122,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
-                      "' (expected wet, void_volume, sr_region, target_sr, clusters or drift_warning)";
+                      "' (expected wet, void_volume, sr_region, target_sr, overlap_samples, clusters or drift_warning)";
       error->all(FLERR, m.c_str());
     }
   }
@@ -293,7 +300,8 @@ double FixUnsatWater::region_saturation(double &vvoid) {
     solids.add(region_.solid(x[i], r[i]));
     if (region_.inside(x[i])) {
       if (fw) water.add(fw->vector_atom[i]);
-      if (s && i < static_cast<int>(s->bridge_share.size())) water.add(s->bridge_share[i]);
+      const std::vector<double> &share = overlap_samples_ > 0 ? s->union_share : s->bridge_share;
+      if (s && i < static_cast<int>(share.size())) water.add(share[i]);
     }
   }
   sum_exact(water, world);
@@ -337,6 +345,15 @@ void FixUnsatWater::gather() {
                     s->pass.n_bulk,    s->pass.n_triangles};
   double glob[10];
   MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
+  unsat::ExactSum once = vp;  // films + bridges counted once
+  if (overlap_samples_ > 0 && s->compute_union) {
+    s->compute_union(overlap_samples_);
+    unsat::ExactSum ub = s->union_bridge;
+    sum_exact(ub, world);
+    once.add(ub);
+  } else {
+    once.add(vb);
+  }
   double vvoid = 0.0, sr_region = 0.0;
   if (region_.kind != unsat::SrRegion::NONE) sr_region = region_saturation(vvoid);
   else vvoid = void_volume();
@@ -346,7 +363,8 @@ void FixUnsatWater::gather() {
   out_[2] = vp.value();
   out_[3] = W;
   out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
-  out_[5] = region_.kind != unsat::SrRegion::NONE ? sr_region : (vvoid > 0.0 ? W / vvoid : 0.0);
+  const double Wonce = once.value();
+  out_[5] = region_.kind != unsat::SrRegion::NONE ? sr_region : (vvoid > 0.0 ? Wonce / vvoid : 0.0);
   out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
   out_[7] = glob[1];
   out_[8] = glob[2];
@@ -362,6 +380,8 @@ void FixUnsatWater::gather() {
   out_[18] = largest_cluster_;
   out_[19] = vvoid;
   out_[20] = s->last_wet_neck_ratio;
+  out_[21] = Wonce;
+  out_[22] = W - Wonce;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
   if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
     char msg[256];

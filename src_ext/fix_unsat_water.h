@@ -2,7 +2,7 @@
  *
  *   fix ID group unsat/water [wet yes|no] [void_volume V|auto]
  *        [sr_region block xlo xhi ylo yhi zlo zhi | sr_region zcylinder xc yc R zlo zhi]
- *        [target_sr S] [clusters N] [drift_warning TOL]
+ *        [target_sr S] [overlap_samples M] [clusters N] [drift_warning TOL]
  *
  * Wets the packing (once, at the start of the next run) with the water
  * parameters of cohesion model capillary/unsat, and reports the water
@@ -18,6 +18,7 @@
  *   f_ID[15] meniscus water [m^3]           f_ID[19] bonds in the largest cluster [-]
  *   f_ID[16] bulk water [m^3]              f_ID[20] void volume used for Sr [m^3]
  *                                          f_ID[21] neck ratio N of the last wetting [-]
+ *   f_ID[22] water counted once [m^3]      f_ID[23] overlap not counted twice [m^3]
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * Documentation: docs/fix_unsat_water.md.  GPL-2.0-or-later.
  */
@@ -48,7 +49,7 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 21 };
+  enum { NOUT = 23 };
 
  private:
   unsat::WaterState *state();
@@ -63,6 +64,7 @@ class FixUnsatWater : public Fix {
   bool wet_posted_;    // request handed to the model
   double target_sr_;   // wet to this degree of saturation [-] (0: no target)
   int target_iterations_;
+  int overlap_samples_; // points per bond for the water counted once (0: plain sums)
   double void_volume_; // m^3, 0 = unknown
   bool void_auto_;     // void volume = box volume - solids of the group
   unsat::SrRegion region_;  // specimen region for Sr (kind NONE: not used)

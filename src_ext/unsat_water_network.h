@@ -53,13 +53,15 @@ inline bool bulk_triangle(const double *xa, const double *xb, const double *xc, 
 }
 
 /** A particle's wet bonds: count, then (partner tag, half-filling angle on
- *  this particle) pairs sorted by tag, stored in one row of doubles (tags are
- *  exact in a double up to 2^53). */
+ *  this particle [rad], neck radius [m]) triples sorted by tag, stored in one
+ *  row of doubles (tags are exact in a double up to 2^53). */
 struct BondRow {
+  static constexpr int STRIDE = 3;
   double *row;
   int count() const { return static_cast<int>(row[0]); }
-  double tag(int k) const { return row[1 + 2 * k]; }
-  double alpha(int k) const { return row[2 + 2 * k]; }
+  double tag(int k) const { return row[1 + STRIDE * k]; }
+  double alpha(int k) const { return row[2 + STRIDE * k]; }
+  double neck(int k) const { return row[3 + STRIDE * k]; }
   /** index of partner tag t, or -1 (binary search) */
   int find(double t) const {
     int lo = 0, hi = count() - 1;
@@ -72,11 +74,12 @@ struct BondRow {
     return -1;
   }
   /** append; returns false when the row is full */
-  bool add(double t, double a, int capacity) {
+  bool add(double t, double a, double y, int capacity) {
     const int n = count();
     if (n >= capacity) return false;
-    row[1 + 2 * n] = t;
-    row[2 + 2 * n] = a;
+    row[1 + STRIDE * n] = t;
+    row[2 + STRIDE * n] = a;
+    row[3 + STRIDE * n] = y;
     row[0] = n + 1;
     return true;
   }
@@ -84,15 +87,14 @@ struct BondRow {
   void sort() {
     const int n = count();
     for (int k = 1; k < n; ++k) {
-      const double t = tag(k), a = alpha(k);
+      double e[STRIDE];
+      for (int c = 0; c < STRIDE; ++c) e[c] = row[1 + STRIDE * k + c];
       int m = k - 1;
-      while (m >= 0 && tag(m) > t) {
-        row[1 + 2 * (m + 1)] = row[1 + 2 * m];
-        row[2 + 2 * (m + 1)] = row[2 + 2 * m];
+      while (m >= 0 && tag(m) > e[0]) {
+        for (int c = 0; c < STRIDE; ++c) row[1 + STRIDE * (m + 1) + c] = row[1 + STRIDE * m + c];
         --m;
       }
-      row[1 + 2 * (m + 1)] = t;
-      row[2 + 2 * (m + 1)] = a;
+      for (int c = 0; c < STRIDE; ++c) row[1 + STRIDE * (m + 1) + c] = e[c];
     }
   }
 };

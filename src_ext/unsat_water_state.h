@@ -11,6 +11,7 @@
 #define LIGGGHTS_UNSAT_WATER_STATE_H
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -90,6 +91,12 @@ struct WaterState {
   std::vector<int64_t> bond_key;
   // per local atom: half the water of each of its bridges [m^3] (last pass)
   std::vector<double> bridge_share;
+  // water counted once where bridges overlap (unsat_water_union.h), filled
+  // by compute_union(samples) for the last pass: per local atom (halves of
+  // its bridges) and the sum over the bonds this rank counts
+  std::function<void(int)> compute_union;
+  std::vector<double> union_share;
+  ExactSum union_bridge;
 
   // wetting request, posted by fix unsat/water, served by the next pass;
   // wet_neck_ratio > 0 overrides neck_ratio for it (target-Sr wetting)

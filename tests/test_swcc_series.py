@@ -56,3 +56,20 @@ def test_cli_writes_table_fit_and_plot(series, tmp_path):
                                                  "bulk_fraction"} <= set(fit["swcc"][0])
     assert (tmp_path / "swcc.png").stat().st_size > 10000
     assert (tmp_path / "swcc.csv").read_text().startswith("N,Sr,")
+
+
+def test_overlapping_water_counted_once(tmp_path, built):
+    """overlap_samples 64 (experimental, opt-in): where bridges overlap (bulk
+    water, N >= 0.5 here) the water counted once is less than the sum of the
+    bridge volumes, much less at large N, Sr stays below 100 % up to
+    N = 0.95, and nothing changes where no water overlaps.  (Not yet
+    rank-independent: 2 ranks differ by ~1e-5 relative; docs/model.md.)"""
+    run_lmp(INPUTS / "swcc_series.in", tmp_path, 1, dict(out=tmp_path, n=5, overlap=64))
+    s = read_series(tmp_path / "log.liggghts")
+    raw = s["bridge_water_m3"]
+    once = s["water_once_m3"]
+    alone = s["bulk_bonds"] == 0
+    np.testing.assert_allclose(once[alone], raw[alone], rtol=1e-11)  # 12-digit log
+    assert np.all(once[~alone] < raw[~alone]) and once[-1] < 0.6 * raw[-1]
+    assert np.all(s["Sr"] < 1.0) and s["Sr"][-1] > 0.5
+    np.testing.assert_allclose(s["overlap_m3"], raw - once, rtol=1e-9, atol=1e-20)

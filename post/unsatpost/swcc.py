@@ -18,7 +18,8 @@ from .readers import MalformedFileError, Table, read_thermo
 
 # thermo columns of inputs/swcc_series.in, in order (after Step)
 SERIES_COLUMNS = ["N", "Sr", "bridges", "meniscus_bonds", "bulk_bonds", "meniscus_water_m3", "bulk_water_m3",
-                  "bridge_water_m3", "suction_Pa", "triangles", "clusters", "largest_cluster", "void_volume_m3"]
+                  "bridge_water_m3", "suction_Pa", "triangles", "clusters", "largest_cluster", "void_volume_m3",
+                  "water_once_m3", "overlap_m3"]
 
 # paper's Eq. (2): Sr = 7.6N^5 - 28.9N^4 + 36.7N^3 + 18.2N^2 + 4.2N - 0.3 (as printed)
 PAPER_EQ2 = (7.6, -28.9, 36.7, 18.2, 4.2, -0.3)

@@ -31,19 +31,20 @@ TEST(Network, BulkTriangle) {
 }
 
 TEST(Network, BondRowSortFind) {
-  std::vector<double> buf(1 + 2 * 4, 0.0);
+  std::vector<double> buf(1 + BondRow::STRIDE * 4, 0.0);
   BondRow r{buf.data()};
-  EXPECT_TRUE(r.add(7, 0.7, 4));
-  EXPECT_TRUE(r.add(3, 0.3, 4));
-  EXPECT_TRUE(r.add(9, 0.9, 4));
-  EXPECT_TRUE(r.add(5, 0.5, 4));
-  EXPECT_FALSE(r.add(1, 0.1, 4));  // full
+  EXPECT_TRUE(r.add(7, 0.7, 7e-4, 4));
+  EXPECT_TRUE(r.add(3, 0.3, 3e-4, 4));
+  EXPECT_TRUE(r.add(9, 0.9, 9e-4, 4));
+  EXPECT_TRUE(r.add(5, 0.5, 5e-4, 4));
+  EXPECT_FALSE(r.add(1, 0.1, 1e-4, 4));  // full
   r.sort();
   EXPECT_EQ(r.count(), 4);
   EXPECT_EQ(r.tag(0), 3);
   EXPECT_EQ(r.tag(3), 9);
   EXPECT_EQ(r.find(5), 1);
   EXPECT_DOUBLE_EQ(r.alpha(r.find(7)), 0.7);
+  EXPECT_DOUBLE_EQ(r.neck(r.find(9)), 9e-4);
   EXPECT_EQ(r.find(4), -1);
 }
 
