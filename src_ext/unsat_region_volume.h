@@ -19,6 +19,8 @@
 #include <cmath>
 #include <vector>
 
+#include "unsat_quadrature.h"
+
 namespace unsat {
 
 namespace region_detail {
@@ -77,38 +79,6 @@ inline double disc_disc_area(double r1, double r2, double d) {
   return r1 * r1 * std::acos(c1) + r2 * r2 * std::acos(c2) - 0.5 * std::sqrt(std::max(k, 0.0));
 }
 
-template <class F>
-double gk15(const F &f, double a, double b, double &err) {
-  static const double xgk[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-                                0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-                                0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-                                0.207784955007898467600689403773245, 0.0};
-  static const double wgk[8] = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-                                0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-                                0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-                                0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-  static const double wg[4] = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-                               0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-  const double c = 0.5 * (a + b), h = 0.5 * (b - a), fc = f(c);
-  double rk = fc * wgk[7], rg = fc * wg[3];
-  for (int j = 0; j < 7; ++j) {
-    const double x = h * xgk[j], s = f(c - x) + f(c + x);
-    rk += wgk[j] * s;
-    if (j % 2 == 1) rg += wg[j / 2] * s;
-  }
-  err = std::fabs((rk - rg) * h);
-  return rk * h;
-}
-
-template <class F>
-double adapt(const F &f, double a, double b, double tol, int depth = 0) {
-  double err;
-  const double v = gk15(f, a, b, err);
-  if (err <= tol || depth >= 16) return v;  // depth cap: rounding noise cannot force 2^depth calls
-  const double m = 0.5 * (a + b);
-  return adapt(f, a, m, 0.5 * tol, depth + 1) + adapt(f, m, b, 0.5 * tol, depth + 1);
-}
-
 /** Integrate slice areas over z in [za, zb], split at the given kinks. */
 template <class F>
 double integrate_slices(const F &area, double za, double zb, std::vector<double> kinks, double tol) {
@@ -118,7 +88,7 @@ double integrate_slices(const F &area, double za, double zb, std::vector<double>
   double v = 0.0;
   for (size_t k = 0; k + 1 < kinks.size(); ++k) {
     const double a = std::max(za, kinks[k]), b = std::min(zb, kinks[k + 1]);
-    if (b > a) v += adapt(area, a, b, tol);
+    if (b > a) v += integrate_gk(area, a, b, tol);
   }
   return v;
 }

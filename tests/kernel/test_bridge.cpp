@@ -14,42 +14,16 @@
 #include <vector>
 
 #include "unsat_bridge.h"
+#include "unsat_quadrature.h"
 
 using namespace unsat;
 
 namespace {
 
-// ---------------------------------------------------------------- quadrature
-// Adaptive Gauss-Kronrod 7-15 on [a, b] to an absolute tolerance.
-double gk15(const std::function<double(double)> &f, double a, double b, double &err) {
-  static const double xgk[8] = {0.991455371120812639206854697526329, 0.949107912342758524526189684047851,
-                                0.864864423359769072789712788640926, 0.741531185599394439863864773280788,
-                                0.586087235467691130294144845693013, 0.405845151377397166906606412076961,
-                                0.207784955007898467600689403773245, 0.000000000000000000000000000000000};
-  static const double wgk[8] = {0.022935322010529224963732008058970, 0.063092092629978553290700663189204,
-                                0.104790010322250183839876322541518, 0.140653259715525918745189590510238,
-                                0.169004726639267902826583426598550, 0.190350578064785409913256402421014,
-                                0.204432940075298892414161999234649, 0.209482141084727828012999174891714};
-  static const double wg[4] = {0.129484966168869693270611432679082, 0.279705391489276667901467771423780,
-                               0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
-  const double c = 0.5 * (a + b), hl = 0.5 * (b - a);
-  double resk = f(c) * wgk[7], resg = f(c) * wg[3];
-  for (int j = 0; j < 7; ++j) {
-    const double x = hl * xgk[j];
-    const double fs = f(c - x) + f(c + x);
-    resk += wgk[j] * fs;
-    if (j % 2 == 1) resg += wg[j / 2] * fs;
-  }
-  err = std::fabs((resk - resg) * hl);
-  return resk * hl;
-}
-
-double integrate(const std::function<double(double)> &f, double a, double b, double tol, int depth = 0) {
-  double err;
-  const double v = gk15(f, a, b, err);
-  if (err <= tol || depth > 40) return v;
-  const double m = 0.5 * (a + b);
-  return integrate(f, a, m, 0.5 * tol, depth + 1) + integrate(f, m, b, 0.5 * tol, depth + 1);
+// Quadrature: the adaptive Gauss-Kronrod of src_ext/unsat_quadrature.h (a
+// numerical tool, not physics; the kernel's volume uses closed forms).
+double integrate(const std::function<double(double)> &f, double a, double b, double tol) {
+  return unsat::integrate_gk(f, a, b, tol);
 }
 
 // ------------------------------------------------- independent toroid volume
