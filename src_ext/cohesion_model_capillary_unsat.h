@@ -454,8 +454,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           ball.r = rad[kk];
           balls_.push_back(ball);
         }
-        // a is the kernel's sphere 1 when it is the larger (ties: smaller tag)
-        const bool a_is_1 = rad[a] > rad[other] || (rad[a] == rad[other] && tag[a] < tag[other]);
+        // is a the shape's sphere 1 (same rule as shape())?
+        const bool a_is_1 = self.c1[0] == x[a][0] && self.c1[1] == x[a][1] && self.c1[2] == x[a][2];
         const double w = unsat::union_weight_half(self, a_is_1, shapes_.data(), static_cast<int>(shapes_.size()),
                                                   balls_.data(), static_cast<int>(balls_.size()), samples);
         state_.union_share[a] += V * w;
@@ -464,11 +464,18 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     }
   }
 
-  /* The liquid region of the bridge between atoms a and b (canonical order:
-   * the larger sphere first, ties by the smaller tag). */
+  /* The liquid region of the bridge between atoms a and b, with the larger
+   * sphere first; for equal spheres the one from which the other lies in the
+   * direction with a positive first non-zero component.  (Geometry only, not
+   * atom ids: the sample points must not depend on how atoms are numbered.) */
   unsat::BridgeShape shape(int a, int b, double neck) {
     const double ra = atom->radius[a], rb = atom->radius[b];
-    const bool a1 = ra > rb || (ra == rb && atom->tag[a] < atom->tag[b]);
+    bool a1 = ra > rb;
+    if (ra == rb) {
+      const double *xa = atom->x[a], *xb = atom->x[b];
+      const double dx = xb[0] - xa[0], dy = xb[1] - xa[1], dz = xb[2] - xa[2];
+      a1 = dx > 0.0 || (dx == 0.0 && (dy > 0.0 || (dy == 0.0 && dz > 0.0)));
+    }
     return a1 ? unsat::bridge_shape(atom->x[a], ra, atom->x[b], rb, neck, state_.liquid)
               : unsat::bridge_shape(atom->x[b], rb, atom->x[a], ra, neck, state_.liquid);
   }
@@ -556,8 +563,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     std::vector<const char *> argv;
     for (size_t k = 0; k < args.size(); ++k) argv.push_back(args[k].c_str());
     modify->add_fix(static_cast<int>(argv.size()), const_cast<char **>(argv.data()));
-    return static_cast<FixPropertyAtom *>(
+    FixPropertyAtom *fp = static_cast<FixPropertyAtom *>(
         modify->find_fix_property(name, "property/atom", kind, nvalues, 0, "cohesion model capillary/unsat"));
+    // The fix set every existing atom's values when it was created.  Without
+    // this, Modify::setup would set them again after the first run's setup
+    // force pass, wiping what that pass (the wetting) wrote.  New atoms still
+    // get the defaults (create_attribute stays on).
+    fp->just_created = 0;
+    return fp;
   }
 
   /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over

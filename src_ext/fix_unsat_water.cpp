@@ -54,7 +54,7 @@ void sum_exact(unsat::ExactSum &s, MPI_Comm world) {
 
 FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), target_sr_(0.0), target_iterations_(0),
-      overlap_samples_(0),
+      overlap_samples_(64),
       void_volume_(0.0), void_auto_(false),
       cluster_every_(0), collecting_(false), n_clusters_(0), largest_cluster_(0), n_triangles_(0), drift_tol_(1e-10),
       drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {

@@ -58,14 +58,22 @@ def test_cli_writes_table_fit_and_plot(series, tmp_path):
     assert (tmp_path / "swcc.csv").read_text().startswith("N,Sr,")
 
 
-def test_overlapping_water_counted_once(tmp_path, built):
-    """overlap_samples 64 (experimental, opt-in): where bridges overlap (bulk
-    water, N >= 0.5 here) the water counted once is less than the sum of the
-    bridge volumes, much less at large N, Sr stays below 100 % up to
-    N = 0.95, and nothing changes where no water overlaps.  (Not yet
-    rank-independent: 2 ranks differ by ~1e-5 relative; docs/model.md.)"""
-    run_lmp(INPUTS / "swcc_series.in", tmp_path, 1, dict(out=tmp_path, n=5, overlap=64))
-    s = read_series(tmp_path / "log.liggghts")
+@pytest.fixture(scope="module")
+def overlap_runs(tmp_path_factory, built):
+    out = {}
+    for np_ranks in (1, 2, 4):
+        work = tmp_path_factory.mktemp(f"overlap{np_ranks}")
+        run_lmp(INPUTS / "swcc_series.in", work, np_ranks, dict(out=work, n=5, overlap=64))
+        out[np_ranks] = read_series(work / "log.liggghts")
+    return out
+
+
+def test_overlapping_water_counted_once(overlap_runs):
+    """overlap_samples 64 (the default): where bridges overlap (bulk water,
+    N >= 0.5 here) the water counted once is less than the sum of the bridge
+    volumes, much less at large N, Sr stays below 100 % up to N = 0.95, and
+    nothing changes where no water overlaps."""
+    s = overlap_runs[1]
     raw = s["bridge_water_m3"]
     once = s["water_once_m3"]
     alone = s["bulk_bonds"] == 0
@@ -73,3 +81,13 @@ def test_overlapping_water_counted_once(tmp_path, built):
     assert np.all(once[~alone] < raw[~alone]) and once[-1] < 0.6 * raw[-1]
     assert np.all(s["Sr"] < 1.0) and s["Sr"][-1] > 0.5
     np.testing.assert_allclose(s["overlap_m3"], raw - once, rtol=1e-9, atol=1e-20)
+
+
+@pytest.mark.parametrize("np_ranks", [2, 4])
+def test_overlap_count_rank_independent(overlap_runs, np_ranks):
+    """The sample points depend on geometry only, each half of a bridge is
+    estimated by the owner of its particle: the same on 1, 2 and 4 ranks
+    (to the 12 digits the log prints), although create_atoms numbers the
+    atoms differently on each."""
+    for col in ("water_once_m3", "Sr"):
+        np.testing.assert_allclose(overlap_runs[np_ranks][col], overlap_runs[1][col], rtol=1e-11, atol=0)
