@@ -278,7 +278,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         w[i] += i_first ? share_a : share_b;
         if (j < nlocal) w[j] += i_first ? share_b : share_a;
         state_.pass.n_ruptured += weight;
-        state_.pass.v_moved.add(weight * V);
         clear(hist);
         state = unsat::BOND_NONE;
       }
@@ -489,7 +488,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     state_.triangles.push_back(a);
     state_.triangles.push_back(b);
     state_.triangles.push_back(tk);
-    state_.pass.n_triangles += 1.0;
   }
 
   /* Pending bond formed from the particles' films: each particle gives an
@@ -524,7 +522,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     hist[unsat::H_VOLUME] = V;
     br = ns.bridge;
     state_.pass.n_formed += weight;
-    state_.pass.v_moved.add(weight * V);
     return st;
   }
 

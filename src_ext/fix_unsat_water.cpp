@@ -73,11 +73,9 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       if (iarg + 1 >= narg) error->all(FLERR, "fix unsat/water: keyword 'sr_region' expects 'block' or 'zcylinder'");
       if (strcmp(arg[iarg + 1], "block") == 0) {
         region_.kind = unsat::SrRegion::BLOCK;
-        const char *names[6] = {"xlo", "xhi", "ylo", "yhi", "zlo", "zhi"};
-        for (int k = 0; k < 6; ++k) {
+        for (int k = 0; k < 6; ++k) {  // xlo xhi ylo yhi zlo zhi
           const double v = parse_double(error, "sr_region block", "xlo xhi ylo yhi zlo zhi in m", narg, arg, iarg + 1 + k);
           (k % 2 ? region_.hi : region_.lo)[k / 2] = v;
-          (void)names;
         }
         for (int k = 0; k < 3; ++k)
           if (!(region_.hi[k] > region_.lo[k]))
@@ -340,11 +338,10 @@ void FixUnsatWater::gather() {
   sum_exact(vk, world);
   unsat::ExactSum tot = vb;
   tot.add(vp);
-  double loc[10] = {s->pass.n_bridge,  s->cum_ruptured,     s->cum_formed,      s->pass.n_saturated,
-                    s->pass.n_pending, s->pass.n_solves,     s->pass.n_iterations, s->pass.n_meniscus,
-                    s->pass.n_bulk,    s->pass.n_triangles};
-  double glob[10];
-  MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
+  double loc[9] = {s->pass.n_bridge,  s->cum_ruptured, s->cum_formed,        s->pass.n_saturated, s->pass.n_pending,
+                   s->pass.n_solves,  s->pass.n_iterations, s->pass.n_meniscus, s->pass.n_bulk};
+  double glob[9];
+  MPI_Allreduce(loc, glob, 9, MPI_DOUBLE, MPI_SUM, world);
   unsat::ExactSum once = vp;  // films + bridges counted once
   if (overlap_samples_ > 0 && s->compute_union) {
     s->compute_union(overlap_samples_);

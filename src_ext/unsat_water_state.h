@@ -59,14 +59,13 @@ struct PassTally {
   ExactSum vs_bridge;   // sum of volume x suction [m^3 Pa]
   ExactSum v_meniscus;  // water of meniscus bonds [m^3]
   ExactSum v_bulk;      // water of bulk bonds [m^3]
-  ExactSum v_moved;     // water moved between bridges and particles this pass [m^3]
   double n_bridge = 0, n_saturated = 0, n_pending = 0;
-  double n_meniscus = 0, n_bulk = 0, n_triangles = 0;
+  double n_meniscus = 0, n_bulk = 0;
   double n_solves = 0, n_iterations = 0;
   double n_ruptured = 0, n_formed = 0;
   void clear() {
-    v_bridge.clear(); vs_bridge.clear(); v_meniscus.clear(); v_bulk.clear(); v_moved.clear();
-    n_bridge = n_saturated = n_pending = n_meniscus = n_bulk = n_triangles = 0;
+    v_bridge.clear(); vs_bridge.clear(); v_meniscus.clear(); v_bulk.clear();
+    n_bridge = n_saturated = n_pending = n_meniscus = n_bulk = 0;
     n_solves = n_iterations = n_ruptured = n_formed = 0;
   }
 };

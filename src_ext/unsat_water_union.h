@@ -108,7 +108,7 @@ struct Ball {
  *  add up to < w >_b. */
 inline double union_weight_half(const BridgeShape &b, bool side1, const BridgeShape *others, int n_others,
                                 const Ball *balls, int n_balls, int samples) {
-  if (!b.ok) return side1 ? 0.5 : 0.5;
+  if (!b.ok) return 0.5;  // no shape: count the half as it is
   double sum = 0.0;
   int accepted = 0;
   const double twopi = 2.0 * kPi;
