@@ -80,7 +80,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (it != reg.end() && it->second == &state_) reg.erase(it);
   }
 
-  void registerSettings(Settings &) {}
+  // pair_style ... cohesion capillary/unsat [rupture_lian on|off]: rupture at
+  // Lian et al.'s (1993) gap (1 + theta/2) V^(1/3) instead of the toroidal
+  // existence limit (docs/model.md, "Rupture"); default off (the paper's rule)
+  void registerSettings(Settings &settings) { settings.registerOnOff("rupture_lian", rupture_lian_, false); }
   void postSettings(IContactHistorySetup *, ContactModelBase *) {}
 
   void connectToProperties(PropertyRegistry &) {
@@ -136,9 +139,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (comm->me == 0) {
       char msg[256];
       snprintf(msg, sizeof msg,
-               "%s: gamma %g N/m, theta %g deg, %s %g, formation gap %g m; contact distance factor %.4f\n", who,
-               gamma, theta_deg, has_n ? "neck ratio" : "bridge volume [m^3]", has_n ? N : V, state_.formation_gap,
-               state_.range_factor);
+               "%s: gamma %g N/m, theta %g deg, %s %g, formation gap %g m, rupture %s; contact distance factor %.4f\n",
+               who, gamma, theta_deg, has_n ? "neck ratio" : "bridge volume [m^3]", has_n ? N : V, state_.formation_gap,
+               rupture_lian_ ? "Lian et al. 1993" : "toroidal", state_.range_factor);
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
@@ -259,10 +262,16 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     } else if (state == unsat::BOND_BRIDGE || state == unsat::BOND_SATURATED) {
       // [P] Sec. 2.2 step 4 / Fig. 3: constant volume, neck re-solved by secant
       const double V = hist[unsat::H_VOLUME];
-      const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, L, hist[unsat::H_NECK]);
-      state_.pass.n_solves += weight;
-      state_.pass.n_iterations += weight * ns.iterations;
-      br = ns.bridge;
+      const bool lian_rupture = rupture_lian_ && h > unsat::rupture_gap_lian(V, L);
+      if (!lian_rupture) {
+        const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, L, hist[unsat::H_NECK]);
+        state_.pass.n_solves += weight;
+        state_.pass.n_iterations += weight * ns.iterations;
+        br = ns.bridge;
+      }
+      if (lian_rupture) {
+        br.reason = unsat::NoBridge::GapTooLarge;
+      }
       if (br.exists()) {
         state = unsat::BOND_BRIDGE;
       } else if (br.reason == unsat::NoBridge::VolumeTooLarge && br.neck > 0.0) {
@@ -501,7 +510,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double take_i = aux[i][unsat::A_W0] / aux[i][unsat::A_CPREV];
     double take_j = aux[j][unsat::A_W0] / aux[j][unsat::A_CPREV];
     double V = take_i + take_j;
-    const double vcap = unsat::min_volume_at_gap(R1, R2, range_limit_ * (R1 + R2) / kRangeMargin, state_.liquid);
+    const double hcap = range_limit_ * (R1 + R2) / kRangeMargin;  // rupture must come before this gap
+    const double vcap = rupture_lian_ ? std::pow(hcap / (1.0 + 0.5 * state_.liquid.theta), 3)
+                                      : unsat::min_volume_at_gap(R1, R2, hcap, state_.liquid);
     if (V > vcap) {
       const double f = vcap / V;
       take_i *= f;
@@ -605,7 +616,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         } else {
           V = state_.bridge_volume;
         }
-        const double hr = unsat::rupture_gap(R1, R2, V, state_.liquid, 1e-6);
+        const double hr = rupture_lian_ ? unsat::rupture_gap_lian(V, state_.liquid)
+                                        : unsat::rupture_gap(R1, R2, V, state_.liquid, 1e-6);
         if (std::isfinite(hr)) ratio = std::max(ratio, hr / (R1 + R2));
         ratio = std::max(ratio, state_.formation_gap / (R1 + R2));
       }
@@ -627,6 +639,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   std::vector<unsat::Ball> balls_;
   bool is_wall_;
   bool computeflag_ = true;
+  bool rupture_lian_ = false;
   bool wetting_ = false;
   double wet_N_ = 0.0;  // neck ratio of the current wetting pass
   int history_offset_ = 0;

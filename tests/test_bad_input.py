@@ -75,6 +75,7 @@ CASES = [
     ("fix_clusters_fraction", dict(fix="fix water all unsat/water clusters 2.5"), "clusters"),
     ("max_bonds_too_small", dict(props={"unsatMaxBondsPerParticle": "2"}), "unsatMaxBondsPerParticle"),
     ("no_atom_map", dict(nomap=True), "atom_modify map"),
+    ("rupture_lian_value", dict(cohesion=" cohesion capillary/unsat rupture_lian maybe"), "rupture_lian"),
     ("fix_sr_region_kind", dict(fix="fix water all unsat/water sr_region sphere 0 0 0 1"), "sr_region"),
     ("fix_sr_region_short", dict(fix="fix water all unsat/water sr_region block 0 1 0 1 0"), "sr_region"),
     ("fix_sr_region_inverted", dict(fix="fix water all unsat/water sr_region block 1 0 0 1 0 1"), "sr_region"),

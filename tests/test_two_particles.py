@@ -113,3 +113,23 @@ def test_two_ranks_match_one(runs, name):
     np.testing.assert_array_equal(a["bridges"], b["bridges"])
     np.testing.assert_allclose(b["force_on_1_N"], a["force_on_1_N"], rtol=1e-13, atol=0)
     np.testing.assert_allclose(b["particle_water_m3"], a["particle_water_m3"], rtol=1e-13, atol=0)
+
+
+def test_rupture_lian_option(tmp_path, built):
+    """pair_style ... cohesion capillary/unsat rupture_lian on: the bridge
+    ruptures at Lian et al.'s gap (1 + theta/2) V^(1/3) (unsat-bridge's
+    rupture_gap_lian), within one step's travel; before that the force is
+    the kernel's as without the option."""
+    speed = 0.02
+    run_lmp(INPUTS / "two_particles.in", tmp_path, 1,
+            dict(lian="on", speed=speed, nsteps=15000, dt=DT, every=1, out=tmp_path))
+    t = read_table(tmp_path / "two_particles.txt")
+    V = t["bridge_water_m3"][0]
+    k = int(np.flatnonzero(t["bridges"] == 0)[0])
+    ref = bridge(1e-3, 1e-3, t["gap_m"][k - 1], volume=V)
+    h_l = ref["rupture_gap_lian"]
+    assert t["gap_m"][k - 1] <= h_l * (1 + 1e-12) <= t["gap_m"][k] * (1 + 1e-12)
+    assert h_l < 0.5 * ref["rupture_gap"]  # much earlier than the toroidal limit
+    assert t["force_on_1_N"][k - 1] == pytest.approx(ref["force_gorge"], rel=1e-9)
+    assert t["particle_water_m3"][-1] == pytest.approx(V, rel=1e-12)
+    assert "rupture Lian et al. 1993" in (tmp_path / "log.liggghts").read_text()
