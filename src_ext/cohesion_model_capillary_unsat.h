@@ -183,7 +183,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     state_.bond_key.clear();
     state_.triangles.clear();
     state_.pass.clear();
-    state_.pass_step = step;
     range_limit_ = state_.range_factor - 1.0;
   }
 
@@ -192,7 +191,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     classify_and_apply();
     if (wetting_) {
       state_.wet_request = false;
-      state_.wetted_step = update->ntimestep;
       wetting_ = false;
     }
     state_.cum_ruptured += state_.pass.n_ruptured;
@@ -249,10 +247,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         if (state_.neck_ratio > 0.0) {
           br = unsat::bridge_from_neck_ratio(R1, R2, h, wet_N_, L);
         } else {
-          const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, state_.bridge_volume, L);
-          br = ns.bridge;
-          state_.pass.n_solves += weight;
-          state_.pass.n_iterations += weight * ns.iterations;
+          br = solve(R1, R2, h, state_.bridge_volume, 0.0, weight);
         }
         if (br.exists()) {
           hist[unsat::H_VOLUME] = br.volume;
@@ -262,16 +257,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     } else if (state == unsat::BOND_BRIDGE || state == unsat::BOND_SATURATED) {
       // [P] Sec. 2.2 step 4 / Fig. 3: constant volume, neck re-solved by secant
       const double V = hist[unsat::H_VOLUME];
-      const bool lian_rupture = rupture_lian_ && h > unsat::rupture_gap_lian(V, L);
-      if (!lian_rupture) {
-        const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, L, hist[unsat::H_NECK]);
-        state_.pass.n_solves += weight;
-        state_.pass.n_iterations += weight * ns.iterations;
-        br = ns.bridge;
-      }
-      if (lian_rupture) {
-        br.reason = unsat::NoBridge::GapTooLarge;
-      }
+      // with rupture_lian the bridge breaks beyond Lian's gap (br stays "no bridge")
+      if (!(rupture_lian_ && h > unsat::rupture_gap_lian(V, L)))
+        br = solve(R1, R2, h, V, hist[unsat::H_NECK], weight);
       if (br.exists()) {
         state = unsat::BOND_BRIDGE;
       } else if (br.reason == unsat::NoBridge::VolumeTooLarge && br.neck > 0.0) {
@@ -521,19 +509,26 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     }
     clear(hist);
     if (!(V > 0.0)) return unsat::BOND_NONE;
-    const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, state_.liquid);
-    state_.pass.n_solves += weight;
-    state_.pass.n_iterations += weight * ns.iterations;
+    const unsat::Bridge nb = solve(R1, R2, h, V, 0.0, weight);
     int st;
-    if (ns.bridge.exists()) st = unsat::BOND_BRIDGE;
-    else if (ns.bridge.reason == unsat::NoBridge::VolumeTooLarge && ns.bridge.neck > 0.0) st = unsat::BOND_SATURATED;
+    if (nb.exists()) st = unsat::BOND_BRIDGE;
+    else if (nb.reason == unsat::NoBridge::VolumeTooLarge && nb.neck > 0.0) st = unsat::BOND_SATURATED;
     else return unsat::BOND_NONE;  // no bridge possible here: the water stays on the particles
     w[i] -= take_i;
     if (j < nlocal) w[j] -= take_j;
     hist[unsat::H_VOLUME] = V;
-    br = ns.bridge;
+    br = nb;
     state_.pass.n_formed += weight;
     return st;
+  }
+
+  /* Neck solve for volume V at gap h (warm start y_guess, 0: cold), counted
+   * for the solver statistics on the rank that counts the bond. */
+  unsat::Bridge solve(double R1, double R2, double h, double V, double y_guess, double weight) {
+    const unsat::NeckSolve ns = unsat::neck_from_volume(R1, R2, h, V, state_.liquid, y_guess);
+    state_.pass.n_solves += weight;
+    state_.pass.n_iterations += weight * ns.iterations;
+    return ns.bridge;
   }
 
   static void clear(double *hist) {

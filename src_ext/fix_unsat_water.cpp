@@ -312,11 +312,10 @@ void FixUnsatWater::setup(int) {
   if (collecting_) compute_clusters();
   cached_step_ = -1;
   gather();
-  if (!have_w0_) {
+  if (!have_w0_) {  // the wetting reference: the drift is zero now
     w0_ = out_[3];
     have_w0_ = true;
-    cached_step_ = -1;
-    gather();
+    out_[6] = 0.0;
   }
 }
 

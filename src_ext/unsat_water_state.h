@@ -102,11 +102,9 @@ struct WaterState {
   bool wet_request = false;
   double wet_neck_ratio = 0.0;
   double last_wet_neck_ratio = 0.0;  // N used by the last wetting [-]
-  int64_t wetted_step = -1;    // timestep of the last wetting pass
 
   // tallies of the last pass, and running totals since the model was created
   PassTally pass;
-  int64_t pass_step = -1;
   double cum_ruptured = 0, cum_formed = 0;
 };
 
