@@ -11,20 +11,15 @@ import numpy as np
 import pytest
 
 from conftest import INPUTS, run_lmp
-from unsatpost.readers import read_thermo
+from unsatpost.readers import read_dump_custom, read_thermo
 
 FCC = dict(n=8, lat="fcc", alat=1.4142135623730951e-3, N=0.6, vauto=1, v0=0.05, nsteps=100, every=100,
            thermo=100, tfmt="%.17g", fdump=100)
 
 
 def read_forces(path):
-    """{step: array (natoms, 7) of id x y z fx fy fz} from a dump custom file."""
-    out, lines, k = {}, path.read_text().splitlines(), 0
-    while k < len(lines):
-        step = int(lines[k + 1]); n = int(lines[k + 3])
-        out[step] = np.array([[float(v) for v in l.split()] for l in lines[k + 9:k + 9 + n]])
-        k += 9 + n
-    return out
+    """{step: array (natoms, 7) of id x y z fx fy fz} from the forces dump."""
+    return {step: t.data for step, t in read_dump_custom(path)}
 
 
 def by_position(snaps):

@@ -195,6 +195,25 @@ def read_dump_local(path: PathLike) -> List[Tuple[int, Table]]:
     MalformedFileError
         Missing ITEM lines, a wrong entry count, or malformed rows.
     """
+    return _read_dump(path, "ENTRIES")
+
+
+def read_dump_custom(path: PathLike) -> List[Tuple[int, Table]]:
+    """Read a text ``dump custom`` file: one ``(timestep, Table)`` per snapshot.
+
+    Column names are those of the ``ITEM: ATOMS`` line (``id``, ``x``, ...).
+
+    Raises
+    ------
+    MalformedFileError
+        Missing ITEM lines, a wrong atom count, or malformed rows.
+    """
+    return _read_dump(path, "ATOMS")
+
+
+def _read_dump(path: PathLike, item: str) -> List[Tuple[int, Table]]:
+    """Snapshots of a LIGGGHTS text dump whose rows follow ``ITEM: <item>``
+    and whose row count follows ``ITEM: NUMBER OF <item>``."""
     path = Path(path)
     try:
         lines = path.read_text().splitlines()
@@ -222,16 +241,16 @@ def read_dump_local(path: PathLike) -> List[Tuple[int, Table]]:
         expect("ITEM: TIMESTEP")
         step = number(k + 1, int)
         k += 2
-        expect("ITEM: NUMBER OF ENTRIES")
+        expect(f"ITEM: NUMBER OF {item}")
         count = number(k + 1, int)
         k += 2
         expect("ITEM: BOX BOUNDS")
         k += 4
-        expect("ITEM: ENTRIES")
+        expect(f"ITEM: {item}")
         names = lines[k].split()[2:]
         k += 1
         if k + count > n:
-            raise MalformedFileError(path, n, f"snapshot at step {step} announces {count} entries, file ends after {n - k}")
+            raise MalformedFileError(path, n, f"snapshot at step {step} announces {count} rows, file ends after {n - k}")
         rows = [_parse_row(path, k + 1 + r, lines[k + r], len(names)) for r in range(count)]
         k += count
         data = np.asarray(rows, dtype=float).reshape(count, len(names))

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from unsatpost.readers import MalformedFileError, read_dump_local, read_table, read_thermo
+from unsatpost.readers import MalformedFileError, read_dump_custom, read_dump_local, read_table, read_thermo
 from unsatpost.water import water_budget
 
 TABLE = "step bridges bridge_water_m3 particle_water_m3 total_water_m3 drift\n" \
@@ -106,7 +106,7 @@ def test_read_dump_local(tmp_path):
 
 @pytest.mark.parametrize("text,what", [
     ("", "empty"),
-    (DUMP.replace("2 3 0.25\n", ""), "announces 2 entries"),
+    (DUMP.replace("2 3 0.25\n", ""), "announces 2 rows"),
     (DUMP.replace("ITEM: NUMBER OF ENTRIES", "ITEM: NUMBER"), "NUMBER OF ENTRIES"),
     (DUMP.replace("1 2 0.5", "1 2"), "expected 3 columns"),
     (DUMP.replace("100", "abc", 1), "expected a number"),
@@ -116,3 +116,14 @@ def test_read_dump_local_broken(tmp_path, text, what):
     p.write_text(text)
     with pytest.raises(MalformedFileError, match=what):
         read_dump_local(p)
+
+
+def test_read_dump_custom(tmp_path):
+    p = tmp_path / "f.dump"
+    text = DUMP.replace("NUMBER OF ENTRIES", "NUMBER OF ATOMS").replace("ITEM: ENTRIES c_b[1] c_b[2] c_b[3]", "ITEM: ATOMS id x fx")
+    p.write_text(text)
+    (step, t), = read_dump_custom(p)
+    assert step == 100 and t.columns == ["id", "x", "fx"]
+    np.testing.assert_array_equal(t["id"], [1, 2])
+    with pytest.raises(MalformedFileError, match="NUMBER OF ENTRIES"):
+        read_dump_local(p)  # a custom dump is not a local one
