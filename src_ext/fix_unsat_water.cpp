@@ -7,6 +7,7 @@
 #include <string>
 
 #include <algorithm>
+#include <initializer_list>
 #include <vector>
 
 #include "atom.h"
@@ -40,14 +41,23 @@ double parse_double(Error *error, const char *key, const char *expected, int nar
   return v;
 }
 
-void sum_exact(unsat::ExactSum &s, MPI_Comm world) {
-  int64_t buf[unsat::ExactSum::NLIMB + 1];
-  std::memcpy(buf, s.limb, sizeof s.limb);
-  buf[unsat::ExactSum::NLIMB] = s.lost;
-  int64_t out[unsat::ExactSum::NLIMB + 1];
-  MPI_Allreduce(buf, out, unsat::ExactSum::NLIMB + 1, MPI_INT64_T, MPI_SUM, world);
-  std::memcpy(s.limb, out, sizeof s.limb);
-  s.lost = out[unsat::ExactSum::NLIMB];
+/* Sum exact accumulators over all ranks, in one collective. */
+void sum_exact(std::initializer_list<unsat::ExactSum *> sums, MPI_Comm world) {
+  const int per = unsat::ExactSum::NLIMB + 1;
+  std::vector<int64_t> buf(per * sums.size()), out(buf.size());
+  size_t k = 0;
+  for (unsat::ExactSum *s : sums) {
+    std::memcpy(&buf[per * k], s->limb, sizeof s->limb);
+    buf[per * k + per - 1] = s->lost;
+    ++k;
+  }
+  MPI_Allreduce(buf.data(), out.data(), static_cast<int>(buf.size()), MPI_INT64_T, MPI_SUM, world);
+  k = 0;
+  for (unsat::ExactSum *s : sums) {
+    std::memcpy(s->limb, &out[per * k], sizeof s->limb);
+    s->lost = out[per * k + per - 1];
+    ++k;
+  }
 }
 
 }  // namespace
@@ -278,7 +288,7 @@ double FixUnsatWater::void_volume() {
   const double *r = atom->radius;
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) solids.add(4.0 / 3.0 * unsat::kPi * r[i] * r[i] * r[i]);
-  sum_exact(solids, world);
+  sum_exact({&solids}, world);
   return domain->xprd * domain->yprd * domain->zprd - solids.value();
 }
 
@@ -299,11 +309,10 @@ double FixUnsatWater::region_saturation(double &vvoid) {
     if (region_.inside(x[i])) {
       if (fw) water.add(fw->vector_atom[i]);
       const std::vector<double> &share = overlap_samples_ > 0 ? s->union_share : s->bridge_share;
-      if (s && i < static_cast<int>(share.size())) water.add(share[i]);
+      if (i < static_cast<int>(share.size())) water.add(share[i]);
     }
   }
-  sum_exact(water, world);
-  sum_exact(solids, world);
+  sum_exact({&water, &solids}, world);
   vvoid = region_.volume() - solids.value();
   return vvoid > 0.0 ? water.value() / vvoid : 0.0;
 }
@@ -330,11 +339,7 @@ void FixUnsatWater::gather() {
     const double *w = fw->vector_atom;
     for (int i = 0; i < atom->nlocal; ++i) vp.add(w[i]);
   }
-  sum_exact(vb, world);
-  sum_exact(vs, world);
-  sum_exact(vp, world);
-  sum_exact(vm, world);
-  sum_exact(vk, world);
+  sum_exact({&vb, &vs, &vp, &vm, &vk}, world);
   unsat::ExactSum tot = vb;
   tot.add(vp);
   double loc[9] = {s->pass.n_bridge,  s->cum_ruptured, s->cum_formed,        s->pass.n_saturated, s->pass.n_pending,
@@ -345,7 +350,7 @@ void FixUnsatWater::gather() {
   if (overlap_samples_ > 0 && s->compute_union) {
     s->compute_union(overlap_samples_);
     unsat::ExactSum ub = s->union_bridge;
-    sum_exact(ub, world);
+    sum_exact({&ub}, world);
     once.add(ub);
   } else {
     once.add(vb);
