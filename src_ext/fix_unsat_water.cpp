@@ -19,6 +19,7 @@
 #include "modify.h"
 #include "pair.h"
 #include "update.h"
+#include "unsat_lmp_util.h"
 #include "unsat_water_network.h"
 
 using namespace LAMMPS_NS;
@@ -39,25 +40,6 @@ double parse_double(Error *error, const char *key, const char *expected, int nar
     error->all(FLERR, m.c_str());
   }
   return v;
-}
-
-/* Sum exact accumulators over all ranks, in one collective. */
-void sum_exact(std::initializer_list<unsat::ExactSum *> sums, MPI_Comm world) {
-  const int per = unsat::ExactSum::NLIMB + 1;
-  std::vector<int64_t> buf(per * sums.size()), out(buf.size());
-  size_t k = 0;
-  for (unsat::ExactSum *s : sums) {
-    std::memcpy(&buf[per * k], s->limb, sizeof s->limb);
-    buf[per * k + per - 1] = s->lost;
-    ++k;
-  }
-  MPI_Allreduce(buf.data(), out.data(), static_cast<int>(buf.size()), MPI_INT64_T, MPI_SUM, world);
-  k = 0;
-  for (unsat::ExactSum *s : sums) {
-    std::memcpy(s->limb, &out[per * k], sizeof s->limb);
-    s->lost = out[per * k + per - 1];
-    ++k;
-  }
 }
 
 }  // namespace
@@ -288,7 +270,7 @@ double FixUnsatWater::void_volume() {
   const double *r = atom->radius;
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) solids.add(4.0 / 3.0 * unsat::kPi * r[i] * r[i] * r[i]);
-  sum_exact({&solids}, world);
+  unsat::sum_exact({&solids}, world);
   return domain->xprd * domain->yprd * domain->zprd - solids.value();
 }
 
@@ -312,7 +294,7 @@ double FixUnsatWater::region_saturation(double &vvoid) {
       if (i < static_cast<int>(share.size())) water.add(share[i]);
     }
   }
-  sum_exact({&water, &solids}, world);
+  unsat::sum_exact({&water, &solids}, world);
   vvoid = region_.volume() - solids.value();
   return vvoid > 0.0 ? water.value() / vvoid : 0.0;
 }
@@ -339,7 +321,7 @@ void FixUnsatWater::gather() {
     const double *w = fw->vector_atom;
     for (int i = 0; i < atom->nlocal; ++i) vp.add(w[i]);
   }
-  sum_exact({&vb, &vs, &vp, &vm, &vk}, world);
+  unsat::sum_exact({&vb, &vs, &vp, &vm, &vk}, world);
   unsat::ExactSum tot = vb;
   tot.add(vp);
   double loc[9] = {s->pass.n_bridge,  s->cum_ruptured, s->cum_formed,        s->pass.n_saturated, s->pass.n_pending,
@@ -350,7 +332,7 @@ void FixUnsatWater::gather() {
   if (overlap_samples_ > 0 && s->compute_union) {
     s->compute_union(overlap_samples_);
     unsat::ExactSum ub = s->union_bridge;
-    sum_exact({&ub}, world);
+    unsat::sum_exact({&ub}, world);
     once.add(ub);
   } else {
     once.add(vb);

@@ -21,6 +21,8 @@
 #include "modify.h"
 
 #include "cohesion_model_capillary_unsat.h"
+#include "fix_membrane_flexible.h"
+#include "fix_servo_haversine.h"
 #include "fix_unsat_water.h"
 #include "unsat_register.h"
 
@@ -89,6 +91,8 @@ void register_granular_styles() {
 void register_fix_styles(LAMMPS *lmp) {
   std::map<std::string, FixCreatorT> *map = lmp->modify->*fix_map_member();
   (*map)["unsat/water"] = &fix_creator<FixUnsatWater>;
+  (*map)["membrane/flexible"] = &fix_creator<FixMembraneFlexible>;
+  (*map)["servo/haversine"] = &fix_creator<FixServoHaversine>;
 }
 
 void print_styles(FILE *out) {
@@ -100,7 +104,9 @@ void print_styles(FILE *out) {
                "    tangential history|no_history (hertz, hooke),\n"
                "    rolling_friction off|epsd2|cdt (hertz + history)\n"
                "* Fix styles:\n"
-               "  unsat/water            wetting and water budget (bridges, particles, Sr)\n\n");
+               "  unsat/water            wetting and water budget (bridges, particles, Sr)\n"
+               "  membrane/flexible      membrane of balls holding a confining pressure\n"
+               "  servo/haversine        stress-controlled platen: T307 haversine pulses, Mr per cycle\n\n");
 }
 
 }  // namespace unsat

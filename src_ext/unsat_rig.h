@@ -16,6 +16,7 @@
 #ifndef LIGGGHTS_UNSAT_RIG_H
 #define LIGGGHTS_UNSAT_RIG_H
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
@@ -72,6 +73,79 @@ inline double haversine_stress(double t, double t_load, double t_rest, double co
   return contact + cyclic * 0.5 * (1.0 - std::cos(2.0 * kPiRig * tau / t_load));
 }
 
+/** Where a loading programme is at time t: a hold at the contact stress
+ *  before each sequence (the target ramps smoothly, haversine-shaped, from
+ *  the previous level to the new contact stress over the first half of the
+ *  hold), then `cycles` haversine cycles of t_load + t_rest each.  After the
+ *  last cycle the target stays at the last contact stress. */
+struct LoadPoint {
+  int seq = 0;        // index into the programme's sequences
+  int cycle = 0;      // 1-based cycle in the sequence, 0 during a hold
+  bool done = false;  // past the end of the programme
+  double target = 0;  // target deviator stress [Pa]
+  double rate = 0;    // its time derivative [Pa/s]
+};
+
+struct Programme {
+  std::vector<Sequence> seqs;
+  std::vector<int> cycles;  // cycles per sequence
+  double t_load = 0.1, t_rest = 0.9, hold = 0.9;  // s
+  double q_start = 0.0;     // deviator at the start of the first hold [Pa]
+
+  double duration() const {
+    double t = 0.0;
+    for (size_t k = 0; k < seqs.size(); ++k) t += hold + cycles[k] * (t_load + t_rest);
+    return t;
+  }
+
+  LoadPoint at(double t) const {
+    LoadPoint p;
+    double t0 = 0.0, prev = q_start;
+    for (size_t k = 0; k < seqs.size(); ++k) {
+      const double c = seqs[k].contact, cy = seqs[k].cyclic;
+      p.seq = static_cast<int>(k);
+      if (t < t0 + hold) {  // hold: ramp from prev to the new contact stress
+        const double th = 0.5 * hold, tau = t - t0;
+        if (tau < th) {
+          p.target = prev + (c - prev) * 0.5 * (1.0 - std::cos(kPiRig * tau / th));
+          p.rate = (c - prev) * 0.5 * kPiRig / th * std::sin(kPiRig * tau / th);
+        } else {
+          p.target = c;
+        }
+        return p;
+      }
+      t0 += hold;
+      const double period = t_load + t_rest, tend = t0 + cycles[k] * period;
+      if (t < tend) {
+        const int n = static_cast<int>((t - t0) / period);
+        const double tau = (t - t0) - n * period;
+        p.cycle = n + 1;
+        p.target = haversine_stress(tau, t_load, t_rest, c, cy);
+        p.rate = tau < t_load ? cy * 0.5 * (2.0 * kPiRig / t_load) * std::sin(2.0 * kPiRig * tau / t_load) : 0.0;
+        return p;
+      }
+      t0 = tend;
+      prev = c;
+    }
+    p.done = true;
+    p.target = prev;
+    return p;
+  }
+};
+
+/** The platen's compression velocity [m/s] (positive shortens the
+ *  specimen): feed-forward of the target's rate through the estimated
+ *  stiffness plus proportional-integral feedback,
+ *    u = (H / M) (rate + w e + wi integral of e dt),  |u| <= vmax,
+ *  H the specimen height [m], M the estimated axial modulus [Pa], e the
+ *  stress error target - measured [Pa], w [1/s] and wi [1/s^2] the gains
+ *  (docs/rig.md).  With M exact the error decays as exp(-w t). */
+inline double servo_velocity(double H, double M, double rate, double e, double integ, double w, double wi,
+                             double vmax) {
+  const double u = H / M * (rate + w * e + wi * integ);
+  return std::max(-vmax, std::min(vmax, u));
+}
+
 /** What one loading cycle gives ([T307] Sec. 10; [PH] Sec. 3). */
 struct CycleResult {
   double stress_max, stress_min;  // measured axial stress, Pa
@@ -99,6 +173,11 @@ class CycleRecorder {
     ++n_;
   }
   int samples() const { return n_; }
+  /** Everything the recorder holds (for restart files), and back. */
+  std::array<double, 6> state() const { return {double(n_), smax_, smin_, emax_, eend_, strain_start_}; }
+  void set_state(const std::array<double, 6> &s) {
+    n_ = static_cast<int>(s[0]); smax_ = s[1]; smin_ = s[2]; emax_ = s[3]; eend_ = s[4]; strain_start_ = s[5];
+  }
   CycleResult finish() const {
     CycleResult r;
     r.stress_max = smax_;
@@ -147,6 +226,126 @@ inline double enclosed_volume(const std::vector<Vec3> &x, const std::vector<std:
     v += a[0] * (b[1] * c[2] - b[2] * c[1]) + a[1] * (b[2] * c[0] - b[0] * c[2]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
   }
   return v / 6.0;
+}
+
+/** The membrane's ball lattice ([L17]; paper Fig. 8): nz rings of nt balls
+ *  on a cylinder, odd rings turned by half a step so that the balls sit in
+ *  a close-packed (triangular) net.  Ball (i, j) -- i around, j along the
+ *  axis -- has index k = j nt + i.  Triangles are oriented outwards; closed()
+ *  adds two cap fans to centre vertices nt nz (bottom) and nt nz + 1 (top). */
+struct MembraneGrid {
+  int nt = 0, nz = 0;
+
+  int index(int i, int j) const { return j * nt + ((i % nt) + nt) % nt; }
+  /** Angular position of ball (i, j) in units of the step 2 pi / nt. */
+  double phase(int i, int j) const { return i + 0.5 * (j % 2); }
+
+  /** The up-to-6 neighbours of ball (i, j), counter-clockwise seen from
+   *  outside (E, NE, NW, W, SW, SE); -1 beyond the end rings. */
+  std::array<int, 6> neighbours(int i, int j) const {
+    std::array<int, 6> n;
+    const int o = j % 2;  // row j+-1 neighbours at i-1+o, i+o
+    n[0] = index(i + 1, j);
+    n[1] = j + 1 < nz ? index(i + o, j + 1) : -1;
+    n[2] = j + 1 < nz ? index(i - 1 + o, j + 1) : -1;
+    n[3] = index(i - 1, j);
+    n[4] = j > 0 ? index(i - 1 + o, j - 1) : -1;
+    n[5] = j > 0 ? index(i + o, j - 1) : -1;
+    return n;
+  }
+
+  /** Triangles of the tube between rings, 2 nt per band, outward. */
+  std::vector<std::array<int, 3>> tube() const {
+    std::vector<std::array<int, 3>> t;
+    t.reserve(2 * nt * (nz - 1));
+    for (int j = 0; j + 1 < nz; ++j)
+      for (int i = 0; i < nt; ++i) {
+        if (j % 2 == 0) {
+          t.push_back({index(i, j), index(i + 1, j), index(i, j + 1)});
+          t.push_back({index(i + 1, j), index(i + 1, j + 1), index(i, j + 1)});
+        } else {
+          t.push_back({index(i, j), index(i + 1, j), index(i + 1, j + 1)});
+          t.push_back({index(i, j), index(i + 1, j + 1), index(i, j + 1)});
+        }
+      }
+    return t;
+  }
+
+  /** tube() closed by the two end caps (fans to vertices nt nz, nt nz + 1). */
+  std::vector<std::array<int, 3>> closed() const {
+    std::vector<std::array<int, 3>> t = tube();
+    const int c0 = nt * nz, c1 = nt * nz + 1;
+    for (int i = 0; i < nt; ++i) {
+      t.push_back({c0, index(i + 1, 0), index(i, 0)});
+      t.push_back({c1, index(i, nz - 1), index(i + 1, nz - 1)});
+    }
+    return t;
+  }
+
+  /** Ideal ball centres on a cylinder of radius r about (xc, yc), rings
+   *  from z0 to z1 (nz >= 2), followed by the two cap centres. */
+  std::vector<Vec3> positions(double xc, double yc, double r, double z0, double z1) const {
+    std::vector<Vec3> x(nt * nz + 2);
+    const double step = 2.0 * kPiRig / nt, dz = (z1 - z0) / (nz - 1);
+    for (int j = 0; j < nz; ++j)
+      for (int i = 0; i < nt; ++i) {
+        const double a = phase(i, j) * step;
+        x[index(i, j)] = Vec3{xc + r * std::cos(a), yc + r * std::sin(a), z0 + j * dz};
+      }
+    x[nt * nz] = Vec3{xc, yc, z0};
+    x[nt * nz + 1] = Vec3{xc, yc, z0 + (nz - 1) * dz};
+    return x;
+  }
+
+  /** A grid of balls of diameter d on a cylinder of radius r between z0 and
+   *  z1: nt = round(2 pi r / d) balls per ring (at least 6); ring spacing as
+   *  close as possible to the close-packed d sqrt(3)/2 with the end rings on
+   *  z0 and z1. */
+  static MembraneGrid for_cylinder(double r, double z0, double z1, double d) {
+    MembraneGrid g;
+    g.nt = std::max(6, static_cast<int>(std::lround(2.0 * kPiRig * r / d)));
+    g.nz = std::max(2, static_cast<int>(std::lround((z1 - z0) / (d * std::sqrt(3.0) / 2.0))) + 1);
+    return g;
+  }
+};
+
+/** Vector area of one vertex v from its ring of neighbours n[0..5]
+ *  (counter-clockwise seen from outside): one third of each triangle
+ *  (v, n_k, n_k+1), i.e. sum_k (n_k - v) x (n_k+1 - v) / 6 ([L17]), over the
+ *  triangles whose two neighbours are present (all six inside the tube, three
+ *  on an end ring).  Equal to vertex_vector_areas() of MembraneGrid::tube(). */
+inline Vec3 vertex_area_from_ring(const Vec3 &v, const Vec3 *n, const bool *present = nullptr) {
+  Vec3 A{0.0, 0.0, 0.0};
+  for (int k = 0; k < 6; ++k) {
+    if (present && !(present[k] && present[(k + 1) % 6])) continue;  // no triangle beyond an end ring
+    const Vec3 &b = n[k], &c = n[(k + 1) % 6];
+    const double u[3] = {b[0] - v[0], b[1] - v[1], b[2] - v[2]};
+    const double w[3] = {c[0] - v[0], c[1] - v[1], c[2] - v[2]};
+    A[0] += (u[1] * w[2] - u[2] * w[1]) / 6.0;
+    A[1] += (u[2] * w[0] - u[0] * w[2]) / 6.0;
+    A[2] += (u[0] * w[1] - u[1] * w[0]) / 6.0;
+  }
+  return A;
+}
+
+/** Force on ball a from an elastic link to ball b: k (L - L0) along a->b
+ *  (stiffness k [N/m], rest length L0 [m]); with compression = false the
+ *  link is slack when shorter than L0 (a rubber membrane buckles rather
+ *  than carry hoop compression; docs/rig.md). */
+inline Vec3 link_force(const Vec3 &a, const Vec3 &b, double L0, double k, bool compression) {
+  const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double L = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+  if (!(L > 0.0) || (!compression && L <= L0)) return Vec3{0.0, 0.0, 0.0};
+  const double s = k * (L - L0) / L;
+  return Vec3{s * d[0], s * d[1], s * d[2]};
+}
+
+/** Sum of the vertex vector areas' magnitudes: the surface area the
+ *  pressure acts on ([L17]). */
+inline double vector_area_magnitude_sum(const std::vector<Vec3> &A, size_t n) {
+  double s = 0.0;
+  for (size_t k = 0; k < n; ++k) s += std::sqrt(A[k][0] * A[k][0] + A[k][1] * A[k][1] + A[k][2] * A[k][2]);
+  return s;
 }
 
 }  // namespace rig

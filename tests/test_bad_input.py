@@ -90,6 +90,38 @@ CASES = [
      "sr_region"),
 ]
 
+# fix membrane/flexible and fix servo/haversine (issue 4): a good line each,
+# then one keyword broken per case
+MEM = ("fix mem all membrane/flexible cylinder 0 0 1e-3 -1e-3 1e-3 type 1 pressure 27.6e3 "
+       "link_stiffness 300 ball_diameter 0.2e-3")
+SERVO = "group top id 1\nfix servo top servo/haversine area 3e-6 height 2e-3 cycles 1 time_scale 0.001"
+CASES += [
+    ("membrane_missing_group", dict(fix=MEM.replace(" all ", " nosuchgroup ")), "fix group ID"),  # LIGGGHTS' own check
+    ("membrane_attach_group", dict(fix=MEM + " attach_top nosuchgroup"), "attach_top"),
+    ("membrane_pressure_negative", dict(fix=MEM.replace("pressure 27.6e3", "pressure -5")), "pressure"),
+    ("membrane_pressure_zero", dict(fix=MEM.replace("pressure 27.6e3", "pressure 0")), "pressure"),
+    ("membrane_pressure_missing", dict(fix=MEM.replace("pressure 27.6e3 ", "")), "pressure"),
+    ("membrane_pressure_variable", dict(fix=MEM.replace("pressure 27.6e3", "pressure v_nosuch")), "pressure"),
+    ("membrane_not_closed_box", dict(fix=MEM.replace("0 0 1e-3 -1e-3", "0 0 3e-3 -1e-3")), "membrane not closed"),
+    ("membrane_not_closed_short", dict(fix=MEM.replace("-1e-3 1e-3", "0 0.1e-3")), "membrane not closed"),
+    ("membrane_type", dict(fix=MEM.replace("type 1", "type 7")), "type"),
+    ("membrane_cylinder", dict(fix=MEM.replace("cylinder 0 0 1e-3 -1e-3 1e-3", "cylinder 0 0 1e-3 1e-3 -1e-3")),
+     "cylinder"),
+    ("membrane_link_stiffness", dict(fix=MEM.replace("link_stiffness 300", "link_stiffness abc")),
+     "link_stiffness"),
+    ("membrane_damping", dict(fix=MEM + " damping 1.5"), "damping"),
+    ("membrane_unknown", dict(fix=MEM + " bogus 1"), "bogus"),
+    ("servo_no_area", dict(fix=SERVO.replace("area 3e-6 ", "")), "area"),
+    ("servo_height", dict(fix=SERVO.replace("height 2e-3", "height -1")), "height"),
+    ("servo_sequence", dict(fix=SERVO + " sequence 16"), "sequence"),
+    ("servo_custom", dict(fix=SERVO + " custom contact 100"), "custom"),
+    ("servo_sequence_and_custom", dict(fix=SERVO + " sequence 6 custom contact 1 cyclic 2"), "custom"),
+    ("servo_vmax", dict(fix=SERVO + " vmax 1000"), "vmax"),
+    ("servo_t_load", dict(fix=SERVO + " t_load 0"), "t_load"),
+    ("servo_empty_group", dict(fix=SERVO.replace("id 1", "id 99")), "empty"),
+    ("servo_unknown", dict(fix=SERVO + " bogus 1"), "bogus"),
+]
+
 
 @pytest.mark.parametrize("name,kw,needle", CASES, ids=[c[0] for c in CASES])
 def test_bad_input_names_keyword(tmp_path, built, name, kw, needle):
@@ -116,4 +148,5 @@ def test_help_lists_project_styles(built):
 
     proc = subprocess.run([str(LMP), "-h"], capture_output=True, text=True, env=mpi_env(), timeout=60)
     assert "capillary/unsat" in proc.stdout and "unsat/water" in proc.stdout
+    assert "membrane/flexible" in proc.stdout and "servo/haversine" in proc.stdout
     assert "Fix styles" in proc.stdout  # followed by the stock list

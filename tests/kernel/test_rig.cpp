@@ -98,3 +98,152 @@ TEST(Rig, MembraneGeometry) {
   const double cyl = M_PI * R * R * H;
   EXPECT_NEAR(enclosed_volume(x, tri) / cyl, 1.0, std::pow(2 * M_PI / n, 2) / 6 * 1.01);
 }
+
+// The membrane grid: every ball off the end rings has six neighbours, each
+// link is seen from both ends, and the closed surface is oriented outwards.
+TEST(Rig, MembraneGridTopology) {
+  const MembraneGrid g = MembraneGrid::for_cylinder(5.15e-3, 0.0, 20e-3, 0.3e-3);
+  EXPECT_EQ(g.nt, static_cast<int>(std::lround(2 * kPiRig * 5.15e-3 / 0.3e-3)));
+  for (int j = 0; j < g.nz; ++j)
+    for (int i = 0; i < g.nt; ++i) {
+      const std::array<int, 6> n = g.neighbours(i, j);
+      for (int k = 0; k < 6; ++k) {
+        if (n[k] < 0) {
+          EXPECT_TRUE(j == 0 || j == g.nz - 1);
+          continue;
+        }
+        // symmetric: (i, j) is among the neighbours of n[k]
+        const std::array<int, 6> m = g.neighbours(n[k] % g.nt, n[k] / g.nt);
+        EXPECT_NE(std::find(m.begin(), m.end(), g.index(i, j)), m.end());
+      }
+    }
+  // Euler characteristic of the closed surface: V - E + F = 2
+  const std::vector<std::array<int, 3>> t = g.closed();
+  const long V = g.nt * g.nz + 2, F = static_cast<long>(t.size());
+  EXPECT_EQ(3 * F % 2, 0);
+  EXPECT_EQ(V - 3 * F / 2 + F, 2);
+}
+
+// Enclosed volume of the ideal staggered membrane.  Independent reference:
+// each band between two rings is a prismatoid (all vertices in two parallel
+// planes), whose volume is exactly h/6 (A_bottom + A_top + 4 A_mid); both
+// rings are regular nt-gons of circumradius r and the mid-section a regular
+// 2nt-gon of circumradius r cos(delta/4), delta = 2 pi / nt.
+TEST(Rig, MembraneVolumeOnPerfectCylinder) {
+  const double r = 5.15e-3, z0 = 1e-3, z1 = 21e-3, xc = 0.3e-3, yc = -0.2e-3;
+  const MembraneGrid g = MembraneGrid::for_cylinder(r, z0, z1, 0.3e-3);
+  const std::vector<Vec3> x = g.positions(xc, yc, r, z0, z1);
+  const double V = enclosed_volume(x, g.closed());
+  const double d = 2 * kPiRig / g.nt, h = (z1 - z0) / (g.nz - 1);
+  const double a_ring = 0.5 * g.nt * r * r * std::sin(d);
+  const double a_mid = g.nt * std::pow(r * std::cos(d / 4), 2) * std::sin(d / 2);
+  const double Vref = (g.nz - 1) * h / 6 * (2 * a_ring + 4 * a_mid);
+  EXPECT_NEAR(V / Vref - 1, 0.0, 1e-12);
+  // and it is the cylinder's volume to the polygon's discretisation error
+  EXPECT_NEAR(V / (kPiRig * r * r * (z1 - z0)) - 1, 0.0, 2 * d * d);
+  // vertex vector areas: the closed surface's sum vanishes, the tube's
+  // balls point outwards, and the tube's magnitudes sum to the lateral area
+  const std::vector<Vec3> A = vertex_vector_areas(x, g.closed());
+  double s[3] = {0, 0, 0};
+  for (const Vec3 &a : A)
+    for (int c = 0; c < 3; ++c) s[c] += a[c];
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(s[c], 0.0, 1e-18);
+  for (int j = 1; j + 1 < g.nz; ++j)
+    for (int i = 0; i < g.nt; ++i) {
+      const int k = g.index(i, j);
+      EXPECT_GT(A[k][0] * (x[k][0] - xc) + A[k][1] * (x[k][1] - yc), 0.0);
+    }
+  const std::vector<Vec3> At = vertex_vector_areas(x, g.tube());
+  const double lateral = vector_area_magnitude_sum(At, static_cast<size_t>(g.nt * g.nz));
+  EXPECT_NEAR(lateral / (2 * kPiRig * r * (z1 - z0)) - 1, 0.0, 2 * d * d);
+}
+
+// The per-ball formula the fix uses equals the surface's vertex share at
+// every interior vertex, also on a distorted (bulged, sheared) membrane.
+TEST(Rig, VertexAreaFromRingMatchesSurface) {
+  const MembraneGrid g = MembraneGrid::for_cylinder(2e-3, 0.0, 4e-3, 0.4e-3);
+  std::vector<Vec3> x = g.positions(0.0, 0.0, 2e-3, 0.0, 4e-3);
+  for (size_t k = 0; k < x.size(); ++k) {  // bulge and twist
+    const double z = x[k][2], b = 1.0 + 0.1 * std::sin(kPiRig * z / 4e-3), t = 0.2 * z / 4e-3;
+    const double X = b * x[k][0], Y = b * x[k][1];
+    x[k][0] = X * std::cos(t) - Y * std::sin(t);
+    x[k][1] = X * std::sin(t) + Y * std::cos(t);
+  }
+  const std::vector<Vec3> A = vertex_vector_areas(x, g.tube());
+  for (int j = 0; j < g.nz; ++j)  // end rings included (three triangles there)
+    for (int i = 0; i < g.nt; ++i) {
+      const std::array<int, 6> n = g.neighbours(i, j);
+      Vec3 ring[6];
+      bool present[6];
+      for (int k = 0; k < 6; ++k) {
+        present[k] = n[k] >= 0;
+        ring[k] = present[k] ? x[n[k]] : Vec3{0, 0, 0};
+      }
+      const Vec3 a = vertex_area_from_ring(x[g.index(i, j)], ring, present);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], A[g.index(i, j)][c], 1e-20);
+    }
+}
+
+TEST(Rig, LinkForce) {
+  const Vec3 a{0, 0, 0}, b{3e-3, 4e-3, 0};  // L = 5 mm
+  const Vec3 f = link_force(a, b, 4e-3, 100.0, false);  // stretched by 1 mm: 0.1 N towards b
+  EXPECT_NEAR(f[0], 0.1 * 0.6, 1e-15);
+  EXPECT_NEAR(f[1], 0.1 * 0.8, 1e-15);
+  const Vec3 s = link_force(a, b, 6e-3, 100.0, false);  // shorter than rest: slack
+  EXPECT_EQ(s[0], 0.0);
+  const Vec3 c = link_force(a, b, 6e-3, 100.0, true);   // compressed link pushes a away
+  EXPECT_NEAR(c[0], -0.1 * 0.6, 1e-15);
+}
+
+// The loading programme: holds, cycles and the end, against the haversine.
+TEST(Rig, Programme) {
+  Programme p;
+  p.seqs = {t307_sequence(6), t307_sequence(8)};
+  p.cycles = {2, 3};
+  p.t_load = 0.1; p.t_rest = 0.9; p.hold = 0.5; p.q_start = 0.0;
+  EXPECT_DOUBLE_EQ(p.duration(), 0.5 + 2 + 0.5 + 3);
+  const LoadPoint h = p.at(0.125);  // half-way up the ramp to 1.38 kPa
+  EXPECT_EQ(h.cycle, 0);
+  EXPECT_NEAR(h.target, 0.5 * 1.38e3, 1e-9);
+  EXPECT_NEAR(h.rate, 1.38e3 * 0.5 * kPiRig / 0.25, 1e-6);
+  EXPECT_DOUBLE_EQ(p.at(0.4).target, 1.38e3);
+  const LoadPoint c = p.at(0.5 + 1.05);  // second cycle's peak
+  EXPECT_EQ(c.seq, 0);
+  EXPECT_EQ(c.cycle, 2);
+  EXPECT_NEAR(c.target, 13.8e3, 1e-6);
+  EXPECT_NEAR(c.rate, 0.0, 1e-6);
+  const LoadPoint r = p.at(0.5 + 2 + 0.5 + 2 + 0.025);  // sequence 8, cycle 3, quarter pulse
+  EXPECT_EQ(r.seq, 1);
+  EXPECT_EQ(r.cycle, 3);
+  EXPECT_NEAR(r.target, 4.14e3 + 0.5 * 37.26e3, 1e-6);
+  // rate = derivative of the target (central difference)
+  for (double t : {0.1, 0.55, 0.52, 3.56, 4.02}) {
+    const double e = 1e-7;
+    EXPECT_NEAR(p.at(t).rate, (p.at(t + e).target - p.at(t - e).target) / (2 * e), 1e-3 * 37.26e3);
+  }
+  EXPECT_TRUE(p.at(6.1).done);
+  EXPECT_DOUBLE_EQ(p.at(6.1).target, 4.14e3);
+}
+
+// Servo law: a linear spring specimen (stress = M strain) follows the target
+// when the law is integrated with the exact stiffness -- the error decays
+// from its initial value as exp(-w t) -- and the velocity limit holds.
+TEST(Rig, ServoOnLinearSpring) {
+  const double H = 0.02, M = 5e6, w = 300.0, wi = w * w / 8, dt = 1e-5;
+  Programme p;
+  p.seqs = {t307_sequence(10)};
+  p.cycles = {3};
+  p.t_load = 0.1; p.t_rest = 0.2; p.hold = 0.1;
+  double strain = 0.0, integ = 0.0, worst = 0.0;
+  for (int k = 0; k * dt < p.duration(); ++k) {
+    const LoadPoint lp = p.at(k * dt);
+    const double e = lp.target - M * strain;
+    integ += e * dt;
+    const double u = servo_velocity(H, M, lp.rate, e, integ, w, wi, 1.0);
+    strain += u * dt / H;
+    if (k * dt > 0.05) worst = std::max(worst, std::fabs(e));
+  }
+  EXPECT_LT(worst, 0.01 * p.seqs[0].cyclic);  // explicit-step lag only
+  EXPECT_DOUBLE_EQ(servo_velocity(H, M, 1e12, 0, 0, w, wi, 0.3), 0.3);
+  EXPECT_DOUBLE_EQ(servo_velocity(H, M, -1e12, 0, 0, w, wi, 0.3), -0.3);
+}

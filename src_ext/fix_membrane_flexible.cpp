@@ -1,0 +1,474 @@
+/* LIGGGHTS-Unsat -- fix membrane/flexible (see fix_membrane_flexible.h, docs/rig.md) */
+#include "fix_membrane_flexible.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "atom.h"
+#include "atom_vec.h"
+#include "comm.h"
+#include "domain.h"
+#include "error.h"
+#include "group.h"
+#include "input.h"
+#include "modify.h"
+#include "update.h"
+#include "variable.h"
+
+#include "unsat_lmp_util.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using unsat::rig::Vec3;
+
+namespace {
+const char *kStyle = "fix membrane/flexible";
+}
+
+FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
+      pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
+      tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
+      p_now_(0), cached_step_(-1) {
+  for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
+  const unsat::Args a(error, kStyle, narg, arg);
+  bool have_cyl = false, have_p = false, have_k = false;
+  int iarg = 3;
+  while (iarg < narg) {
+    const char *key = arg[iarg];
+    if (strcmp(key, "cylinder") == 0) {
+      const char *e = "xc yc R zlo zhi in m (R > 0, zlo < zhi)";
+      xc_ = a.real(iarg, 0, e);
+      yc_ = a.real(iarg, 1, e);
+      R_ = a.positive(iarg, 2, e);
+      zlo_ = a.real(iarg, 3, e);
+      zhi_ = a.real(iarg, 4, e);
+      if (!(zhi_ > zlo_)) a.fail(std::string("keyword 'cylinder' expects ") + e);
+      have_cyl = true;
+      iarg += 6;
+    } else if (strcmp(key, "type") == 0) {
+      type_ = a.integer(iarg, 0, 1, atom->ntypes, "an atom type 1..ntypes for the membrane balls");
+      iarg += 2;
+    } else if (strcmp(key, "pressure") == 0) {
+      const char *w = a.word(iarg, 0, "a confining pressure > 0 in Pa or v_name");
+      if (strncmp(w, "v_", 2) == 0) pvar_ = w + 2;
+      else pressure_ = a.positive(iarg, 0, "a confining pressure > 0 in Pa or v_name");
+      have_p = true;
+      iarg += 2;
+    } else if (strcmp(key, "link_stiffness") == 0) {
+      k_link_ = a.positive(iarg, 0, "a link stiffness > 0 in N/m");
+      have_k = true;
+      iarg += 2;
+    } else if (strcmp(key, "ball_diameter") == 0) {
+      d_ = a.positive(iarg, 0, "a ball diameter > 0 in m");
+      iarg += 2;
+    } else if (strcmp(key, "density") == 0) {
+      rho_ = a.positive(iarg, 0, "a ball density > 0 in kg/m^3");
+      iarg += 2;
+    } else if (strcmp(key, "damping") == 0) {
+      damping_ = a.nonnegative(iarg, 0, "a local damping coefficient 0 <= alpha < 1");
+      if (!(damping_ < 1.0)) a.fail("keyword 'damping' expects a local damping coefficient 0 <= alpha < 1");
+      iarg += 2;
+    } else if (strcmp(key, "link_compression") == 0) {
+      compression_ = a.yesno(iarg);
+      iarg += 2;
+    } else if (strcmp(key, "specimen") == 0 || strcmp(key, "attach_bottom") == 0 || strcmp(key, "attach_top") == 0) {
+      const char *g = a.word(iarg, 0, "a group ID");
+      if (group->find(g) < 0) a.fail(std::string("keyword '") + key + "': group '" + g + "' does not exist");
+      (strcmp(key, "specimen") == 0 ? specimen_ : strcmp(key, "attach_bottom") == 0 ? attach_bot_ : attach_top_) = g;
+      iarg += 2;
+    } else {
+      a.fail(std::string("unknown keyword '") + key +
+             "' (expected cylinder, type, pressure, link_stiffness, ball_diameter, specimen, density, damping, "
+             "link_compression, attach_bottom or attach_top)");
+    }
+  }
+  if (!have_cyl) a.fail("keyword 'cylinder xc yc R zlo zhi' is required");
+  if (type_ == 0) a.fail("keyword 'type' (atom type of the membrane balls) is required");
+  if (!have_p) a.fail("keyword 'pressure' (confining pressure in Pa) is required");
+  if (!have_k) a.fail("keyword 'link_stiffness' (N/m) is required");
+  if (!(d_ > 0.0) && specimen_.empty())
+    a.fail("give 'ball_diameter' or 'specimen GROUP' (the default diameter is the specimen's smallest)");
+  if (!atom->radius_flag || !atom->rmass_flag) a.fail("needs atom_style granular (radius and mass per atom)");
+
+  vector_flag = 1;
+  size_vector = NOUT;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  time_integrate = 1;
+}
+
+int FixMembraneFlexible::setmask() {
+  return INITIAL_INTEGRATE | POST_INTEGRATE | POST_FORCE | FINAL_INTEGRATE;
+}
+
+/* After a restart the balls exist (restart() has run): build only once. */
+void FixMembraneFlexible::post_create() {
+  if (!built_) build();
+}
+
+void FixMembraneFlexible::build() {
+  const unsat::Args a(error, kStyle, 0, NULL);
+  if (!(d_ > 0.0)) {  // smallest diameter in the specimen group
+    const int ig = group->find(specimen_.c_str());
+    const int bit = group->bitmask[ig];
+    double dmin = 1e300;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if (atom->mask[i] & bit) dmin = std::min(dmin, 2.0 * atom->radius[i]);
+    MPI_Allreduce(MPI_IN_PLACE, &dmin, 1, MPI_DOUBLE, MPI_MIN, world);
+    if (!(dmin < 1e300)) a.fail("group '" + specimen_ + "' (keyword 'specimen') has no particles to size the balls by");
+    d_ = dmin;
+  }
+  const double rm = R_ + 0.5 * d_;
+  grid_ = unsat::rig::MembraneGrid::for_cylinder(rm, zlo_, zhi_, d_);
+  if (grid_.nz < 3) a.fail("membrane not closed: the cylinder is shorter than two ball rows (zhi - zlo < d)");
+  if (comm->me == 0 && 2.0 * R_ / d_ < 35.0) {
+    char m[256];
+    snprintf(m, sizeof m,
+             "%s: specimen diameter / ball diameter = %.1f < 35: the confining pressure and the volume are less accurate "
+             "(Qu et al. 2019; the paper used 33)",
+             kStyle, 2.0 * R_ / d_);
+    error->warning(FLERR, m);
+  }
+  const std::vector<Vec3> ideal = grid_.positions(xc_, yc_, rm, zlo_, zhi_);
+  const std::array<int, 6> nb = grid_.neighbours(0, 1);
+  L_ring_ = std::sqrt(std::pow(ideal[nb[0]][0] - ideal[grid_.index(0, 1)][0], 2) +
+                      std::pow(ideal[nb[0]][1] - ideal[grid_.index(0, 1)][1], 2));
+  {
+    const Vec3 &p = ideal[grid_.index(0, 1)], &q = ideal[nb[1]];
+    L_diag_ = std::sqrt(std::pow(q[0] - p[0], 2) + std::pow(q[1] - p[1], 2) + std::pow(q[2] - p[2], 2));
+  }
+
+  int maxtag = 0;
+  for (int i = 0; i < atom->nlocal; ++i) maxtag = std::max(maxtag, atom->tag[i]);
+  MPI_Allreduce(MPI_IN_PLACE, &maxtag, 1, MPI_INT, MPI_MAX, world);
+  tag0_ = maxtag;
+
+  const double *lo = domain->sublo, *hi = domain->subhi;
+  const double r = 0.5 * d_, mass = rho_ * 4.0 / 3.0 * unsat::rig::kPiRig * r * r * r;
+  const int n = grid_.nt * grid_.nz;
+  int mine = 0;
+  for (int k = 0; k < n; ++k) {
+    const Vec3 &p = ideal[k];
+    bool in = true;
+    for (int c = 0; c < 3; ++c) {
+      const bool top = hi[c] >= domain->boxhi[c];
+      in = in && p[c] >= lo[c] && (p[c] < hi[c] || (top && p[c] <= hi[c]));
+    }
+    if (!in) continue;
+    double xyz[3] = {p[0], p[1], p[2]};
+    atom->avec->create_atom(type_, xyz);
+    const int m = atom->nlocal - 1;
+    atom->tag[m] = tag0_ + 1 + k;
+    atom->mask[m] |= groupbit;
+    atom->radius[m] = r;
+    atom->rmass[m] = mass;
+    if (atom->density_flag) atom->density[m] = rho_;
+    for (int f = 0; f < modify->nfix; ++f)
+      if (modify->fix[f]->create_attribute) {
+        modify->fix[f]->pre_set_arrays();
+        modify->fix[f]->set_arrays(m);
+      }
+    ++mine;
+  }
+  int total = 0;
+  MPI_Allreduce(&mine, &total, 1, MPI_INT, MPI_SUM, world);
+  if (total != n) a.fail("membrane not closed: " + std::to_string(n - total) + " of " + std::to_string(n) +
+                         " balls fall outside the simulation box (enlarge it by at least the ball diameter)");
+  atom->natoms += n;
+  if (atom->map_style) {
+    atom->nghost = 0;
+    atom->map_init();
+    atom->map_set();
+  }
+  built_ = true;
+  if (comm->me == 0) {
+    char m[256];
+    snprintf(m, sizeof m, "%s: %d balls (%d rings x %d) of diameter %g m, tags %d..%d\n", kStyle, n, grid_.nz,
+             grid_.nt, d_, tag0_ + 1, tag0_ + n);
+    if (screen) fputs(m, screen);
+    if (logfile) fputs(m, logfile);
+  }
+}
+
+int FixMembraneFlexible::ball_index(int i) const {
+  const int k = atom->tag[i] - tag0_ - 1;
+  return (k >= 0 && k < grid_.nt * grid_.nz) ? k : -1;
+}
+
+void FixMembraneFlexible::init() {
+  dtv_ = update->dt;
+  dtf_ = 0.5 * update->dt;
+  if (!pvar_.empty()) {
+    pvar_index_ = input->variable->find(const_cast<char *>(pvar_.c_str()));
+    if (pvar_index_ < 0) error->all(FLERR, (std::string(kStyle) + ": keyword 'pressure': variable '" + pvar_ + "' does not exist").c_str());
+    if (!input->variable->equalstyle(pvar_index_))
+      error->all(FLERR, (std::string(kStyle) + ": keyword 'pressure': variable '" + pvar_ + "' is not equal-style").c_str());
+  }
+  ig_bot_ = attach_bot_.empty() ? -1 : group->find(attach_bot_.c_str());
+  ig_top_ = attach_top_.empty() ? -1 : group->find(attach_top_.c_str());
+  if ((!attach_bot_.empty() && ig_bot_ < 0) || (!attach_top_.empty() && ig_top_ < 0))
+    error->all(FLERR, (std::string(kStyle) + ": an attach group no longer exists").c_str());
+  // explicit integration of the links: dt well below the period of one ball on its links
+  const double m = rho_ * 4.0 / 3.0 * unsat::rig::kPiRig * std::pow(0.5 * d_, 3);
+  const double tcrit = 2.0 * std::sqrt(m / (6.0 * k_link_));
+  if (comm->me == 0 && update->dt > 0.2 * tcrit) {
+    char w[256];
+    snprintf(w, sizeof w, "%s: time step %g s is more than 0.2 x the link stability limit %g s", kStyle, update->dt, tcrit);
+    error->warning(FLERR, w);
+  }
+}
+
+double FixMembraneFlexible::pressure_now() {
+  if (pvar_index_ < 0) return pressure_;
+  const double p = input->variable->compute_equal(pvar_index_);
+  if (!(p >= 0.0) || !std::isfinite(p))
+    error->all(FLERR, (std::string(kStyle) + ": keyword 'pressure': variable '" + pvar_ + "' must stay >= 0").c_str());
+  return p;
+}
+
+/* Mean z of the attach groups now, minus at the first run: the end rings'
+ * shift.  Exact sums: the same on any number of ranks. */
+void FixMembraneFlexible::attach_shift(double &dz_bottom, double &dz_top) {
+  unsat::ExactSum s[4];
+  const int bb = ig_bot_ >= 0 ? group->bitmask[ig_bot_] : 0, bt = ig_top_ >= 0 ? group->bitmask[ig_top_] : 0;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (atom->mask[i] & bb) { s[0].add(atom->x[i][2]); s[1].add(1.0); }
+    if (atom->mask[i] & bt) { s[2].add(atom->x[i][2]); s[3].add(1.0); }
+  }
+  if (bb || bt) unsat::sum_exact({&s[0], &s[1], &s[2], &s[3]}, world);
+  const double zb = s[1].value() > 0 ? s[0].value() / s[1].value() : 0.0;
+  const double zt = s[3].value() > 0 ? s[2].value() / s[3].value() : 0.0;
+  if ((bb && !(s[1].value() > 0)) || (bt && !(s[3].value() > 0)))
+    error->all(FLERR, (std::string(kStyle) + ": an attach group (attach_bottom/attach_top) is empty").c_str());
+  if (!have_ref_) {
+    zref_bot_ = zb;
+    zref_top_ = zt;
+  }
+  dz_bottom = bb ? zb - zref_bot_ : 0.0;
+  dz_top = bt ? zt - zref_top_ : 0.0;
+}
+
+void FixMembraneFlexible::setup(int vflag) {
+  // every ball must be present (lost balls open the membrane)
+  int mine = 0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if ((atom->mask[i] & groupbit) && ball_index(i) >= 0) ++mine;
+  int total = 0;
+  MPI_Allreduce(&mine, &total, 1, MPI_INT, MPI_SUM, world);
+  const int n = grid_.nt * grid_.nz;
+  if (total != n)
+    error->all(FLERR, (std::string(kStyle) + ": membrane not closed: " + std::to_string(total) + " of " +
+                       std::to_string(n) + " balls present (lost from the box, or the group was changed)").c_str());
+  post_integrate();  // records the attach groups' reference on the first run
+  post_force(vflag);
+  if (!have_ref_) {
+    cached_step_ = -1;
+    v_ref_ = compute_vector(2);
+    have_ref_ = true;
+    cached_step_ = -1;
+  }
+}
+
+void FixMembraneFlexible::initial_integrate(int) {
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const double *m = atom->rmass;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const int k = ball_index(i);
+    if (k < 0) continue;
+    const int j = k / grid_.nt;
+    const int nc = (j == 0 || j == grid_.nz - 1) ? 2 : 3;  // end rings: z in post_integrate
+    for (int c = 0; c < nc; ++c) {
+      v[i][c] += dtf_ * f[i][c] / m[i];
+      x[i][c] += dtv_ * v[i][c];
+    }
+  }
+}
+
+/* End rings follow the platens (attach groups) in z and slide on them
+ * (frictionless) in x and y. */
+void FixMembraneFlexible::post_integrate() {
+  double dzb = 0.0, dzt = 0.0;
+  attach_shift(dzb, dzt);
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const int k = ball_index(i);
+    if (k < 0) continue;
+    const int j = k / grid_.nt;
+    if (j != 0 && j != grid_.nz - 1) continue;
+    const double znew = (j == 0 ? zlo_ + dzb : zhi_ + dzt);
+    atom->v[i][2] = dtv_ > 0.0 ? (znew - atom->x[i][2]) / dtv_ : 0.0;
+    atom->x[i][2] = znew;
+  }
+}
+
+void FixMembraneFlexible::post_force(int) {
+  p_now_ = pressure_now();
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  carried_fn_.clear();
+  carried_area_.clear();
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const int k = ball_index(i);
+    if (k < 0) continue;
+    const int j = k / grid_.nt, ii = k % grid_.nt;
+    const bool end = (j == 0 || j == grid_.nz - 1);  // z moved with a platen
+    const std::array<int, 6> nb = grid_.neighbours(ii, j);
+    Vec3 ring[6];
+    bool present[6];
+    for (int q = 0; q < 6; ++q) {
+      present[q] = nb[q] >= 0;
+      ring[q] = Vec3{0.0, 0.0, 0.0};
+      if (!present[q]) continue;
+      const int loc = atom->map(tag0_ + 1 + nb[q]);
+      if (loc < 0) {
+        char m[256];
+        snprintf(m, sizeof m,
+                 "%s: membrane ball %d's neighbour %d is on no rank nearby (membrane torn, or the ghost cut-off "
+                 "(neighbor skin) is below the ball spacing)",
+                 kStyle, tag0_ + 1 + k, tag0_ + 1 + nb[q]);
+        error->one(FLERR, m);
+      }
+      ring[q] = Vec3{x[loc][0], x[loc][1], x[loc][2]};
+    }
+    const Vec3 xi{x[i][0], x[i][1], x[i][2]};
+    // [L17]: vector area of the ball's share of the surface
+    const Vec3 A = unsat::rig::vertex_area_from_ring(xi, ring, present);
+    // radial (horizontal) part of the ball's area and of the contact force on it
+    const double Ah = std::sqrt(A[0] * A[0] + A[1] * A[1]);
+    if (Ah > 0.0) {
+      carried_fn_.add((f[i][0] * A[0] + f[i][1] * A[1]) / Ah);
+      carried_area_.add(Ah);
+    }
+    double F[3] = {-p_now_ * A[0], -p_now_ * A[1], -p_now_ * A[2]};  // pressure pushes inwards
+    for (int q = 0; q < 6; ++q) {
+      if (!present[q]) continue;
+      const double L0 = (q == 0 || q == 3) ? L_ring_ : L_diag_;
+      const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_);
+      for (int c = 0; c < 3; ++c) F[c] += fl[c];
+    }
+    for (int c = 0; c < 3; ++c) {
+      double fc = f[i][c] + F[c];
+      // local (non-viscous) damping, PFC style: -alpha |F| sign(v)
+      if (v[i][c] != 0.0) fc -= damping_ * std::fabs(fc) * (v[i][c] > 0.0 ? 1.0 : -1.0);
+      f[i][c] = fc;
+    }
+    if (end) f[i][2] = 0.0;
+    atom->torque[i][0] = atom->torque[i][1] = atom->torque[i][2] = 0.0;
+  }
+}
+
+void FixMembraneFlexible::final_integrate() {
+  double **v = atom->v, **f = atom->f;
+  const double *m = atom->rmass;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const int k = ball_index(i);
+    if (k < 0) continue;
+    const int j = k / grid_.nt;
+    const int nc = (j == 0 || j == grid_.nz - 1) ? 2 : 3;
+    for (int c = 0; c < nc; ++c) v[i][c] += dtf_ * f[i][c] / m[i];
+  }
+}
+
+/* All balls' positions on every rank, by grid index, then the two cap
+ * centres on the axis at the end rings' mean height. */
+void FixMembraneFlexible::gather_positions(std::vector<Vec3> &xs) {
+  const int n = grid_.nt * grid_.nz;
+  std::vector<double> mine;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    if (!(atom->mask[i] & groupbit)) continue;
+    const int k = ball_index(i);
+    if (k < 0) continue;
+    mine.push_back(k);
+    for (int c = 0; c < 3; ++c) mine.push_back(atom->x[i][c]);
+  }
+  int cnt = static_cast<int>(mine.size());
+  std::vector<int> counts(comm->nprocs), displs(comm->nprocs);
+  MPI_Allgather(&cnt, 1, MPI_INT, counts.data(), 1, MPI_INT, world);
+  int tot = 0;
+  for (int p = 0; p < comm->nprocs; ++p) {
+    displs[p] = tot;
+    tot += counts[p];
+  }
+  std::vector<double> all(tot);
+  MPI_Allgatherv(mine.data(), cnt, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, world);
+  xs.assign(n + 2, Vec3{0.0, 0.0, 0.0});
+  for (int q = 0; q + 4 <= tot; q += 4) xs[static_cast<int>(all[q])] = Vec3{all[q + 1], all[q + 2], all[q + 3]};
+  double z0 = 0.0, z1 = 0.0;
+  for (int i = 0; i < grid_.nt; ++i) {
+    z0 += xs[grid_.index(i, 0)][2];
+    z1 += xs[grid_.index(i, grid_.nz - 1)][2];
+  }
+  xs[n] = Vec3{xc_, yc_, z0 / grid_.nt};
+  xs[n + 1] = Vec3{xc_, yc_, z1 / grid_.nt};
+}
+
+double FixMembraneFlexible::compute_vector(int index) {
+  if (cached_step_ != update->ntimestep) {
+    cached_step_ = update->ntimestep;
+    std::vector<Vec3> xs;
+    gather_positions(xs);
+    const std::vector<std::array<int, 3>> closed = grid_.closed();
+    const double V = unsat::rig::enclosed_volume(xs, closed);
+    const std::vector<Vec3> At = unsat::rig::vertex_vector_areas(xs, grid_.tube());
+    const int n = grid_.nt * grid_.nz;
+    const double lateral = unsat::rig::vector_area_magnitude_sum(At, n);
+    const std::vector<Vec3> Ac = unsat::rig::vertex_vector_areas(xs, closed);
+    double net[3] = {0, 0, 0};
+    for (const Vec3 &a : Ac)
+      for (int c = 0; c < 3; ++c) net[c] += a[c];
+    double rsum = 0.0;
+    int nfree = 0;
+    for (int j = 0; j < grid_.nz; ++j)
+      for (int i = 0; i < grid_.nt; ++i) {
+        const Vec3 &p = xs[grid_.index(i, j)];
+        rsum += std::sqrt((p[0] - xc_) * (p[0] - xc_) + (p[1] - yc_) * (p[1] - yc_));
+        ++nfree;
+      }
+    unsat::ExactSum fn = carried_fn_, ar = carried_area_;
+    unsat::sum_exact({&fn, &ar}, world);
+    out_[0] = p_now_;
+    out_[1] = ar.value() > 0.0 ? fn.value() / ar.value() : 0.0;
+    out_[2] = V;
+    out_[3] = have_ref_ && v_ref_ > 0.0 ? (v_ref_ - V) / v_ref_ : 0.0;
+    out_[4] = lateral;
+    out_[5] = nfree ? rsum / nfree : 0.0;
+    out_[6] = n;
+    out_[7] = lateral > 0.0 ? std::sqrt(net[0] * net[0] + net[1] * net[1] + net[2] * net[2]) / lateral : 0.0;
+  }
+  return (index >= 0 && index < NOUT) ? out_[index] : 0.0;
+}
+
+void FixMembraneFlexible::write_restart(FILE *fp) {
+  double list[16] = {1.0, static_cast<double>(tag0_), static_cast<double>(grid_.nt), static_cast<double>(grid_.nz),
+                     d_, L_ring_, L_diag_, zref_bot_, zref_top_, have_ref_ ? 1.0 : 0.0, v_ref_, xc_, yc_, R_, zlo_, zhi_};
+  if (comm->me == 0) {
+    int size = sizeof list;
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof list, 1, fp);
+  }
+}
+
+void FixMembraneFlexible::restart(char *buf) {
+  const double *list = reinterpret_cast<double *>(buf);
+  if (list[0] != 1.0) error->all(FLERR, (std::string(kStyle) + ": restart data of an unknown version").c_str());
+  tag0_ = static_cast<int>(list[1]);
+  grid_.nt = static_cast<int>(list[2]);
+  grid_.nz = static_cast<int>(list[3]);
+  d_ = list[4];
+  L_ring_ = list[5];
+  L_diag_ = list[6];
+  zref_bot_ = list[7];
+  zref_top_ = list[8];
+  have_ref_ = list[9] != 0.0;
+  v_ref_ = list[10];
+  xc_ = list[11]; yc_ = list[12]; R_ = list[13]; zlo_ = list[14]; zhi_ = list[15];
+  built_ = true;
+}

@@ -1,0 +1,106 @@
+/* LIGGGHTS-Unsat -- fix membrane/flexible: a flexible membrane of balls that
+ * holds a confining pressure on a cylindrical specimen (Li et al. 2017; the
+ * paper's Sec. 3, Fig. 8).
+ *
+ *   fix ID group membrane/flexible cylinder xc yc R zlo zhi type T
+ *        pressure P|v_name link_stiffness k
+ *        [ball_diameter d] [specimen GROUP] [density rho] [damping alpha]
+ *        [link_compression yes|no] [attach_bottom GROUP] [attach_top GROUP]
+ *
+ * Creates (once; kept in restart files) nz rings of nt balls of type T and
+ * diameter d [m] with centres on the cylinder of radius R + d/2 about
+ * (xc, yc), rings from zlo to zhi [m], in a close-packed net, and adds them
+ * to the fix group.  The fix integrates its balls itself (do not add them to
+ * fix nve/sphere): velocity Verlet with local damping alpha (PFC-style,
+ * default 0.7, the paper's Table 1), no rotation.  Per ball, every step:
+ *   - confining pressure: f = -P A_i, A_i = one third of the vector area of
+ *     the six triangles around the ball (follows the bulging membrane);
+ *   - in-plane elastic links to its six neighbours, stiffness k [N/m], rest
+ *     length of the ideal net, slack in compression unless link_compression.
+ * The end rings are attached to the platens: their z moves with the mean z
+ * of GROUP (attach_bottom / attach_top; fixed if none), and they slide on
+ * the platens in x and y under the same pressure and links (three
+ * triangles, four links each).
+ * Defaults: d = smallest diameter in the specimen group; rho = 2690 kg/m^3.
+ * Global vector (thermo, fix ave/time), all from the current positions:
+ *   f_ID[1] applied pressure P [Pa]
+ *   f_ID[2] confining stress carried by the specimen [Pa]: sum over the
+ *           balls of (contact force . unit normal) / sum of |A_i|
+ *   f_ID[3] volume enclosed by the ball-centre surface, end caps included [m^3]
+ *   f_ID[4] volumetric strain (V0 - V) / V0, V0 at the first run [-]
+ *   f_ID[5] lateral area of the ball-centre surface [m^2]
+ *   f_ID[6] mean radius of the balls' centres [m]
+ *   f_ID[7] number of membrane balls [-]
+ *   f_ID[8] |net pressure force on the closed surface| / (P x area) [-] (0)
+ * Documentation: docs/rig.md.  GPL-2.0-or-later.
+ */
+#ifdef FIX_CLASS
+FixStyle(membrane/flexible,FixMembraneFlexible)
+#else
+
+#ifndef LMP_FIX_MEMBRANE_FLEXIBLE_H
+#define LMP_FIX_MEMBRANE_FLEXIBLE_H
+
+#include <string>
+#include <vector>
+
+#include "fix.h"
+#include "unsat_exact_sum.h"
+#include "unsat_rig.h"
+
+namespace LAMMPS_NS {
+
+class FixMembraneFlexible : public Fix {
+ public:
+  FixMembraneFlexible(class LAMMPS *, int, char **);
+  int setmask();
+  void post_create();
+  void init();
+  void setup(int);
+  void initial_integrate(int);
+  void post_integrate();
+  void post_force(int);
+  void final_integrate();
+  double compute_vector(int);
+  void write_restart(FILE *);
+  void restart(char *);
+
+  enum { NOUT = 8 };
+
+ private:
+  void build();
+  int ball_index(int i) const;  // grid index of local atom i, -1 if not a ball
+  double pressure_now();
+  void attach_shift(double &dz_bottom, double &dz_top);
+  void gather_positions(std::vector<unsat::rig::Vec3> &x);
+
+  unsat::rig::MembraneGrid grid_;
+  double xc_, yc_, R_, zlo_, zhi_;  // specimen surface and ends [m]
+  double d_;                       // ball diameter [m]
+  double rho_;                     // ball density [kg/m^3]
+  int type_;
+  double pressure_;                // Pa (when not a variable)
+  std::string pvar_;               // equal-style variable name, or empty
+  int pvar_index_;
+  double k_link_;                  // N/m
+  bool compression_;
+  double damping_;
+  std::string specimen_, attach_bot_, attach_top_;
+  int ig_bot_, ig_top_;
+  bool built_;
+  int tag0_;                       // ball k has tag tag0_ + 1 + k
+  double L_ring_, L_diag_;         // rest lengths [m]
+  double zref_bot_, zref_top_;     // attach groups' mean z at the first run
+  bool have_ref_;
+  double v_ref_;                   // enclosed volume at the first run
+  double dtv_, dtf_;
+  double p_now_;
+  unsat::ExactSum carried_fn_, carried_area_;  // this step, rank-local; summed at output
+  bigint cached_step_;
+  double out_[NOUT];
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif

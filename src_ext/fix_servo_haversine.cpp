@@ -1,0 +1,362 @@
+/* LIGGGHTS-Unsat -- fix servo/haversine (see fix_servo_haversine.h, docs/rig.md) */
+#include "fix_servo_haversine.h"
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "group.h"
+#include "modify.h"
+#include "neighbor.h"
+#include "update.h"
+
+#include "unsat_lmp_util.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+const char *kStyle = "fix servo/haversine";
+}
+
+FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
+    : Fix(lmp, narg, arg), cycles_(0), area_(0), height_(0), confining_(0), m_est_(50e6), w_(0), wi_(0), vmax_(0),
+      w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0), rho_mean_(0),
+      started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
+      q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
+      q_load_start_(0) {
+  for (int k = 0; k < 6; ++k) last_[k] = 0.0;
+  const unsat::Args a(error, kStyle, narg, arg);
+  bool custom = false;
+  double c_contact = 0, c_cyclic = 0, t_load = 0.1, t_rest = 0.9, hold = -1;
+  int iarg = 3;
+  while (iarg < narg) {
+    const char *key = arg[iarg];
+    if (strcmp(key, "area") == 0) {
+      area_ = a.positive(iarg, 0, "the specimen's cross-section > 0 in m^2");
+      iarg += 2;
+    } else if (strcmp(key, "height") == 0) {
+      height_ = a.positive(iarg, 0, "the specimen's initial height > 0 in m");
+      iarg += 2;
+    } else if (strcmp(key, "sequence") == 0) {
+      seq_ids_.clear();
+      ++iarg;
+      while (iarg < narg && arg[iarg][0] >= '0' && arg[iarg][0] <= '9') {
+        seq_ids_.push_back(a.integer(iarg - 1, 0, 0, 15, "T307 sequence ids 0 (conditioning) to 15"));
+        ++iarg;
+      }
+      if (seq_ids_.empty()) a.fail("keyword 'sequence' expects one or more T307 sequence ids 0 (conditioning) to 15");
+    } else if (strcmp(key, "custom") == 0) {
+      if (iarg + 4 >= narg || strcmp(arg[iarg + 1], "contact") || strcmp(arg[iarg + 3], "cyclic"))
+        a.fail("keyword 'custom' expects 'contact Pa cyclic Pa'");
+      c_contact = a.nonnegative(iarg + 1, 0, "a contact stress >= 0 in Pa");
+      c_cyclic = a.nonnegative(iarg + 3, 0, "a cyclic stress >= 0 in Pa");
+      custom = true;
+      iarg += 5;
+    } else if (strcmp(key, "cycles") == 0) {
+      cycles_ = a.integer(iarg, 0, 1, 1000000, "a number of cycles per sequence >= 1");
+      iarg += 2;
+    } else if (strcmp(key, "t_load") == 0) {
+      t_load = a.positive(iarg, 0, "a loading time > 0 in s");
+      iarg += 2;
+    } else if (strcmp(key, "t_rest") == 0) {
+      t_rest = a.nonnegative(iarg, 0, "a rest time >= 0 in s");
+      iarg += 2;
+    } else if (strcmp(key, "hold") == 0) {
+      hold = a.nonnegative(iarg, 0, "a hold time >= 0 in s");
+      iarg += 2;
+    } else if (strcmp(key, "time_scale") == 0) {
+      time_scale_ = a.positive(iarg, 0, "a time-scale factor > 0");
+      iarg += 2;
+    } else if (strcmp(key, "confining") == 0) {
+      confining_ = a.nonnegative(iarg, 0, "the confining pressure >= 0 in Pa");
+      iarg += 2;
+    } else if (strcmp(key, "modulus") == 0) {
+      m_est_ = a.positive(iarg, 0, "an axial modulus estimate > 0 in Pa");
+      iarg += 2;
+    } else if (strcmp(key, "bandwidth") == 0) {
+      w_ = a.positive(iarg, 0, "a feedback gain > 0 in 1/s");
+      w_set_ = true;
+      iarg += 2;
+    } else if (strcmp(key, "integral") == 0) {
+      wi_ = a.nonnegative(iarg, 0, "an integral gain >= 0 in 1/s^2");
+      wi_set_ = true;
+      iarg += 2;
+    } else if (strcmp(key, "vmax") == 0) {
+      vmax_ = a.positive(iarg, 0, "a velocity limit > 0 in m/s");
+      vmax_set_ = true;
+      iarg += 2;
+    } else if (strcmp(key, "specimen") == 0) {
+      specimen_ = a.word(iarg, 0, "a group ID");
+      if (group->find(specimen_.c_str()) < 0) a.fail("keyword 'specimen': group '" + specimen_ + "' does not exist");
+      iarg += 2;
+    } else if (strcmp(key, "file") == 0) {
+      file_ = a.word(iarg, 0, "a file name");
+      iarg += 2;
+    } else {
+      a.fail(std::string("unknown keyword '") + key +
+             "' (expected area, height, sequence, custom, cycles, t_load, t_rest, hold, time_scale, confining, "
+             "modulus, bandwidth, integral, vmax, specimen or file)");
+    }
+  }
+  if (!(area_ > 0.0)) a.fail("keyword 'area' (specimen cross-section in m^2) is required");
+  if (!(height_ > 0.0)) a.fail("keyword 'height' (specimen height in m) is required");
+  if (custom && !seq_ids_.empty()) a.fail("give either 'sequence' or 'custom', not both");
+  if (!custom && seq_ids_.empty()) seq_ids_ = {6, 8, 10};  // the paper's conditions
+  if (hold < 0.0) hold = t_rest;
+  prog_.t_load = t_load * time_scale_;
+  prog_.t_rest = t_rest * time_scale_;
+  prog_.hold = hold * time_scale_;
+  if (custom) {
+    unsat::rig::Sequence s;
+    s.id = -1;
+    s.confining = confining_;
+    s.contact = c_contact;
+    s.cyclic = c_cyclic;
+    s.max_axial = c_contact + c_cyclic;
+    s.cycles = cycles_ > 0 ? cycles_ : 100;
+    prog_.seqs.push_back(s);
+    prog_.cycles.push_back(s.cycles);
+  } else {
+    for (int id : seq_ids_) {
+      const unsat::rig::Sequence s = unsat::rig::t307_sequence(id);
+      prog_.seqs.push_back(s);
+      prog_.cycles.push_back(cycles_ > 0 ? cycles_ : s.cycles);
+      if (comm->me == 0 && std::fabs(s.confining - confining_) > 1e-6 * s.confining) {
+        char m[256];
+        snprintf(m, sizeof m, "%s: T307 sequence %d is at %g Pa confining, the fix's 'confining' is %g Pa", kStyle, id,
+                 s.confining, confining_);
+        error->warning(FLERR, m);
+      }
+    }
+  }
+  if (!w_set_) w_ = 30.0 / prog_.t_load;
+  if (!wi_set_) wi_ = w_ * w_ / 8.0;
+
+  if (!file_.empty() && comm->me == 0) {
+    fp_ = fopen(file_.c_str(), "w");
+    if (!fp_) a.fail("keyword 'file': cannot open '" + file_ + "' for writing");
+    fprintf(fp_,
+            "# fix servo/haversine %s: one line per loading cycle (SI units; strains compression +)\n"
+            "# seq cycle time_s q_max_Pa q_min_Pa strain_max strain_perm strain_rec Mr_Pa peak_err rms_err "
+            "inertial_max\n",
+            id);
+    fflush(fp_);
+  }
+  vector_flag = 1;
+  size_vector = NOUT;
+  global_freq = 1;
+  extvector = 0;
+  restart_global = 1;
+  time_integrate = 1;
+}
+
+FixServoHaversine::~FixServoHaversine() {
+  if (fp_) fclose(fp_);
+}
+
+int FixServoHaversine::setmask() { return INITIAL_INTEGRATE | POST_FORCE; }
+
+void FixServoHaversine::init() {
+  const double dt = update->dt, skin = neighbor->skin;
+  if (vmax_set_ && !(vmax_ < skin / (2.0 * dt))) {
+    char m[256];
+    snprintf(m, sizeof m, "%s: keyword 'vmax' expects a velocity below skin/(2 dt) = %g m/s, got %g", kStyle,
+             skin / (2.0 * dt), vmax_);
+    error->all(FLERR, m);
+  }
+  if (!vmax_set_) vmax_ = skin / (4.0 * dt);
+  if (!specimen_.empty()) {
+    const int ig = group->find(specimen_.c_str());
+    if (ig < 0) error->all(FLERR, (std::string(kStyle) + ": group '" + specimen_ + "' no longer exists").c_str());
+    specimen_scale();
+  }
+}
+
+/* Mean diameter and density of the specimen (for the inertial number). */
+void FixServoHaversine::specimen_scale() {
+  const int bit = group->bitmask[group->find(specimen_.c_str())];
+  unsat::ExactSum s[3];
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & bit) {
+      s[0].add(2.0 * atom->radius[i]);
+      s[1].add(atom->rmass[i] / (4.0 / 3.0 * unsat::rig::kPiRig * std::pow(atom->radius[i], 3)));
+      s[2].add(1.0);
+    }
+  unsat::sum_exact({&s[0], &s[1], &s[2]}, world);
+  const double n = s[2].value();
+  d_mean_ = n > 0 ? s[0].value() / n : 0.0;
+  rho_mean_ = n > 0 ? s[1].value() / n : 0.0;
+}
+
+/* Axial stress on the platen [Pa]: its particles' f_z summed exactly (the
+ * same on any number of ranks) over the specimen's cross-section. */
+double FixServoHaversine::measure() {
+  unsat::ExactSum fz;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) fz.add(atom->f[i][2]);
+  unsat::sum_exact({&fz}, world);
+  return fz.value() / area_;
+}
+
+void FixServoHaversine::setup(int) {
+  int n = 0, ntot = 0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) ++n;
+  MPI_Allreduce(&n, &ntot, 1, MPI_INT, MPI_SUM, world);
+  if (ntot == 0) error->all(FLERR, (std::string(kStyle) + ": the platen group '" + group->names[igroup] + "' is empty").c_str());
+  sigma_ = measure();
+  q_ = sigma_ - confining_;
+  if (!started_) {  // the first hold ramps from the present deviator
+    prog_.q_start = q_;
+    q_load_start_ = q_;
+    strain_load_start_ = disp_ / height_;
+    started_ = true;
+  }
+  control(false);
+}
+
+void FixServoHaversine::initial_integrate(int) {
+  const double dt = update->dt;
+  t_ += dt;
+  disp_ += u_ * dt;
+  double **x = atom->x, **v = atom->v;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) {
+      x[i][2] -= u_ * dt;
+      v[i][0] = v[i][1] = 0.0;
+      v[i][2] = -u_;
+      if (atom->omega) atom->omega[i][0] = atom->omega[i][1] = atom->omega[i][2] = 0.0;
+    }
+}
+
+void FixServoHaversine::finish_cycle() {
+  const unsat::rig::CycleResult r = rec_.finish();
+  ++cycles_done_;
+  last_[0] = r.mr;
+  last_[1] = r.recoverable;
+  last_[2] = r.strain_end;
+  const unsat::rig::Sequence &s = prog_.seqs[cur_seq_];
+  last_[3] = (r.stress_max - s.max_axial) / s.max_axial;
+  last_[4] = err_n_ > 0 && s.cyclic > 0 ? std::sqrt(err2_ / err_n_) / s.cyclic : 0.0;
+  last_[5] = inertial_max_;
+  // loading secant: the stiffness estimate for the next cycle's feed-forward
+  const double m = (r.stress_max - q_load_start_) / (r.strain_max - strain_load_start_);
+  if (std::isfinite(m) && m > 0.0) m_est_ = m;
+  if (fp_)
+    fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g\n", s.id, cur_cycle_, t_, r.stress_max,
+            r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5]);
+  if (fp_) fflush(fp_);
+}
+
+void FixServoHaversine::post_force(int) { control(true); }
+
+/* Measure, book-keep the cycle and set the velocity for the next step.
+ * advance = false (setup of a run): the state is not advanced, so a run
+ * split into several 'run' commands equals one run. */
+void FixServoHaversine::control(bool advance) {
+  sigma_ = measure();
+  q_ = sigma_ - confining_;
+  const double strain = disp_ / height_;
+  const unsat::rig::LoadPoint lp = prog_.at(t_);
+  // cycle bookkeeping
+  if (advance && (lp.seq != cur_seq_ || lp.cycle != cur_cycle_ || lp.done)) {
+    if (cur_cycle_ > 0 && rec_.samples() > 0) finish_cycle();
+    const bool from_hold = cur_cycle_ == 0;
+    cur_seq_ = lp.seq;
+    cur_cycle_ = lp.done ? 0 : lp.cycle;
+    if (cur_cycle_ == 0) {  // a hold starts: remember where, for its secant
+      strain_load_start_ = strain;
+      q_load_start_ = q_;
+    }
+    if (cur_cycle_ > 0 && from_hold) {  // the hold's secant modulus seeds the first cycle
+      const double m = (q_ - q_load_start_) / (strain - strain_load_start_);
+      if (std::isfinite(m) && m > 0.0 && std::fabs(q_ - q_load_start_) > 0.05 * prog_.seqs[cur_seq_].max_axial)
+        m_est_ = m;
+    }
+    if (cur_cycle_ > 0) {
+      rec_.start(strain);
+      err2_ = 0.0;
+      err_n_ = 0;
+      inertial_max_ = 0.0;
+      strain_load_start_ = strain;
+      q_load_start_ = q_;
+    }
+  }
+  q_target_ = lp.target;
+  const double e = lp.target - q_;
+  // inertial number I = (strain rate) d / sqrt(p / rho), p the mean stress
+  const double p = (sigma_ + 2.0 * confining_) / 3.0;
+  inertial_ = (p > 0.0 && rho_mean_ > 0.0) ? std::fabs(u_) / height_ * d_mean_ / std::sqrt(p / rho_mean_) : 0.0;
+  if (!advance) return;
+  if (cur_cycle_ > 0) {
+    rec_.add(q_, strain);
+    err2_ += e * e;
+    ++err_n_;
+    inertial_max_ = std::max(inertial_max_, inertial_);
+  }
+  integ_ += e * update->dt;
+  u_ = unsat::rig::servo_velocity(height_, m_est_, lp.rate, e, integ_, w_, wi_, vmax_);
+}
+
+double FixServoHaversine::compute_vector(int k) {
+  const unsat::rig::LoadPoint lp = prog_.at(t_);
+  switch (k) {
+    case 0: return q_target_;
+    case 1: return q_;
+    case 2: return sigma_;
+    case 3: return disp_ / height_;
+    case 4: return u_;
+    case 5: return prog_.seqs[std::min<int>(cur_seq_, prog_.seqs.size() - 1)].id;
+    case 6: return cur_cycle_;
+    case 7: return cycles_done_;
+    case 8: return last_[0];
+    case 9: return last_[1];
+    case 10: return last_[2];
+    case 11: return last_[3];
+    case 12: return last_[4];
+    case 13: return inertial_;
+    case 14: return m_est_;
+    case 15: return lp.done ? 1.0 : 0.0;
+    case 16: return prog_.duration();
+    default: return 0.0;
+  }
+}
+
+void FixServoHaversine::write_restart(FILE *fp) {
+  const std::array<double, 6> rs = rec_.state();
+  double list[] = {1.0, started_ ? 1.0 : 0.0, t_, disp_, integ_, u_, double(cur_seq_), double(cur_cycle_),
+                   double(cycles_done_), m_est_, prog_.q_start, err2_, double(err_n_), inertial_max_,
+                   strain_load_start_, q_load_start_, last_[0], last_[1], last_[2], last_[3], last_[4], last_[5],
+                   rs[0], rs[1], rs[2], rs[3], rs[4], rs[5]};
+  if (comm->me == 0) {
+    int size = sizeof list;
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof list, 1, fp);
+  }
+}
+
+void FixServoHaversine::restart(char *buf) {
+  const double *l = reinterpret_cast<double *>(buf);
+  if (l[0] != 1.0) error->all(FLERR, (std::string(kStyle) + ": restart data of an unknown version").c_str());
+  started_ = l[1] != 0.0;
+  t_ = l[2]; disp_ = l[3]; integ_ = l[4]; u_ = l[5];
+  cur_seq_ = static_cast<int>(l[6]);
+  cur_cycle_ = static_cast<int>(l[7]);
+  cycles_done_ = static_cast<int>(l[8]);
+  m_est_ = l[9];
+  prog_.q_start = l[10];
+  err2_ = l[11];
+  err_n_ = static_cast<int>(l[12]);
+  inertial_max_ = l[13];
+  strain_load_start_ = l[14];
+  q_load_start_ = l[15];
+  for (int k = 0; k < 6; ++k) last_[k] = l[16 + k];
+  rec_.set_state({l[22], l[23], l[24], l[25], l[26], l[27]});
+}

@@ -1,0 +1,107 @@
+/* LIGGGHTS-Unsat -- fix servo/haversine: a stress-controlled top platen that
+ * applies AASHTO T307 haversine deviator pulses and measures the resilient
+ * modulus per cycle (the paper's Sec. 3; Seed et al. 1962, paper Eq. 3).
+ *
+ *   fix ID platen servo/haversine area A height H0
+ *        [sequence id ...] | [custom contact Pa cyclic Pa]
+ *        [cycles n] [t_load s] [t_rest s] [hold s] [time_scale f]
+ *        [confining P] [modulus M0] [bandwidth w] [integral wi] [vmax v]
+ *        [specimen GROUP] [file PATH]
+ *
+ * The fix group is the top platen: particles above the specimen that the
+ * fix moves rigidly along -z (do not integrate them with another fix, and
+ * keep them out of fix gravity).  Every step it measures the axial stress
+ * sigma = (sum of the platen particles' f_z) / A and sets the platen's
+ * velocity so that sigma follows confining + q*(t), q* the deviator
+ * programme: per sequence a hold at the contact stress, then `cycles`
+ * haversine pulses (contact + cyclic (1 - cos 2 pi t / t_load) / 2, then the
+ * rest).  Sequences: T307 subgrade ids 0 (conditioning) .. 15 (contact 10 %,
+ * cyclic 90 % of the maximum axial stress); default 6 8 10 (the paper's).
+ * Times: t_load 0.1 s, t_rest 0.9 s (T307), hold = t_rest, all multiplied by
+ * time_scale (default 1; < 1 shortens a quasi-static run, docs/rig.md).
+ * Control: u = (H0/M)(rate of q* + w e + wi integral of e), |u| <= vmax; M starts at
+ * modulus M0 [Pa] (default 50e6) and is re-estimated after every cycle
+ * (loading secant); w default 30 / t_load [1/s], wi default w^2/8 [1/s^2];
+ * vmax default skin / (4 dt), must be < skin / (2 dt).
+ * Per cycle (file PATH, and the global vector): peak and minimum deviator,
+ * peak, permanent and recoverable strain, Mr = (q_max - q_min) / eps_r,
+ * peak error, RMS error over the cycle, largest inertial number.
+ * Global vector:
+ *   f_ID[1] target deviator q* [Pa]      f_ID[9]  last cycle's Mr [Pa]
+ *   f_ID[2] measured deviator [Pa]       f_ID[10] last recoverable strain [-]
+ *   f_ID[3] measured axial stress [Pa]   f_ID[11] permanent strain so far [-]
+ *   f_ID[4] axial strain [-]             f_ID[12] last peak error / peak [-]
+ *   f_ID[5] platen velocity, + down [m/s] f_ID[13] last RMS error / cyclic [-]
+ *   f_ID[6] T307 sequence id (-1 custom) f_ID[14] inertial number now [-]
+ *   f_ID[7] cycle in the sequence (0 hold) f_ID[15] stiffness estimate M [Pa]
+ *   f_ID[8] cycles completed [-]         f_ID[16] 1 when the programme is done
+ *                                        f_ID[17] programme duration [s]
+ * Documentation: docs/rig.md.  GPL-2.0-or-later.
+ */
+#ifdef FIX_CLASS
+FixStyle(servo/haversine,FixServoHaversine)
+#else
+
+#ifndef LMP_FIX_SERVO_HAVERSINE_H
+#define LMP_FIX_SERVO_HAVERSINE_H
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "fix.h"
+#include "unsat_rig.h"
+
+namespace LAMMPS_NS {
+
+class FixServoHaversine : public Fix {
+ public:
+  FixServoHaversine(class LAMMPS *, int, char **);
+  ~FixServoHaversine();
+  int setmask();
+  void init();
+  void setup(int);
+  void initial_integrate(int);
+  void post_force(int);
+  double compute_vector(int);
+  void write_restart(FILE *);
+  void restart(char *);
+
+  enum { NOUT = 17 };
+
+ private:
+  double measure();
+  void control(bool advance);
+  void finish_cycle();
+  void specimen_scale();
+
+  unsat::rig::Programme prog_;
+  std::vector<int> seq_ids_;
+  int cycles_;  // per sequence (0: the T307 count)
+  double area_, height_, confining_;
+  double m_est_, w_, wi_, vmax_;
+  bool w_set_, wi_set_, vmax_set_;
+  double time_scale_;
+  std::string specimen_, file_;
+  FILE *fp_;
+  double d_mean_, rho_mean_;  // specimen scale for the inertial number
+
+  // state (restart)
+  bool started_;
+  double t_;           // programme time [s]
+  double disp_;        // platen displacement, + down [m]
+  double integ_;       // integral of the error [Pa s]
+  double u_;           // platen velocity, + down [m/s]
+  int cur_seq_, cur_cycle_, cycles_done_;
+  double sigma_, q_, q_target_;
+  unsat::rig::CycleRecorder rec_;
+  double err2_, inertial_max_, inertial_;
+  int err_n_;
+  double last_[6];     // Mr, eps_r, eps_perm, peak err, rms err, inertial max
+  double strain_load_start_, q_load_start_;
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,113 @@
+/* LIGGGHTS-Unsat -- small LIGGGHTS-side helpers shared by the project's fixes:
+ * keyword parsing that stops with error->all naming the keyword and what was
+ * expected, and exact (rank-independent) sums over MPI ranks.
+ * GPL-2.0-or-later.
+ */
+#ifndef LIGGGHTS_UNSAT_LMP_UTIL_H
+#define LIGGGHTS_UNSAT_LMP_UTIL_H
+
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include "error.h"
+#include "unsat_exact_sum.h"
+
+namespace unsat {
+
+/** Keyword reader for "fix ID group STYLE key value ..." argument lists. */
+class Args {
+ public:
+  Args(LAMMPS_NS::Error *error, const char *style, int narg, char **arg)
+      : error_(error), style_(style), narg_(narg), arg_(arg) {}
+
+  [[noreturn]] void fail(const std::string &what) const {
+    const std::string m = std::string(style_) + ": " + what;
+    error_->all(FLERR, m.c_str());
+    std::abort();  // not reached: error->all does not return
+  }
+
+  /** Value number k (0-based) after keyword at arg[iarg], as a finite double. */
+  double real(int iarg, int k, const char *expected) const {
+    const int ia = iarg + 1 + k;
+    if (ia >= narg_) fail(std::string("keyword '") + arg_[iarg] + "' needs " + expected);
+    char *end = NULL;
+    const double v = std::strtod(arg_[ia], &end);
+    if (end == arg_[ia] || *end != '\0' || !std::isfinite(v))
+      fail(std::string("keyword '") + arg_[iarg] + "' expects " + expected + ", got '" + arg_[ia] + "'");
+    return v;
+  }
+  /** real() that must be > 0. */
+  double positive(int iarg, int k, const char *expected) const {
+    const double v = real(iarg, k, expected);
+    if (!(v > 0.0)) fail(std::string("keyword '") + arg_[iarg] + "' expects " + expected + ", got '" + arg_[iarg + 1 + k] + "'");
+    return v;
+  }
+  /** real() that must be >= 0. */
+  double nonnegative(int iarg, int k, const char *expected) const {
+    const double v = real(iarg, k, expected);
+    if (!(v >= 0.0)) fail(std::string("keyword '") + arg_[iarg] + "' expects " + expected + ", got '" + arg_[iarg + 1 + k] + "'");
+    return v;
+  }
+  /** A whole number in [lo, hi]. */
+  int integer(int iarg, int k, int lo, int hi, const char *expected) const {
+    const double v = real(iarg, k, expected);
+    if (!(v >= lo && v <= hi && v == std::floor(v)))
+      fail(std::string("keyword '") + arg_[iarg] + "' expects " + expected + ", got '" + arg_[iarg + 1 + k] + "'");
+    return static_cast<int>(v);
+  }
+  /** yes|no. */
+  bool yesno(int iarg) const {
+    if (iarg + 1 >= narg_ || (std::strcmp(arg_[iarg + 1], "yes") && std::strcmp(arg_[iarg + 1], "no")))
+      fail(std::string("keyword '") + arg_[iarg] + "' expects 'yes' or 'no'");
+    return std::strcmp(arg_[iarg + 1], "yes") == 0;
+  }
+  /** A word after the keyword (for example a group or file name). */
+  const char *word(int iarg, int k, const char *expected) const {
+    const int ia = iarg + 1 + k;
+    if (ia >= narg_) fail(std::string("keyword '") + arg_[iarg] + "' needs " + expected);
+    return arg_[ia];
+  }
+
+ private:
+  LAMMPS_NS::Error *error_;
+  const char *style_;
+  int narg_;
+  char **arg_;
+};
+
+/** Sum exact accumulators over all ranks, in one collective: the result
+ *  is the same on any decomposition when every term was added to an
+ *  accumulator on its own (never a rank-local floating-point partial sum). */
+inline void sum_exact(ExactSum *const *sums, size_t n, MPI_Comm world) {
+  const int per = ExactSum::NLIMB + 1;
+  std::vector<int64_t> buf(per * n), out(buf.size());
+  for (size_t k = 0; k < n; ++k) {
+    std::memcpy(&buf[per * k], sums[k]->limb, sizeof sums[k]->limb);
+    buf[per * k + per - 1] = sums[k]->lost;
+  }
+  MPI_Allreduce(buf.data(), out.data(), static_cast<int>(buf.size()), MPI_INT64_T, MPI_SUM, world);
+  for (size_t k = 0; k < n; ++k) {
+    std::memcpy(sums[k]->limb, &out[per * k], sizeof sums[k]->limb);
+    sums[k]->lost = out[per * k + per - 1];
+  }
+}
+
+inline void sum_exact(std::initializer_list<ExactSum *> sums, MPI_Comm world) {
+  sum_exact(sums.begin(), sums.size(), world);
+}
+
+inline void sum_exact(std::vector<ExactSum> &sums, MPI_Comm world) {
+  std::vector<ExactSum *> p(sums.size());
+  for (size_t k = 0; k < sums.size(); ++k) p[k] = &sums[k];
+  sum_exact(p.data(), p.size(), world);
+}
+
+}  // namespace unsat
+
+#endif  // LIGGGHTS_UNSAT_LMP_UTIL_H

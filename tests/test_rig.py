@@ -1,0 +1,157 @@
+"""The resilient-modulus rig (issue 4): fix membrane/flexible and fix
+servo/haversine on small specimens, on 1 and 2 ranks.
+
+References:
+- membrane volume: the ideal staggered membrane's enclosed volume in closed
+  form (each band between two rings is a prismatoid, V = h/6 (A1 + A2 + 4 Am),
+  computed here independently of the fix);
+- isotropic test: the confining stress the specimen carries must equal the
+  applied pressure P (equilibrium of every membrane ball with slack links);
+- servo: a simple cubic stack of frictionless linear springs k_n, each column
+  N + 1 springs over H0 = (N + 1) d, stress over d^2 per column, has the axial
+  modulus k_n / d exactly; the per-step history gives an independent slope.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, run_lmp
+
+DECKS = ROOT / "tests" / "decks"
+P_CONF = 27.6e3
+
+
+def history(path: Path) -> np.ndarray:
+    return np.loadtxt(path, comments="#", ndmin=2)
+
+
+def last_dump(path: Path) -> np.ndarray:
+    lines = path.read_text().splitlines()
+    start = max(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
+    return np.array([[float(v) for v in line.split()] for line in lines[start + 1:] if line.strip()])
+
+
+def staggered_membrane_volume(r: float, z0: float, z1: float, d: float) -> float:
+    """Closed form for fix membrane/flexible's ideal net (ring count and
+    spacing as documented in docs/rig.md)."""
+    nt = max(6, round(2 * math.pi * r / d))
+    nz = max(2, round((z1 - z0) / (d * math.sqrt(3) / 2))) + 1
+    delta = 2 * math.pi / nt
+    h = (z1 - z0) / (nz - 1)
+    a_ring = 0.5 * nt * r * r * math.sin(delta)
+    a_mid = nt * (r * math.cos(delta / 4)) ** 2 * math.sin(delta / 2)
+    return (nz - 1) * h / 6 * (2 * a_ring + 4 * a_mid)
+
+
+@pytest.fixture(scope="module")
+def membrane_runs(tmp_path_factory, built):
+    out = {}
+    for np_ranks in (1, 2):
+        wd = tmp_path_factory.mktemp(f"membrane_np{np_ranks}")
+        proc = run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks, variables={"out": wd, "nsteps": 15000})
+        out[np_ranks] = (wd, proc.stdout)
+    return out
+
+
+def test_membrane_volume_on_perfect_cylinder(membrane_runs):
+    # before any motion the balls sit on the ideal cylinder R + d/2 = 2.75 mm
+    _, stdout = membrane_runs[1]
+    v0 = float(next(line.split()[1] for line in stdout.splitlines() if line.startswith("V0 ")))
+    ref = staggered_membrane_volume(2.5e-3 + 0.25e-3, 0.0, 5e-3, 0.5e-3)
+    assert v0 == pytest.approx(ref, rel=1e-6)
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+def test_membrane_holds_isotropic_pressure(membrane_runs, np_ranks):
+    wd, _ = membrane_runs[np_ranks]
+    h = history(wd / "history.txt")
+    # columns: step carried axial volume eps_v mean_radius net_rel ke
+    steady = h[h[:, 0] >= 12500]
+    assert len(steady) >= 5
+    # steady state: kinetic energy negligible against the work P dV done
+    work = P_CONF * (h[0, 3] - h[-1, 3])
+    assert steady[:, 7].max() < 1e-4 * work
+    carried = steady[:, 1]
+    assert np.all(np.abs(carried / P_CONF - 1) < 0.02), carried
+    assert np.all(np.abs(steady[:, 2] / P_CONF - 1) < 0.02), steady[:, 2]  # axial stress held by the servo
+    assert np.all(steady[:, 6] < 1e-12)  # net pressure force on the closed membrane
+    # no specimen particle leaves the membrane: every particle's centre is
+    # inside the ring radius of the membrane row nearest to it
+    a = last_dump(wd / "final.dump")  # id type x y z radius
+    typ, x, y, z = a[:, 1], a[:, 2], a[:, 3], a[:, 4]
+    spec, mem = typ <= 3, typ == 6
+    r = np.hypot(x, y)
+    zm, rm = z[mem], r[mem]
+    rows = np.unique(np.round(zm, 9))
+    ring_r = np.array([rm[np.abs(zm - zr) < 1e-9].min() for zr in rows])
+    nearest = np.abs(z[spec][:, None] - rows[None, :]).argmin(axis=1)
+    assert np.all(r[spec] < ring_r[nearest])
+    assert np.all((z[spec] > 0) & (z[spec] < zm.max()))
+
+
+def test_membrane_same_on_1_and_2_ranks(membrane_runs):
+    h1 = history(membrane_runs[1][0] / "history.txt")
+    h2 = history(membrane_runs[2][0] / "history.txt")
+    # a loose lattice collapsing under pressure: trajectories part by
+    # round-off, the state they reach agrees
+    assert h2[-1, 3] == pytest.approx(h1[-1, 3], rel=5e-3)  # enclosed volume
+    assert h2[-1, 1] == pytest.approx(h1[-1, 1], rel=5e-3)  # carried stress
+
+
+@pytest.fixture(scope="module")
+def servo_runs(tmp_path_factory, built):
+    out = {}
+    for np_ranks in (1, 2):
+        wd = tmp_path_factory.mktemp(f"servo_np{np_ranks}")
+        proc = run_lmp(DECKS / "rig_sc.in", wd, np_ranks=np_ranks, variables={"out": wd, "ncyc": 3})
+        out[np_ranks] = (wd, proc.stdout)
+    return out
+
+
+def cycles(wd: Path) -> np.ndarray:
+    # seq cycle time q_max q_min strain_max strain_perm strain_rec Mr peak_err rms_err inertial
+    return np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+def test_servo_tracks_haversine(servo_runs, np_ranks):
+    wd, _ = servo_runs[np_ranks]
+    c = cycles(wd)
+    assert len(c) == 3
+    later = c[1:]
+    assert np.all(np.abs(later[:, 9]) < 0.02)  # peak within 2 % of target
+    assert np.all(later[:, 10] < 0.05)  # RMS error below 5 % of the cyclic stress
+    # independently from the history: peak and RMS error per cycle
+    h = history(wd / "history.txt")  # time cycle q_target q strain
+    for k in (2, 3):
+        sel = h[:, 1] == k
+        q, qt = h[sel, 3], h[sel, 2]
+        assert abs(q.max() / qt.max() - 1) < 0.02
+        assert math.sqrt(np.mean((q - qt) ** 2)) < 0.05 * 62010
+    # the contact stress floor: the platen never loses contact in any cycle
+    assert h[h[:, 1] > 0, 3].min() > 0.5 * 6890
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+def test_servo_mr_known_stiffness(servo_runs, np_ranks):
+    wd, _ = servo_runs[np_ranks]
+    c = cycles(wd)
+    kn, d = 1.0e4, 1.0e-3
+    assert np.all(np.abs(c[1:, 8] / (kn / d) - 1) < 0.02)  # closed form k_n / d
+    # independent slope: least squares of q against strain on each cycle's loading half
+    h = history(wd / "history.txt")
+    for k, mr in zip((2, 3), c[1:, 8]):
+        sel = h[:, 1] == k
+        t, q, e = h[sel, 0], h[sel, 3], h[sel, 4]
+        load = t < t[0] + 0.5 * 0.1 * 0.05
+        slope = np.polyfit(e[load], q[load], 1)[0]
+        assert mr == pytest.approx(slope, rel=0.02)
+
+
+def test_servo_same_on_1_and_2_ranks(servo_runs):
+    c1, c2 = cycles(servo_runs[1][0]), cycles(servo_runs[2][0])
+    np.testing.assert_allclose(c2[:, 3:9], c1[:, 3:9], rtol=1e-6)
