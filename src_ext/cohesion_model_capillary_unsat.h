@@ -126,6 +126,18 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       error->all(FLERR, "cohesion model capillary/unsat: unsatMaxBondsPerParticle cannot change after the first run");
     if (has_mb) state_.max_bonds = static_cast<int>(mb);
 
+    // dry atom types (platens, membrane balls): optional unsatWettable
+    // peratomtype 1|0; a pair with a dry type is never wetted and never
+    // forms a bridge (docs/capillary_unsat.md)
+    wettable_.assign(atom->ntypes + 1, 1);
+    Fix *fw = modify->find_fix_property("unsatWettable", "property/global", "peratomtype", atom->ntypes, 0, who, false);
+    if (fw)
+      for (int t = 1; t <= atom->ntypes; ++t) {
+        const double v = static_cast<FixPropertyGlobal *>(fw)->compute_vector(t - 1);
+        if (v != 0.0 && v != 1.0) fail("unsatWettable", "1 (wettable) or 0 (dry) per atom type", v);
+        wettable_[t] = v == 1.0;
+      }
+
     // per-atom water and bookkeeping (restart and ghost communication on);
     // per-atom rows of wet bonds, rebuilt every pass (ghost communication only)
     fix_water_ = ensure_property_atom("unsatWater", 1, true);
@@ -243,7 +255,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       // current gap (or a given volume), for every pair within the formation gap.
       clear(hist);
       state = unsat::BOND_NONE;
-      if (h <= state_.formation_gap) {
+      if (h <= state_.formation_gap && wettable_[atom->type[i]] && wettable_[atom->type[j]]) {
         if (state_.neck_ratio > 0.0) {
           br = unsat::bridge_from_neck_ratio(R1, R2, h, wet_N_, L);
         } else {
@@ -289,7 +301,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         clear(hist);
         state = unsat::BOND_NONE;
       }
-    } else if (touching && (aux[i][unsat::A_W0] > 0.0 || aux[j][unsat::A_W0] > 0.0)) {
+    } else if (touching && (aux[i][unsat::A_W0] > 0.0 || aux[j][unsat::A_W0] > 0.0) && wettable_[atom->type[i]] &&
+               wettable_[atom->type[j]]) {
       // new contact between particles that hold water: marked now, formed at
       // the next step from the films as they are then (docs/model.md).
       hist[unsat::H_STATE] = unsat::BOND_PENDING;
@@ -639,6 +652,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   double wet_N_ = 0.0;  // neck ratio of the current wetting pass
   int history_offset_ = 0;
   double range_limit_ = 0.0;
+  std::vector<char> wettable_;  // per atom type (1-based): may hold water
   FixPropertyAtom *fix_water_ = NULL;
   FixPropertyAtom *fix_aux_ = NULL;
   FixPropertyAtom *fix_bonds_ = NULL;

@@ -42,7 +42,8 @@ def deck(tmp_path, props=None, drop=(), cohesion=" cohesion capillary/unsat", fi
          nomap=False):
     p = dict(GOOD)
     p.update(props or {})
-    lines = [f"fix p_{k} all property/global {k} scalar {v}" for k, v in p.items() if k not in drop]
+    kinds = {"unsatWettable": "peratomtype"}
+    lines = [f"fix p_{k} all property/global {k} {kinds.get(k, 'scalar')} {v}" for k, v in p.items() if k not in drop]
     path = tmp_path / "in.bad"
     text = BASE.format(props="\n".join(lines), cohesion=cohesion, fix=fix)
     if nomap:
@@ -86,6 +87,7 @@ CASES = [
      "target_sr"),
     ("fix_target_unreachable", dict(fix="fix water all unsat/water wet yes target_sr 0.9 void_volume 1"),
      "target_sr"),
+    ("wettable_value", dict(props={"unsatWettable": "2"}), "unsatWettable"),
     ("fix_sr_region_and_void", dict(fix="fix water all unsat/water void_volume 1 sr_region block 0 1 0 1 0 1"),
      "sr_region"),
 ]

@@ -1,4 +1,4 @@
-"""Command line: ``unsatpost run|water|bridge``."""
+"""Command line: ``unsatpost run|water|swcc|grading|bridge``."""
 from __future__ import annotations
 
 import argparse
@@ -26,6 +26,12 @@ def main(argv: Optional[List[str]] = None) -> int:
     sw = sub.add_parser("swcc", help="wetting series (log of inputs/swcc_series.in) -> table, Eq. (2) fit, plot")
     sw.add_argument("log", type=Path)
     sw.add_argument("--out", type=Path, default=Path("."), help="output directory")
+    gr = sub.add_parser("grading", help="grading CSV -> LIGGGHTS include file for the specimen deck")
+    gr.add_argument("csv", type=Path)
+    gr.add_argument("--out", type=Path, required=True, help="include file to write")
+    gr.add_argument("--density", type=float, default=2690.0, help="particle density [kg/m^3]")
+    gr.add_argument("--type", type=int, default=1, help="atom type of the specimen particles")
+    gr.add_argument("--scale", type=float, default=1.0, help="multiply every size by this factor")
     b = sub.add_parser("bridge", help="one bridge through build/unsat-bridge (JSON)")
     b.add_argument("--r1", type=float, required=True)
     b.add_argument("--r2", type=float, required=True)
@@ -54,6 +60,14 @@ def main(argv: Optional[List[str]] = None) -> int:
             (a.out / "swcc_fit.json").write_text(json.dumps({"fit_Sr_percent_of_N": fit,
                                                              "swcc": series.records()}, indent=2) + "\n")
             print(json.dumps(fit, indent=2))
+        elif a.cmd == "grading":
+            from .grading import read_grading, write_liggghts_include
+
+            g = read_grading(a.csv)
+            if a.scale != 1.0:
+                g = g.scaled(a.scale)
+            write_liggghts_include(g, a.out, density=a.density, atom_type=a.type, source=a.csv.name)
+            print(json.dumps({"classes": [{"d_m": d, "mass_fraction": f} for d, f in g.classes()]}, indent=2))
         elif a.cmd == "water":
             print(json.dumps(water_budget(read_table(a.table)), indent=2))
         else:
