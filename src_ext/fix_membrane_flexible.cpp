@@ -33,7 +33,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
       pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
-      p_now_(0), cached_step_(-1) {
+      p_now_(0), slack_(0.0), envelope_(true), envelope_factor_(1.0), cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool have_cyl = false, have_p = false, have_k = false;
@@ -73,6 +73,12 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
       damping_ = a.nonnegative(iarg, 0, "a local damping coefficient 0 <= alpha < 1");
       if (!(damping_ < 1.0)) a.fail("keyword 'damping' expects a local damping coefficient 0 <= alpha < 1");
       iarg += 2;
+    } else if (strcmp(key, "link_slack") == 0) {
+      slack_ = a.nonnegative(iarg, 0, "a slack strain >= 0 before the links pull");
+      iarg += 2;
+    } else if (strcmp(key, "envelope") == 0) {
+      envelope_ = a.yesno(iarg);
+      iarg += 2;
     } else if (strcmp(key, "link_compression") == 0) {
       compression_ = a.yesno(iarg);
       iarg += 2;
@@ -84,7 +90,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     } else {
       a.fail(std::string("unknown keyword '") + key +
              "' (expected cylinder, type, pressure, link_stiffness, ball_diameter, specimen, density, damping, "
-             "link_compression, attach_bottom or attach_top)");
+             "link_compression, link_slack, envelope, attach_bottom or attach_top)");
     }
   }
   if (!have_cyl) a.fail("keyword 'cylinder xc yc R zlo zhi' is required");
@@ -283,27 +289,33 @@ void FixMembraneFlexible::initial_integrate(int) {
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt;
-    const int nc = (j == 0 || j == grid_.nz - 1) ? 2 : 3;  // end rings: z in post_integrate
-    for (int c = 0; c < nc; ++c) {
+    if (j == 0 || j == grid_.nz - 1) continue;  // end rings: post_integrate
+    for (int c = 0; c < 3; ++c) {
       v[i][c] += dtf_ * f[i][c] / m[i];
       x[i][c] += dtv_ * v[i][c];
     }
   }
 }
 
-/* End rings follow the platens (attach groups) in z and slide on them
- * (frictionless) in x and y. */
+/* End rings are clamped to the platens (as a membrane is to the platens'
+ * sides): x, y stay on the cylinder R + d/2, z moves with the platen. */
 void FixMembraneFlexible::post_integrate() {
   double dzb = 0.0, dzt = 0.0;
   attach_shift(dzb, dzt);
+  const double rm = R_ + 0.5 * d_;
+  const double step = 2.0 * unsat::rig::kPiRig / grid_.nt;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
-    const int j = k / grid_.nt;
+    const int j = k / grid_.nt, ii = k % grid_.nt;
     if (j != 0 && j != grid_.nz - 1) continue;
+    const double ang = grid_.phase(ii, j) * step;
     const double znew = (j == 0 ? zlo_ + dzb : zhi_ + dzt);
+    atom->v[i][0] = atom->v[i][1] = 0.0;
     atom->v[i][2] = dtv_ > 0.0 ? (znew - atom->x[i][2]) / dtv_ : 0.0;
+    atom->x[i][0] = xc_ + rm * std::cos(ang);
+    atom->x[i][1] = yc_ + rm * std::sin(ang);
     atom->x[i][2] = znew;
   }
 }
@@ -313,12 +325,29 @@ void FixMembraneFlexible::post_force(int) {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   carried_fn_.clear();
   carried_area_.clear();
+  // the balls' mean radius (exact sums: the same on any number of ranks)
+  // for the inner-envelope factor
+  double c = 1.0;
+  if (envelope_) {
+    unsat::ExactSum rs, n;
+    for (int i = 0; i < atom->nlocal; ++i)
+      if ((atom->mask[i] & groupbit) && ball_index(i) >= 0) {
+        rs.add(std::sqrt((x[i][0] - xc_) * (x[i][0] - xc_) + (x[i][1] - yc_) * (x[i][1] - yc_)));
+        n.add(1.0);
+      }
+    unsat::sum_exact({&rs, &n}, world);
+    c = unsat::rig::inner_envelope_factor(rs.value() / n.value(), d_);
+  }
+  envelope_factor_ = c;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt, ii = k % grid_.nt;
-    const bool end = (j == 0 || j == grid_.nz - 1);  // z moved with a platen
+    if (j == 0 || j == grid_.nz - 1) {  // clamped to a platen: no forces of its own
+      f[i][0] = f[i][1] = f[i][2] = 0.0;
+      continue;
+    }
     const std::array<int, 6> nb = grid_.neighbours(ii, j);
     Vec3 ring[6];
     bool present[6];
@@ -333,6 +362,8 @@ void FixMembraneFlexible::post_force(int) {
                  "%s: membrane ball %d's neighbour %d is on no rank nearby (membrane torn, or the ghost cut-off "
                  "(neighbor skin) is below the ball spacing)",
                  kStyle, tag0_ + 1 + k, tag0_ + 1 + nb[q]);
+        fprintf(stderr, "ERROR on proc %d: %s\n", comm->me, m);  // error->one's screen text can be lost in MPI_Abort
+        fflush(stderr);
         error->one(FLERR, m);
       }
       ring[q] = Vec3{x[loc][0], x[loc][1], x[loc][2]};
@@ -340,16 +371,18 @@ void FixMembraneFlexible::post_force(int) {
     const Vec3 xi{x[i][0], x[i][1], x[i][2]};
     // [L17]: vector area of the ball's share of the surface
     const Vec3 A = unsat::rig::vertex_area_from_ring(xi, ring, present);
-    // radial (horizontal) part of the ball's area and of the contact force on it
-    const double Ah = std::sqrt(A[0] * A[0] + A[1] * A[1]);
-    if (Ah > 0.0) {
-      carried_fn_.add((f[i][0] * A[0] + f[i][1] * A[1]) / Ah);
-      carried_area_.add(Ah);
+    // carried confining stress: radial contact force over the radial part of
+    // the specimen-side (inner envelope) area
+    const double rx = xi[0] - xc_, ry = xi[1] - yc_, rr = std::sqrt(rx * rx + ry * ry);
+    if (rr > 0.0) {
+      carried_fn_.add((f[i][0] * rx + f[i][1] * ry) / rr);
+      carried_area_.add(c * (A[0] * rx + A[1] * ry) / rr);
     }
-    double F[3] = {-p_now_ * A[0], -p_now_ * A[1], -p_now_ * A[2]};  // pressure pushes inwards
+    const double pc = p_now_ * c;
+    double F[3] = {-pc * A[0], -pc * A[1], -pc * A[2]};  // pressure pushes inwards
     for (int q = 0; q < 6; ++q) {
       if (!present[q]) continue;
-      const double L0 = (q == 0 || q == 3) ? L_ring_ : L_diag_;
+      const double L0 = ((q == 0 || q == 3) ? L_ring_ : L_diag_) * (1.0 + slack_);
       const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_);
       for (int c = 0; c < 3; ++c) F[c] += fl[c];
     }
@@ -359,7 +392,6 @@ void FixMembraneFlexible::post_force(int) {
       if (v[i][c] != 0.0) fc -= damping_ * std::fabs(fc) * (v[i][c] > 0.0 ? 1.0 : -1.0);
       f[i][c] = fc;
     }
-    if (end) f[i][2] = 0.0;
     atom->torque[i][0] = atom->torque[i][1] = atom->torque[i][2] = 0.0;
   }
 }
@@ -372,8 +404,8 @@ void FixMembraneFlexible::final_integrate() {
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt;
-    const int nc = (j == 0 || j == grid_.nz - 1) ? 2 : 3;
-    for (int c = 0; c < nc; ++c) v[i][c] += dtf_ * f[i][c] / m[i];
+    if (j == 0 || j == grid_.nz - 1) continue;
+    for (int c = 0; c < 3; ++c) v[i][c] += dtf_ * f[i][c] / m[i];
   }
 }
 

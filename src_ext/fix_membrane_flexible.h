@@ -5,7 +5,8 @@
  *   fix ID group membrane/flexible cylinder xc yc R zlo zhi type T
  *        pressure P|v_name link_stiffness k
  *        [ball_diameter d] [specimen GROUP] [density rho] [damping alpha]
- *        [link_compression yes|no] [attach_bottom GROUP] [attach_top GROUP]
+ *        [link_compression yes|no] [link_slack s] [envelope yes|no]
+ *        [attach_bottom GROUP] [attach_top GROUP]
  *
  * Creates (once; kept in restart files) nz rings of nt balls of type T and
  * diameter d [m] with centres on the cylinder of radius R + d/2 about
@@ -13,19 +14,23 @@
  * to the fix group.  The fix integrates its balls itself (do not add them to
  * fix nve/sphere): velocity Verlet with local damping alpha (PFC-style,
  * default 0.7, the paper's Table 1), no rotation.  Per ball, every step:
- *   - confining pressure: f = -P A_i, A_i = one third of the vector area of
- *     the six triangles around the ball (follows the bulging membrane);
+ *   - confining pressure: f = -P c A_i, A_i = one third of the vector area of
+ *     the six triangles around the ball (follows the bulging membrane), c =
+ *     (Rbar - d/2) / Rbar the ratio of the specimen-side (inner envelope)
+ *     area to the ball-centre area, Rbar the balls' mean radius (envelope
+ *     no: c = 1, the plain Li et al. method);
  *   - in-plane elastic links to its six neighbours, stiffness k [N/m], rest
- *     length of the ideal net, slack in compression unless link_compression.
- * The end rings are attached to the platens: their z moves with the mean z
- * of GROUP (attach_bottom / attach_top; fixed if none), and they slide on
- * the platens in x and y under the same pressure and links (three
- * triangles, four links each).
+ *     length of the ideal net times (1 + link_slack) (default 0), slack in
+ *     compression unless link_compression.
+ * The end rings are clamped to the platens: they stay on the cylinder
+ * R + d/2 and their z moves with the mean z of GROUP (attach_bottom /
+ * attach_top; fixed if none).
  * Defaults: d = smallest diameter in the specimen group; rho = 2690 kg/m^3.
  * Global vector (thermo, fix ave/time), all from the current positions:
  *   f_ID[1] applied pressure P [Pa]
  *   f_ID[2] confining stress carried by the specimen [Pa]: sum over the
- *           balls of (contact force . unit normal) / sum of |A_i|
+ *           free balls of the radial contact force / sum of the radial part
+ *           of c A_i
  *   f_ID[3] volume enclosed by the ball-centre surface, end caps included [m^3]
  *   f_ID[4] volumetric strain (V0 - V) / V0, V0 at the first run [-]
  *   f_ID[5] lateral area of the ball-centre surface [m^2]
@@ -95,6 +100,9 @@ class FixMembraneFlexible : public Fix {
   double v_ref_;                   // enclosed volume at the first run
   double dtv_, dtf_;
   double p_now_;
+  double slack_;                   // links pull beyond L0 (1 + slack)
+  bool envelope_;                  // pressure on the inner envelope (default) or the centre surface
+  double envelope_factor_;
   unsat::ExactSum carried_fn_, carried_area_;  // this step, rank-local; summed at output
   bigint cached_step_;
   double out_[NOUT];

@@ -247,8 +247,11 @@ void FixServoHaversine::finish_cycle() {
   last_[4] = err_n_ > 0 && s.cyclic > 0 ? std::sqrt(err2_ / err_n_) / s.cyclic : 0.0;
   last_[5] = inertial_max_;
   // loading secant: the stiffness estimate for the next cycle's feed-forward
-  const double m = (r.stress_max - q_load_start_) / (r.strain_max - strain_load_start_);
-  if (std::isfinite(m) && m > 0.0) m_est_ = m;
+  // (only from a cycle with a real stress change: a flat cycle has no secant)
+  const double dq = r.stress_max - q_load_start_;
+  const double m = dq / (r.strain_max - strain_load_start_);
+  if (std::isfinite(m) && m > 0.0 && dq > 0.2 * s.cyclic && s.cyclic > 0.0)
+    m_est_ = std::max(0.1 * m_est_, std::min(10.0 * m_est_, m));
   if (fp_)
     fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g\n", s.id, cur_cycle_, t_, r.stress_max,
             r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5]);
@@ -277,8 +280,9 @@ void FixServoHaversine::control(bool advance) {
     }
     if (cur_cycle_ > 0 && from_hold) {  // the hold's secant modulus seeds the first cycle
       const double m = (q_ - q_load_start_) / (strain - strain_load_start_);
-      if (std::isfinite(m) && m > 0.0 && std::fabs(q_ - q_load_start_) > 0.05 * prog_.seqs[cur_seq_].max_axial)
-        m_est_ = m;
+      const double smax = prog_.seqs[cur_seq_].max_axial;
+      if (std::isfinite(m) && m > 0.0 && smax > 0.0 && std::fabs(q_ - q_load_start_) > 0.05 * smax)
+        m_est_ = std::max(0.1 * m_est_, std::min(10.0 * m_est_, m));
     }
     if (cur_cycle_ > 0) {
       rec_.start(strain);
@@ -301,8 +305,9 @@ void FixServoHaversine::control(bool advance) {
     ++err_n_;
     inertial_max_ = std::max(inertial_max_, inertial_);
   }
-  integ_ += e * update->dt;
-  u_ = unsat::rig::servo_velocity(height_, m_est_, lp.rate, e, integ_, w_, wi_, vmax_);
+  const double u = unsat::rig::servo_velocity(height_, m_est_, lp.rate, e, integ_ + e * update->dt, w_, wi_, vmax_);
+  if (std::fabs(u) < vmax_) integ_ += e * update->dt;  // no integral wind-up at the velocity limit
+  u_ = u;
 }
 
 double FixServoHaversine::compute_vector(int k) {

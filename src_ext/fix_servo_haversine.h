@@ -21,7 +21,8 @@
  * time_scale (default 1; < 1 shortens a quasi-static run, docs/rig.md).
  * Control: u = (H0/M)(rate of q* + w e + wi integral of e), |u| <= vmax; M starts at
  * modulus M0 [Pa] (default 50e6) and is re-estimated after every cycle
- * (loading secant); w default 30 / t_load [1/s], wi default w^2/8 [1/s^2];
+ * (loading secant) and at the end of each hold (its ramp's secant);
+ * w default 30 / t_load [1/s], wi default w^2/8 [1/s^2];
  * vmax default skin / (4 dt), must be < skin / (2 dt).
  * Per cycle (file PATH, and the global vector): peak and minimum deviator,
  * peak, permanent and recoverable strain, Mr = (q_max - q_min) / eps_r,

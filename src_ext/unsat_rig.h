@@ -340,6 +340,19 @@ inline Vec3 link_force(const Vec3 &a, const Vec3 &b, double L0, double k, bool c
   return Vec3{s * d[0], s * d[1], s * d[2]};
 }
 
+/** The membrane's balls carry the pressure on the surface through their
+ *  centres, radius Rbar, but the specimen's surface is the balls' inner
+ *  envelope, radius Rbar - d/2: for a cylinder the lateral areas are in the
+ *  ratio (Rbar - d/2) / Rbar.  Scaling every ball's vector area by this one
+ *  factor loads the specimen with the pressure itself and keeps the net
+ *  force on the closed surface zero (docs/rig.md; without it the specimen
+ *  carries p (1 + d / (2 (Rbar - d/2))), the error Qu et al. 2019 relate to
+ *  the diameter ratio). */
+inline double inner_envelope_factor(double Rbar, double d) {
+  if (!(Rbar > 0.5 * d)) return 1.0;
+  return (Rbar - 0.5 * d) / Rbar;
+}
+
 /** Sum of the vertex vector areas' magnitudes: the surface area the
  *  pressure acts on ([L17]). */
 inline double vector_area_magnitude_sum(const std::vector<Vec3> &A, size_t n) {

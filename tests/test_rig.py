@@ -6,7 +6,8 @@ References:
   form (each band between two rings is a prismatoid, V = h/6 (A1 + A2 + 4 Am),
   computed here independently of the fix);
 - isotropic test: the confining stress the specimen carries must equal the
-  applied pressure P (equilibrium of every membrane ball with slack links);
+  applied pressure P (equilibrium of every membrane ball; the membrane's
+  own tension is small);
 - servo: a simple cubic stack of frictionless linear springs k_n, each column
   N + 1 springs over H0 = (N + 1) d, stress over d^2 per column, has the axial
   modulus k_n / d exactly; the per-step history gives an independent slope.
@@ -50,56 +51,70 @@ def staggered_membrane_volume(r: float, z0: float, z1: float, d: float) -> float
 @pytest.fixture(scope="module")
 def membrane_runs(tmp_path_factory, built):
     out = {}
+    made = tmp_path_factory.mktemp("membrane_specimen")
+    run_lmp(DECKS / "membrane_iso.in", made, np_ranks=1, variables={"out": made, "make": 1})
     for np_ranks in (1, 2):
         wd = tmp_path_factory.mktemp(f"membrane_np{np_ranks}")
-        proc = run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks, variables={"out": wd, "nsteps": 15000})
+        proc = run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks,
+                       variables={"out": wd, "data": made / "settled.data"})
         out[np_ranks] = (wd, proc.stdout)
     return out
 
 
+def printed(stdout: str, key: str) -> float:
+    return float(next(line.split()[1] for line in stdout.splitlines() if line.startswith(key + " ")))
+
+
 def test_membrane_volume_on_perfect_cylinder(membrane_runs):
-    # before any motion the balls sit on the ideal cylinder R + d/2 = 2.75 mm
+    # before any motion the balls sit on the ideal cylinder R + d/2 = 2.7 mm
+    # from the bottom platen's surface (z = 0) to the top platen's
     _, stdout = membrane_runs[1]
-    v0 = float(next(line.split()[1] for line in stdout.splitlines() if line.startswith("V0 ")))
-    ref = staggered_membrane_volume(2.5e-3 + 0.25e-3, 0.0, 5e-3, 0.5e-3)
-    assert v0 == pytest.approx(ref, rel=1e-6)
+    ref = staggered_membrane_volume(2.5e-3 + 0.2e-3, 0.0, printed(stdout, "MEMBRANE"), 0.4e-3)
+    assert printed(stdout, "V0") == pytest.approx(ref, rel=1e-6)
 
 
 @pytest.mark.parametrize("np_ranks", [1, 2])
 def test_membrane_holds_isotropic_pressure(membrane_runs, np_ranks):
     wd, _ = membrane_runs[np_ranks]
     h = history(wd / "history.txt")
-    # columns: step carried axial volume eps_v mean_radius net_rel ke
-    steady = h[h[:, 0] >= 12500]
+    # columns: step applied carried axial volume eps_v mean_radius net_rel ke
+    assert np.all(h[h[:, 0] >= 2000, 1] == P_CONF)  # the pressure ramp is over
+    steady = h[h[:, 0] >= 16000]
     assert len(steady) >= 5
     # steady state: kinetic energy negligible against the work P dV done
-    work = P_CONF * (h[0, 3] - h[-1, 3])
-    assert steady[:, 7].max() < 1e-4 * work
-    carried = steady[:, 1]
+    work = P_CONF * (h[0, 4] - h[-1, 4])
+    assert work > 0 and steady[:, 8].max() < 1e-4 * work
+    carried = steady[:, 2]
     assert np.all(np.abs(carried / P_CONF - 1) < 0.02), carried
-    assert np.all(np.abs(steady[:, 2] / P_CONF - 1) < 0.02), steady[:, 2]  # axial stress held by the servo
-    assert np.all(steady[:, 6] < 1e-12)  # net pressure force on the closed membrane
+    assert np.all(np.abs(steady[:, 3] / P_CONF - 1) < 0.02), steady[:, 3]  # axial stress held by the servo
+    assert np.all(steady[:, 7] < 1e-12)  # net pressure force on the closed membrane
     # no specimen particle leaves the membrane: every particle's centre is
-    # inside the ring radius of the membrane row nearest to it
+    # inside the smallest ring radius of the membrane row nearest to it
     a = last_dump(wd / "final.dump")  # id type x y z radius
-    typ, x, y, z = a[:, 1], a[:, 2], a[:, 3], a[:, 4]
-    spec, mem = typ <= 3, typ == 6
+    tag, typ, x, y, z = a[:, 0], a[:, 1], a[:, 2], a[:, 3], a[:, 4]
+    spec, mem = typ == 1, typ == 4
     r = np.hypot(x, y)
-    zm, rm = z[mem], r[mem]
-    rows = np.unique(np.round(zm, 9))
-    ring_r = np.array([rm[np.abs(zm - zr) < 1e-9].min() for zr in rows])
-    nearest = np.abs(z[spec][:, None] - rows[None, :]).argmin(axis=1)
-    assert np.all(r[spec] < ring_r[nearest])
-    assert np.all((z[spec] > 0) & (z[spec] < zm.max()))
+    # membrane ball k = tag - tag0 - 1 sits in ring k // nt (docs/rig.md)
+    nt = round(2 * math.pi * 2.7e-3 / 0.4e-3)
+    row_of = ((tag[mem] - tag[~mem].max() - 1) // nt).astype(int)
+    nrow = row_of.max() + 1
+    assert mem.sum() == nt * nrow
+    # inside: each particle is nearer the axis than the membrane ball nearest to it
+    pm = np.c_[x[mem], y[mem], z[mem]]
+    ps = np.c_[x[spec], y[spec], z[spec]]
+    nearest = ((ps[:, None, :] - pm[None, :, :]) ** 2).sum(axis=2).argmin(axis=1)
+    assert np.all(r[spec] < r[mem][nearest])
+    assert np.all((z[spec] > 0) & (z[spec] < z[mem].max()))
+    assert spec.sum() > 900  # nothing lost
 
 
 def test_membrane_same_on_1_and_2_ranks(membrane_runs):
     h1 = history(membrane_runs[1][0] / "history.txt")
     h2 = history(membrane_runs[2][0] / "history.txt")
-    # a loose lattice collapsing under pressure: trajectories part by
-    # round-off, the state they reach agrees
-    assert h2[-1, 3] == pytest.approx(h1[-1, 3], rel=5e-3)  # enclosed volume
-    assert h2[-1, 1] == pytest.approx(h1[-1, 1], rel=5e-3)  # carried stress
+    # trajectories part by round-off (pair forces summed in another order);
+    # the state they reach agrees
+    assert h2[-1, 4] == pytest.approx(h1[-1, 4], rel=5e-3)  # enclosed volume
+    assert h2[-1, 2] == pytest.approx(h1[-1, 2], rel=2e-3)  # carried stress
 
 
 @pytest.fixture(scope="module")

@@ -123,10 +123,12 @@ def write_liggghts_include(grading: Grading, path: PathLike, density: float = 26
                            seed: int = 15485863, source: str = "") -> Path:
     """Write the include file the specimen deck reads.
 
-    Defines ``fix pdd`` (``particledistribution/discrete``, mass fractions)
-    over one ``particletemplate/sphere`` per class, and the variables
-    ``grading_dmin``, ``grading_dmax`` [m] (smallest and largest class
-    diameters) and ``grading_nclass``.
+    Defines the variables ``grading_dmin``, ``grading_dmax`` [m] (smallest
+    and largest class diameters) and ``grading_nclass``; when the deck's
+    variable ``grading_fixes`` is 1 also ``fix pdd``
+    (``particledistribution/discrete``, mass fractions) over one
+    ``particletemplate/sphere`` per class.  The deck includes the file
+    twice: before ``create_box`` (sizes for the box) and after it.
 
     Parameters
     ----------
@@ -148,14 +150,16 @@ def write_liggghts_include(grading: Grading, path: PathLike, density: float = 26
              "# class diameter_m mass_fraction (docs/rig.md: d_rep^3 = 3 ln(b/a) / (a^-3 - b^-3))"]
     for k, (d, f) in enumerate(classes, 1):
         lines.append(f"#   {k} {d:.6e} {f:.6f}")
-    for k, (d, _f) in enumerate(classes, 1):
-        lines.append(f"fix pts{k} all particletemplate/sphere {primes[k - 1]} atom_type {atom_type} "
-                     f"density constant {density:g} radius constant {d / 2:.9e}")
-    dist = " ".join(f"pts{k} {f:.9f}" for k, (_d, f) in enumerate(classes, 1))
-    lines.append(f"fix pdd all particledistribution/discrete {primes[-1]} {len(classes)} {dist}")
+    lines.append("# include once before create_box with grading_fixes 0 (sizes only), once after with 1")
     lines.append(f"variable grading_dmin equal {min(d for d, _ in classes):.9e}")
     lines.append(f"variable grading_dmax equal {max(d for d, _ in classes):.9e}")
     lines.append(f"variable grading_nclass equal {len(classes)}")
+    fixes = [f"fix pts{k} all particletemplate/sphere {primes[k - 1]} atom_type {atom_type} "
+             f"density constant {density:g} radius constant {d / 2:.9e}" for k, (d, _f) in enumerate(classes, 1)]
+    dist = " ".join(f"pts{k} {f:.9f}" for k, (_d, f) in enumerate(classes, 1))
+    fixes.append(f"fix pdd all particledistribution/discrete {primes[-1]} {len(classes)} {dist}")
+    lines.append('if "${grading_fixes} == 1" then &')
+    lines.append(" &\n".join(f'  "{c}"' for c in fixes))
     out = Path(path)
     out.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return out
