@@ -12,9 +12,11 @@
 #include "comm.h"
 #include "error.h"
 #include "group.h"
+#include "input.h"
 #include "modify.h"
 #include "neighbor.h"
 #include "update.h"
+#include "variable.h"
 
 #include "unsat_lmp_util.h"
 
@@ -26,9 +28,9 @@ const char *kStyle = "fix servo/haversine";
 }
 
 FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), cycles_(0), area_(0), height_(0), confining_(0), m_est_(50e6), w_(0), wi_(0), vmax_(0),
-      w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0), rho_mean_(0),
-      started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
+    : Fix(lmp, narg, arg), cycles_(0), area_(0), height_(0), confining_(0), cvar_index_(-1), m_est_(50e6), w_(0),
+      wi_(0), vmax_(0), w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0),
+      rho_mean_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
       q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
       q_load_start_(0) {
   for (int k = 0; k < 6; ++k) last_[k] = 0.0;
@@ -75,7 +77,9 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       time_scale_ = a.positive(iarg, 0, "a time-scale factor > 0");
       iarg += 2;
     } else if (strcmp(key, "confining") == 0) {
-      confining_ = a.nonnegative(iarg, 0, "the confining pressure >= 0 in Pa");
+      const char *w = a.word(iarg, 0, "the confining pressure >= 0 in Pa or v_name");
+      if (strncmp(w, "v_", 2) == 0) cvar_ = w + 2;
+      else confining_ = a.nonnegative(iarg, 0, "the confining pressure >= 0 in Pa or v_name");
       iarg += 2;
     } else if (strcmp(key, "modulus") == 0) {
       m_est_ = a.positive(iarg, 0, "an axial modulus estimate > 0 in Pa");
@@ -171,7 +175,14 @@ void FixServoHaversine::init() {
              skin / (2.0 * dt), vmax_);
     error->all(FLERR, m);
   }
-  if (!vmax_set_) vmax_ = skin / (4.0 * dt);
+  // default velocity limit: a strain of 2 % per loading time (a quasi-static
+  // test needs a fraction of that), never above skin / (4 dt)
+  if (!vmax_set_) vmax_ = std::min(skin / (4.0 * dt), 0.02 * height_ / prog_.t_load);
+  if (!cvar_.empty()) {
+    cvar_index_ = input->variable->find(const_cast<char *>(cvar_.c_str()));
+    if (cvar_index_ < 0 || !input->variable->equalstyle(cvar_index_))
+      error->all(FLERR, (std::string(kStyle) + ": keyword 'confining': '" + cvar_ + "' is not an equal-style variable").c_str());
+  }
   if (!specimen_.empty()) {
     const int ig = group->find(specimen_.c_str());
     if (ig < 0) error->all(FLERR, (std::string(kStyle) + ": group '" + specimen_ + "' no longer exists").c_str());
@@ -195,6 +206,16 @@ void FixServoHaversine::specimen_scale() {
   rho_mean_ = n > 0 ? s[1].value() / n : 0.0;
 }
 
+/* The confining pressure now [Pa]: a number or an equal-style variable
+ * (for example the membrane's pressure ramp, so that the ramp is isotropic). */
+double FixServoHaversine::confining_now() {
+  if (cvar_index_ < 0) return confining_;
+  const double c = input->variable->compute_equal(cvar_index_);
+  if (!(c >= 0.0) || !std::isfinite(c))
+    error->all(FLERR, (std::string(kStyle) + ": keyword 'confining': variable '" + cvar_ + "' must stay >= 0").c_str());
+  return c;
+}
+
 /* Axial stress on the platen [Pa]: its particles' f_z summed exactly (the
  * same on any number of ranks) over the specimen's cross-section. */
 double FixServoHaversine::measure() {
@@ -212,7 +233,7 @@ void FixServoHaversine::setup(int) {
   MPI_Allreduce(&n, &ntot, 1, MPI_INT, MPI_SUM, world);
   if (ntot == 0) error->all(FLERR, (std::string(kStyle) + ": the platen group '" + group->names[igroup] + "' is empty").c_str());
   sigma_ = measure();
-  q_ = sigma_ - confining_;
+  q_ = sigma_ - confining_now();
   if (!started_) {  // the first hold ramps from the present deviator
     prog_.q_start = q_;
     q_load_start_ = q_;
@@ -246,12 +267,18 @@ void FixServoHaversine::finish_cycle() {
   last_[3] = (r.stress_max - s.max_axial) / s.max_axial;
   last_[4] = err_n_ > 0 && s.cyclic > 0 ? std::sqrt(err2_ / err_n_) / s.cyclic : 0.0;
   last_[5] = inertial_max_;
-  // loading secant: the stiffness estimate for the next cycle's feed-forward
-  // (only from a cycle with a real stress change: a flat cycle has no secant)
+  // the stiffness estimate for the next cycle's feed-forward: the larger of
+  // the loading secant and Mr (the unloading-reloading stiffness; a loading
+  // secant full of plastic strain is far below it and would make the gain
+  // unstable on reloading).  Only from a cycle with a real stress change.
   const double dq = r.stress_max - q_load_start_;
-  const double m = dq / (r.strain_max - strain_load_start_);
-  if (std::isfinite(m) && m > 0.0 && dq > 0.2 * s.cyclic && s.cyclic > 0.0)
-    m_est_ = std::max(0.1 * m_est_, std::min(10.0 * m_est_, m));
+  const double m = std::max(dq / (r.strain_max - strain_load_start_), r.mr);
+  if (std::isfinite(m) && m > 0.0 && dq > 0.2 * s.cyclic && s.cyclic > 0.0) {
+    const double m_new = std::max(0.1 * m_est_, std::min(10.0 * m_est_, m));
+    // an integral built up under a wrong stiffness is stale with the new one
+    if (std::fabs(m_new / m_est_ - 1.0) > 0.2) integ_ = 0.0;
+    m_est_ = m_new;
+  }
   if (fp_)
     fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g\n", s.id, cur_cycle_, t_, r.stress_max,
             r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5]);
@@ -265,25 +292,15 @@ void FixServoHaversine::post_force(int) { control(true); }
  * split into several 'run' commands equals one run. */
 void FixServoHaversine::control(bool advance) {
   sigma_ = measure();
-  q_ = sigma_ - confining_;
+  const double conf = confining_now();
+  q_ = sigma_ - conf;
   const double strain = disp_ / height_;
   const unsat::rig::LoadPoint lp = prog_.at(t_);
   // cycle bookkeeping
   if (advance && (lp.seq != cur_seq_ || lp.cycle != cur_cycle_ || lp.done)) {
     if (cur_cycle_ > 0 && rec_.samples() > 0) finish_cycle();
-    const bool from_hold = cur_cycle_ == 0;
     cur_seq_ = lp.seq;
     cur_cycle_ = lp.done ? 0 : lp.cycle;
-    if (cur_cycle_ == 0) {  // a hold starts: remember where, for its secant
-      strain_load_start_ = strain;
-      q_load_start_ = q_;
-    }
-    if (cur_cycle_ > 0 && from_hold) {  // the hold's secant modulus seeds the first cycle
-      const double m = (q_ - q_load_start_) / (strain - strain_load_start_);
-      const double smax = prog_.seqs[cur_seq_].max_axial;
-      if (std::isfinite(m) && m > 0.0 && smax > 0.0 && std::fabs(q_ - q_load_start_) > 0.05 * smax)
-        m_est_ = std::max(0.1 * m_est_, std::min(10.0 * m_est_, m));
-    }
     if (cur_cycle_ > 0) {
       rec_.start(strain);
       err2_ = 0.0;
@@ -296,7 +313,7 @@ void FixServoHaversine::control(bool advance) {
   q_target_ = lp.target;
   const double e = lp.target - q_;
   // inertial number I = (strain rate) d / sqrt(p / rho), p the mean stress
-  const double p = (sigma_ + 2.0 * confining_) / 3.0;
+  const double p = (sigma_ + 2.0 * conf) / 3.0;
   inertial_ = (p > 0.0 && rho_mean_ > 0.0) ? std::fabs(u_) / height_ * d_mean_ / std::sqrt(p / rho_mean_) : 0.0;
   if (!advance) return;
   if (cur_cycle_ > 0) {
@@ -305,8 +322,13 @@ void FixServoHaversine::control(bool advance) {
     ++err_n_;
     inertial_max_ = std::max(inertial_max_, inertial_);
   }
-  const double u = unsat::rig::servo_velocity(height_, m_est_, lp.rate, e, integ_ + e * update->dt, w_, wi_, vmax_);
-  if (std::fabs(u) < vmax_) integ_ += e * update->dt;  // no integral wind-up at the velocity limit
+  double u = unsat::rig::servo_velocity(height_, m_est_, lp.rate, e, integ_ + e * update->dt, w_, wi_, vmax_);
+  // contact-stress floor: below the contact stress the platen never backs
+  // off, so it cannot lose contact with the specimen
+  const double floor = std::min(lp.target, prog_.seqs[std::min<int>(cur_seq_, prog_.seqs.size() - 1)].contact);
+  const bool floored = q_ < floor && u < 0.0;
+  if (floored) u = 0.0;
+  if (std::fabs(u) < vmax_ && !floored) integ_ += e * update->dt;  // no integral wind-up at a limit
   u_ = u;
 }
 

@@ -5,7 +5,7 @@
  *   fix ID platen servo/haversine area A height H0
  *        [sequence id ...] | [custom contact Pa cyclic Pa]
  *        [cycles n] [t_load s] [t_rest s] [hold s] [time_scale f]
- *        [confining P] [modulus M0] [bandwidth w] [integral wi] [vmax v]
+ *        [confining P|v_name] [modulus M0] [bandwidth w] [integral wi] [vmax v]
  *        [specimen GROUP] [file PATH]
  *
  * The fix group is the top platen: particles above the specimen that the
@@ -21,9 +21,10 @@
  * time_scale (default 1; < 1 shortens a quasi-static run, docs/rig.md).
  * Control: u = (H0/M)(rate of q* + w e + wi integral of e), |u| <= vmax; M starts at
  * modulus M0 [Pa] (default 50e6) and is re-estimated after every cycle
- * (loading secant) and at the end of each hold (its ramp's secant);
+ *  (the larger of the loading secant and Mr; holds teach nothing);
  * w default 30 / t_load [1/s], wi default w^2/8 [1/s^2];
- * vmax default skin / (4 dt), must be < skin / (2 dt).
+ * vmax default min(skin / (4 dt), 0.02 H0 / t_load), must be < skin / (2 dt).  Contact floor: while
+ * the deviator is below the contact stress the platen never backs off.
  * Per cycle (file PATH, and the global vector): peak and minimum deviator,
  * peak, permanent and recoverable strain, Mr = (q_max - q_min) / eps_r,
  * peak error, RMS error over the cycle, largest inertial number.
@@ -72,6 +73,7 @@ class FixServoHaversine : public Fix {
 
  private:
   double measure();
+  double confining_now();
   void control(bool advance);
   void finish_cycle();
   void specimen_scale();
@@ -80,6 +82,8 @@ class FixServoHaversine : public Fix {
   std::vector<int> seq_ids_;
   int cycles_;  // per sequence (0: the T307 count)
   double area_, height_, confining_;
+  std::string cvar_;  // equal-style variable for the confining pressure, or empty
+  int cvar_index_;
   double m_est_, w_, wi_, vmax_;
   bool w_set_, wi_set_, vmax_set_;
   double time_scale_;

@@ -25,24 +25,6 @@
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-namespace {
-
-double parse_double(Error *error, const char *key, const char *expected, int narg, char **arg, int iarg) {
-  if (iarg + 1 >= narg) {
-    std::string m = std::string("fix unsat/water: keyword '") + key + "' needs a value: " + expected;
-    error->all(FLERR, m.c_str());
-  }
-  char *end = NULL;
-  const double v = strtod(arg[iarg + 1], &end);
-  if (end == arg[iarg + 1] || *end != '\0' || !std::isfinite(v)) {
-    std::string m = std::string("fix unsat/water: keyword '") + key + "' expects " + expected + ", got '" +
-                    arg[iarg + 1] + "'";
-    error->all(FLERR, m.c_str());
-  }
-  return v;
-}
-
-}  // namespace
 
 FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), target_sr_(0.0), target_iterations_(0),
@@ -51,6 +33,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       cluster_every_(0), collecting_(false), n_clusters_(0), largest_cluster_(0), n_triangles_(0), drift_tol_(1e-10),
       drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
+  const unsat::Args a(error, "fix unsat/water", narg, arg);
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "wet") == 0) {
@@ -66,7 +49,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       if (strcmp(arg[iarg + 1], "block") == 0) {
         region_.kind = unsat::SrRegion::BLOCK;
         for (int k = 0; k < 6; ++k) {  // xlo xhi ylo yhi zlo zhi
-          const double v = parse_double(error, "sr_region block", "xlo xhi ylo yhi zlo zhi in m", narg, arg, iarg + 1 + k);
+          const double v = a.real(iarg, 1 + k, "xlo xhi ylo yhi zlo zhi in m");
           (k % 2 ? region_.hi : region_.lo)[k / 2] = v;
         }
         for (int k = 0; k < 3; ++k)
@@ -77,7 +60,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
         region_.kind = unsat::SrRegion::ZCYLINDER;
         double v[5];
         for (int k = 0; k < 5; ++k)
-          v[k] = parse_double(error, "sr_region zcylinder", "xc yc R zlo zhi in m", narg, arg, iarg + 1 + k);
+          v[k] = a.real(iarg, 1 + k, "xc yc R zlo zhi in m");
         region_.xc = v[0]; region_.yc = v[1]; region_.R = v[2]; region_.zlo = v[3]; region_.zhi = v[4];
         if (!(region_.R > 0.0) || !(region_.zhi > region_.zlo))
           error->all(FLERR, "fix unsat/water: keyword 'sr_region zcylinder' expects R > 0 and zlo < zhi");
@@ -86,28 +69,28 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "fix unsat/water: keyword 'sr_region' expects 'block' or 'zcylinder'");
       }
     } else if (strcmp(arg[iarg], "target_sr") == 0) {
-      target_sr_ = parse_double(error, "target_sr", "a degree of saturation 0 < Sr < 1", narg, arg, iarg);
+      target_sr_ = a.real(iarg, 0, "a degree of saturation 0 < Sr < 1");
       if (!(target_sr_ > 0.0 && target_sr_ < 1.0))
         error->all(FLERR, "fix unsat/water: keyword 'target_sr' expects a degree of saturation 0 < Sr < 1");
       iarg += 2;
     } else if (strcmp(arg[iarg], "overlap_samples") == 0) {
-      const double n = parse_double(error, "overlap_samples", "a whole number of points per bond >= 0", narg, arg, iarg);
+      const double n = a.real(iarg, 0, "a whole number of points per bond >= 0");
       if (!(n >= 0 && n <= 1e6 && n == static_cast<int>(n)))
         error->all(FLERR, "fix unsat/water: keyword 'overlap_samples' expects a whole number of points per bond >= 0");
       overlap_samples_ = static_cast<int>(n);
       iarg += 2;
     } else if (strcmp(arg[iarg], "clusters") == 0) {
-      const double n = parse_double(error, "clusters", "a whole number of steps >= 0", narg, arg, iarg);
+      const double n = a.real(iarg, 0, "a whole number of steps >= 0");
       if (!(n >= 0 && n == static_cast<int>(n)))
         error->all(FLERR, "fix unsat/water: keyword 'clusters' expects a whole number of steps >= 0");
       cluster_every_ = static_cast<int>(n);
       iarg += 2;
     } else if (strcmp(arg[iarg], "void_volume") == 0) {
-      void_volume_ = parse_double(error, "void_volume", "a void volume > 0 in m^3 or 'auto'", narg, arg, iarg);
+      void_volume_ = a.real(iarg, 0, "a void volume > 0 in m^3 or 'auto'");
       if (!(void_volume_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'void_volume' expects a void volume > 0 in m^3");
       iarg += 2;
     } else if (strcmp(arg[iarg], "drift_warning") == 0) {
-      drift_tol_ = parse_double(error, "drift_warning", "a relative tolerance > 0", narg, arg, iarg);
+      drift_tol_ = a.real(iarg, 0, "a relative tolerance > 0");
       if (!(drift_tol_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'drift_warning' expects a relative tolerance > 0");
       iarg += 2;
     } else {

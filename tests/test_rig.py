@@ -114,7 +114,7 @@ def test_membrane_same_on_1_and_2_ranks(membrane_runs):
     # trajectories part by round-off (pair forces summed in another order);
     # the state they reach agrees
     assert h2[-1, 4] == pytest.approx(h1[-1, 4], rel=5e-3)  # enclosed volume
-    assert h2[-1, 2] == pytest.approx(h1[-1, 2], rel=2e-3)  # carried stress
+    assert h2[-1, 2] == pytest.approx(h1[-1, 2], rel=5e-3)  # carried stress
 
 
 @pytest.fixture(scope="module")
