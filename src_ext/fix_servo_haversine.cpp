@@ -28,9 +28,9 @@ const char *kStyle = "fix servo/haversine";
 }
 
 FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), cycles_(0), area_(0), height_(0), confining_(0), cvar_index_(-1), m_est_(50e6), w_(0),
+    : Fix(lmp, narg, arg), cycles_(0), area_(0), height_(0), confining_(0), cvar_index_(-1), m_est_(50e6), m_load_(0), w_(0),
       wi_(0), vmax_(0), w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0),
-      rho_mean_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
+      rho_mean_(0), rho_bulk_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
       q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
       q_load_start_(0) {
   for (int k = 0; k < 6; ++k) last_[k] = 0.0;
@@ -175,9 +175,9 @@ void FixServoHaversine::init() {
              skin / (2.0 * dt), vmax_);
     error->all(FLERR, m);
   }
-  // default velocity limit: a strain of 2 % per loading time (a quasi-static
+  // default velocity limit: a strain of 10 % per loading time (a quasi-static
   // test needs a fraction of that), never above skin / (4 dt)
-  if (!vmax_set_) vmax_ = std::min(skin / (4.0 * dt), 0.02 * height_ / prog_.t_load);
+  if (!vmax_set_) vmax_ = std::min(skin / (4.0 * dt), 0.1 * height_ / prog_.t_load);
   if (!cvar_.empty()) {
     cvar_index_ = input->variable->find(const_cast<char *>(cvar_.c_str()));
     if (cvar_index_ < 0 || !input->variable->equalstyle(cvar_index_))
@@ -193,17 +193,19 @@ void FixServoHaversine::init() {
 /* Mean diameter and density of the specimen (for the inertial number). */
 void FixServoHaversine::specimen_scale() {
   const int bit = group->bitmask[group->find(specimen_.c_str())];
-  unsat::ExactSum s[3];
+  unsat::ExactSum s[4];
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & bit) {
       s[0].add(2.0 * atom->radius[i]);
       s[1].add(atom->rmass[i] / (4.0 / 3.0 * unsat::rig::kPiRig * std::pow(atom->radius[i], 3)));
       s[2].add(1.0);
+      s[3].add(atom->rmass[i]);
     }
-  unsat::sum_exact({&s[0], &s[1], &s[2]}, world);
+  unsat::sum_exact({&s[0], &s[1], &s[2], &s[3]}, world);
   const double n = s[2].value();
   d_mean_ = n > 0 ? s[0].value() / n : 0.0;
   rho_mean_ = n > 0 ? s[1].value() / n : 0.0;
+  rho_bulk_ = s[3].value() / (area_ * height_);
 }
 
 /* The confining pressure now [Pa]: a number or an equal-style variable
@@ -278,6 +280,10 @@ void FixServoHaversine::finish_cycle() {
     // an integral built up under a wrong stiffness is stale with the new one
     if (std::fabs(m_new / m_est_ - 1.0) > 0.2) integ_ = 0.0;
     m_est_ = m_new;
+    // the loading branch's own secant (softer when the cycle adds plastic
+    // strain) drives the feed-forward while the target rises
+    const double sec = dq / (r.strain_max - strain_load_start_);
+    m_load_ = (std::isfinite(sec) && sec > 0.0) ? std::max(0.2 * m_est_, std::min(m_est_, sec)) : m_est_;
   }
   if (fp_)
     fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g\n", s.id, cur_cycle_, t_, r.stress_max,
@@ -322,7 +328,13 @@ void FixServoHaversine::control(bool advance) {
     ++err_n_;
     inertial_max_ = std::max(inertial_max_, inertial_);
   }
-  double u = unsat::rig::servo_velocity(height_, m_est_, lp.rate, e, integ_ + e * update->dt, w_, wi_, vmax_);
+  // gains capped by the stress-wave time of the specimen (with its stiffness now)
+  // (a bandwidth the user gave is taken as it is)
+  const double m_load = m_load_ > 0.0 ? m_load_ : m_est_;
+  const double w = w_set_ ? w_ : unsat::rig::servo_gain_cap(w_, height_, rho_bulk_, m_load);
+  const double wi = wi_set_ ? wi_ : w * w / 8.0;
+  const double m_ff = lp.rate > 0.0 ? m_load : m_est_;
+  double u = unsat::rig::servo_velocity(height_, m_ff, m_est_, lp.rate, e, integ_ + e * update->dt, w, wi, vmax_);
   // contact-stress floor: below the contact stress the platen never backs
   // off, so it cannot lose contact with the specimen
   const double floor = std::min(lp.target, prog_.seqs[std::min<int>(cur_seq_, prog_.seqs.size() - 1)].contact);
@@ -361,7 +373,7 @@ void FixServoHaversine::write_restart(FILE *fp) {
   double list[] = {1.0, started_ ? 1.0 : 0.0, t_, disp_, integ_, u_, double(cur_seq_), double(cur_cycle_),
                    double(cycles_done_), m_est_, prog_.q_start, err2_, double(err_n_), inertial_max_,
                    strain_load_start_, q_load_start_, last_[0], last_[1], last_[2], last_[3], last_[4], last_[5],
-                   rs[0], rs[1], rs[2], rs[3], rs[4], rs[5]};
+                   rs[0], rs[1], rs[2], rs[3], rs[4], rs[5], m_load_};
   if (comm->me == 0) {
     int size = sizeof list;
     fwrite(&size, sizeof(int), 1, fp);
@@ -386,4 +398,5 @@ void FixServoHaversine::restart(char *buf) {
   q_load_start_ = l[15];
   for (int k = 0; k < 6; ++k) last_[k] = l[16 + k];
   rec_.set_state({l[22], l[23], l[24], l[25], l[26], l[27]});
+  m_load_ = l[28];
 }

@@ -19,11 +19,14 @@
  * cyclic 90 % of the maximum axial stress); default 6 8 10 (the paper's).
  * Times: t_load 0.1 s, t_rest 0.9 s (T307), hold = t_rest, all multiplied by
  * time_scale (default 1; < 1 shortens a quasi-static run, docs/rig.md).
- * Control: u = (H0/M)(rate of q* + w e + wi integral of e), |u| <= vmax; M starts at
+ * Control: u = H0 (rate of q* / M_ff + (w e + wi integral of e) / M), |u| <= vmax,
+ * M_ff the loading-branch secant while q* rises, M otherwise; M starts at
  * modulus M0 [Pa] (default 50e6) and is re-estimated after every cycle
  *  (the larger of the loading secant and Mr; holds teach nothing);
- * w default 30 / t_load [1/s], wi default w^2/8 [1/s^2];
- * vmax default min(skin / (4 dt), 0.02 H0 / t_load), must be < skin / (2 dt).  Contact floor: while
+ * w default 30 / t_load [1/s], wi default w^2/8 [1/s^2]; with a specimen
+ * group the default w is capped at 0.3 / (H0 sqrt(rho_bulk / M)), the
+ * stress-wave time;
+ * vmax default min(skin / (4 dt), 0.1 H0 / t_load), must be < skin / (2 dt).  Contact floor: while
  * the deviator is below the contact stress the platen never backs off.
  * Per cycle (file PATH, and the global vector): peak and minimum deviator,
  * peak, permanent and recoverable strain, Mr = (q_max - q_min) / eps_r,
@@ -84,12 +87,13 @@ class FixServoHaversine : public Fix {
   double area_, height_, confining_;
   std::string cvar_;  // equal-style variable for the confining pressure, or empty
   int cvar_index_;
-  double m_est_, w_, wi_, vmax_;
+  double m_est_, m_load_, w_, wi_, vmax_;  // m_load_: loading-branch modulus (0: m_est_)
   bool w_set_, wi_set_, vmax_set_;
   double time_scale_;
   std::string specimen_, file_;
   FILE *fp_;
   double d_mean_, rho_mean_;  // specimen scale for the inertial number
+  double rho_bulk_;           // specimen mass / (area height), for the gain cap
 
   // state (restart)
   bool started_;

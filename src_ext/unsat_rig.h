@@ -133,16 +133,29 @@ struct Programme {
   }
 };
 
+/** Feedback gains that the specimen can follow: the error cannot be
+ *  corrected faster than a stress wave crosses the specimen, T = H sqrt(rho /
+ *  M) (H height [m], rho bulk density [kg/m^3], M axial modulus [Pa]), so the
+ *  proportional gain is capped at 0.3 / T [1/s] (docs/rig.md); the integral
+ *  gain follows as w^2 / 8 unless given.  rho <= 0: no cap. */
+inline double servo_gain_cap(double w, double H, double rho, double M) {
+  if (!(rho > 0.0) || !(M > 0.0) || !(H > 0.0)) return w;
+  const double T = H * std::sqrt(rho / M);
+  return std::min(w, 0.3 / T);
+}
+
 /** The platen's compression velocity [m/s] (positive shortens the
- *  specimen): feed-forward of the target's rate through the estimated
- *  stiffness plus proportional-integral feedback,
- *    u = (H / M) (rate + w e + wi integral of e dt),  |u| <= vmax,
- *  H the specimen height [m], M the estimated axial modulus [Pa], e the
- *  stress error target - measured [Pa], w [1/s] and wi [1/s^2] the gains
- *  (docs/rig.md).  With M exact the error decays as exp(-w t). */
-inline double servo_velocity(double H, double M, double rate, double e, double integ, double w, double wi,
-                             double vmax) {
-  const double u = H / M * (rate + w * e + wi * integ);
+ *  specimen): feed-forward of the target's rate through the specimen's
+ *  stiffness on the current branch, plus proportional-integral feedback,
+ *    u = H (rate / M_ff + (w e + wi integral of e dt) / M_fb),  |u| <= vmax,
+ *  H the specimen height [m], M_ff the axial modulus of the branch the
+ *  target is on (loading or unloading) and M_fb the one the feedback is
+ *  scaled with [Pa], e the stress error target - measured [Pa], w [1/s] and
+ *  wi [1/s^2] the gains (docs/rig.md).  With exact moduli the error decays
+ *  as exp(-w t). */
+inline double servo_velocity(double H, double M_ff, double M_fb, double rate, double e, double integ, double w,
+                             double wi, double vmax) {
+  const double u = H * (rate / M_ff + (w * e + wi * integ) / M_fb);
   return std::max(-vmax, std::min(vmax, u));
 }
 

@@ -239,11 +239,21 @@ TEST(Rig, ServoOnLinearSpring) {
     const LoadPoint lp = p.at(k * dt);
     const double e = lp.target - M * strain;
     integ += e * dt;
-    const double u = servo_velocity(H, M, lp.rate, e, integ, w, wi, 1.0);
+    const double u = servo_velocity(H, M, M, lp.rate, e, integ, w, wi, 1.0);
     strain += u * dt / H;
     if (k * dt > 0.05) worst = std::max(worst, std::fabs(e));
   }
   EXPECT_LT(worst, 0.01 * p.seqs[0].cyclic);  // explicit-step lag only
-  EXPECT_DOUBLE_EQ(servo_velocity(H, M, 1e12, 0, 0, w, wi, 0.3), 0.3);
-  EXPECT_DOUBLE_EQ(servo_velocity(H, M, -1e12, 0, 0, w, wi, 0.3), -0.3);
+  // a softer loading branch (plastic strain): the feed-forward on the
+  // loading modulus alone makes u exactly H rate / M_load
+  EXPECT_DOUBLE_EQ(servo_velocity(H, 0.5 * M, M, 1e5, 0, 0, w, wi, 1.0), H * 1e5 / (0.5 * M));
+  EXPECT_DOUBLE_EQ(servo_velocity(H, M, M, 1e12, 0, 0, w, wi, 0.3), 0.3);
+  EXPECT_DOUBLE_EQ(servo_velocity(H, M, M, -1e12, 0, 0, w, wi, 0.3), -0.3);
+}
+
+TEST(Rig, ServoGainCap) {
+  // H = 20 mm, rho = 1600 kg/m^3, M = 4 MPa: wave time 0.4 ms, cap 750 1/s
+  EXPECT_NEAR(servo_gain_cap(6000.0, 0.02, 1600.0, 4e6), 0.3 / (0.02 * std::sqrt(1600.0 / 4e6)), 1e-9);
+  EXPECT_DOUBLE_EQ(servo_gain_cap(100.0, 0.02, 1600.0, 4e6), 100.0);  // below the cap: unchanged
+  EXPECT_DOUBLE_EQ(servo_gain_cap(6000.0, 0.02, 0.0, 4e6), 6000.0);   // no specimen: no cap
 }
