@@ -481,11 +481,7 @@ double FixMembraneFlexible::compute_vector(int index) {
 void FixMembraneFlexible::write_restart(FILE *fp) {
   double list[16] = {1.0, static_cast<double>(tag0_), static_cast<double>(grid_.nt), static_cast<double>(grid_.nz),
                      d_, L_ring_, L_diag_, zref_bot_, zref_top_, have_ref_ ? 1.0 : 0.0, v_ref_, xc_, yc_, R_, zlo_, zhi_};
-  if (comm->me == 0) {
-    int size = sizeof list;
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof list, 1, fp);
-  }
+  unsat::write_restart_doubles(fp, comm->me, list, 16);
 }
 
 void FixMembraneFlexible::restart(char *buf) {

@@ -374,11 +374,7 @@ void FixServoHaversine::write_restart(FILE *fp) {
                    double(cycles_done_), m_est_, prog_.q_start, err2_, double(err_n_), inertial_max_,
                    strain_load_start_, q_load_start_, last_[0], last_[1], last_[2], last_[3], last_[4], last_[5],
                    rs[0], rs[1], rs[2], rs[3], rs[4], rs[5], m_load_};
-  if (comm->me == 0) {
-    int size = sizeof list;
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof list, 1, fp);
-  }
+  unsat::write_restart_doubles(fp, comm->me, list, static_cast<int>(sizeof list / sizeof list[0]));
 }
 
 void FixServoHaversine::restart(char *buf) {

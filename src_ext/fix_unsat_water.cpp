@@ -364,12 +364,8 @@ double FixUnsatWater::compute_vector(int n) {
 }
 
 void FixUnsatWater::write_restart(FILE *fp) {
-  if (comm->me == 0) {
-    double list[2] = {have_w0_ ? 1.0 : 0.0, w0_};
-    int size = sizeof(list);
-    fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 2, fp);
-  }
+  const double list[2] = {have_w0_ ? 1.0 : 0.0, w0_};
+  unsat::write_restart_doubles(fp, comm->me, list, 2);
 }
 
 void FixUnsatWater::restart(char *buf) {

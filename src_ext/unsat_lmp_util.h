@@ -9,6 +9,7 @@
 #include <mpi.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <initializer_list>
@@ -80,6 +81,15 @@ class Args {
   int narg_;
   char **arg_;
 };
+
+/** A fix's global restart record: the byte count, then n doubles, written
+ *  by rank 0 (LIGGGHTS' Fix::write_restart layout). */
+inline void write_restart_doubles(FILE *fp, int me, const double *list, int n) {
+  if (me != 0) return;
+  const int size = n * static_cast<int>(sizeof(double));
+  fwrite(&size, sizeof(int), 1, fp);
+  fwrite(list, sizeof(double), n, fp);
+}
 
 /** Sum exact accumulators over all ranks, in one collective: the result
  *  is the same on any decomposition when every term was added to an
