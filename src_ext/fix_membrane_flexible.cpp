@@ -203,6 +203,7 @@ void FixMembraneFlexible::build() {
 }
 
 int FixMembraneFlexible::ball_index(int i) const {
+  if (!(atom->mask[i] & groupbit)) return -1;
   const int k = atom->tag[i] - tag0_ - 1;
   return (k >= 0 && k < grid_.nt * grid_.nz) ? k : -1;
 }
@@ -238,16 +239,24 @@ double FixMembraneFlexible::pressure_now() {
   return p;
 }
 
-/* Mean z of the attach groups now, minus at the first run: the end rings'
- * shift.  Exact sums: the same on any number of ranks. */
-void FixMembraneFlexible::attach_shift(double &dz_bottom, double &dz_top) {
-  unsat::ExactSum s[4];
+/* The per-step collective, once per step in post_integrate (positions do
+ * not change again before post_force): the attach groups' mean z now,
+ * minus at the first run (the end rings' shift), and the balls' mean radius
+ * for the inner-envelope factor.  Exact sums: the same on any number of
+ * ranks. */
+void FixMembraneFlexible::step_collective(double &dz_bottom, double &dz_top) {
+  unsat::ExactSum s[6];
   const int bb = ig_bot_ >= 0 ? group->bitmask[ig_bot_] : 0, bt = ig_top_ >= 0 ? group->bitmask[ig_top_] : 0;
+  double **x = atom->x;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (atom->mask[i] & bb) { s[0].add(atom->x[i][2]); s[1].add(1.0); }
-    if (atom->mask[i] & bt) { s[2].add(atom->x[i][2]); s[3].add(1.0); }
+    if (atom->mask[i] & bb) { s[0].add(x[i][2]); s[1].add(1.0); }
+    if (atom->mask[i] & bt) { s[2].add(x[i][2]); s[3].add(1.0); }
+    if (envelope_ && ball_index(i) >= 0) {
+      s[4].add(std::sqrt((x[i][0] - xc_) * (x[i][0] - xc_) + (x[i][1] - yc_) * (x[i][1] - yc_)));
+      s[5].add(1.0);
+    }
   }
-  if (bb || bt) unsat::sum_exact({&s[0], &s[1], &s[2], &s[3]}, world);
+  if (bb || bt || envelope_) unsat::sum_exact({&s[0], &s[1], &s[2], &s[3], &s[4], &s[5]}, world);
   const double zb = s[1].value() > 0 ? s[0].value() / s[1].value() : 0.0;
   const double zt = s[3].value() > 0 ? s[2].value() / s[3].value() : 0.0;
   if ((bb && !(s[1].value() > 0)) || (bt && !(s[3].value() > 0)))
@@ -258,13 +267,14 @@ void FixMembraneFlexible::attach_shift(double &dz_bottom, double &dz_top) {
   }
   dz_bottom = bb ? zb - zref_bot_ : 0.0;
   dz_top = bt ? zt - zref_top_ : 0.0;
+  envelope_factor_ = envelope_ ? unsat::rig::inner_envelope_factor(s[4].value() / s[5].value(), d_) : 1.0;
 }
 
 void FixMembraneFlexible::setup(int vflag) {
   // every ball must be present (lost balls open the membrane)
   int mine = 0;
   for (int i = 0; i < atom->nlocal; ++i)
-    if ((atom->mask[i] & groupbit) && ball_index(i) >= 0) ++mine;
+    if (ball_index(i) >= 0) ++mine;
   int total = 0;
   MPI_Allreduce(&mine, &total, 1, MPI_INT, MPI_SUM, world);
   const int n = grid_.nt * grid_.nz;
@@ -285,7 +295,6 @@ void FixMembraneFlexible::initial_integrate(int) {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const double *m = atom->rmass;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt;
@@ -301,11 +310,10 @@ void FixMembraneFlexible::initial_integrate(int) {
  * sides): x, y stay on the cylinder R + d/2, z moves with the platen. */
 void FixMembraneFlexible::post_integrate() {
   double dzb = 0.0, dzt = 0.0;
-  attach_shift(dzb, dzt);
+  step_collective(dzb, dzt);
   const double rm = R_ + 0.5 * d_;
   const double step = 2.0 * unsat::rig::kPiRig / grid_.nt;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt, ii = k % grid_.nt;
@@ -325,22 +333,8 @@ void FixMembraneFlexible::post_force(int) {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   carried_fn_.clear();
   carried_area_.clear();
-  // the balls' mean radius (exact sums: the same on any number of ranks)
-  // for the inner-envelope factor
-  double c = 1.0;
-  if (envelope_) {
-    unsat::ExactSum rs, n;
-    for (int i = 0; i < atom->nlocal; ++i)
-      if ((atom->mask[i] & groupbit) && ball_index(i) >= 0) {
-        rs.add(std::sqrt((x[i][0] - xc_) * (x[i][0] - xc_) + (x[i][1] - yc_) * (x[i][1] - yc_)));
-        n.add(1.0);
-      }
-    unsat::sum_exact({&rs, &n}, world);
-    c = unsat::rig::inner_envelope_factor(rs.value() / n.value(), d_);
-  }
-  envelope_factor_ = c;
+  const double c = envelope_factor_;  // from this step's post_integrate (or setup)
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt, ii = k % grid_.nt;
@@ -400,7 +394,6 @@ void FixMembraneFlexible::final_integrate() {
   double **v = atom->v, **f = atom->f;
   const double *m = atom->rmass;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt;
@@ -415,7 +408,6 @@ void FixMembraneFlexible::gather_positions(std::vector<Vec3> &xs) {
   const int n = grid_.nt * grid_.nz;
   std::vector<double> mine;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & groupbit)) continue;
     const int k = ball_index(i);
     if (k < 0) continue;
     mine.push_back(k);

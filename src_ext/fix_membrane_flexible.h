@@ -74,9 +74,9 @@ class FixMembraneFlexible : public Fix {
 
  private:
   void build();
-  int ball_index(int i) const;  // grid index of local atom i, -1 if not a ball
+  int ball_index(int i) const;  // grid index of local atom i, -1 if not one of the fix's balls
   double pressure_now();
-  void attach_shift(double &dz_bottom, double &dz_top);
+  void step_collective(double &dz_bottom, double &dz_top);
   void gather_positions(std::vector<unsat::rig::Vec3> &x);
 
   unsat::rig::MembraneGrid grid_;
@@ -102,7 +102,7 @@ class FixMembraneFlexible : public Fix {
   double p_now_;
   double slack_;                   // links pull beyond L0 (1 + slack)
   bool envelope_;                  // pressure on the inner envelope (default) or the centre surface
-  double envelope_factor_;
+  double envelope_factor_;        // c of this step (step_collective)
   unsat::ExactSum carried_fn_, carried_area_;  // this step, rank-local; summed at output
   bigint cached_step_;
   double out_[NOUT];
