@@ -140,6 +140,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       }
     }
   }
+  m_load_ = m_est_;  // no cycle yet: both branches start at the modulus guess
   if (!w_set_) w_ = 30.0 / prog_.t_load;
   if (!wi_set_) wi_ = w_ * w_ / 8.0;
 
@@ -274,7 +275,8 @@ void FixServoHaversine::finish_cycle() {
   // secant full of plastic strain is far below it and would make the gain
   // unstable on reloading).  Only from a cycle with a real stress change.
   const double dq = r.stress_max - q_load_start_;
-  const double m = std::max(dq / (r.strain_max - strain_load_start_), r.mr);
+  const double sec = dq / (r.strain_max - strain_load_start_);  // loading secant
+  const double m = std::max(sec, r.mr);
   if (std::isfinite(m) && m > 0.0 && dq > 0.2 * s.cyclic && s.cyclic > 0.0) {
     const double m_new = std::max(0.1 * m_est_, std::min(10.0 * m_est_, m));
     // an integral built up under a wrong stiffness is stale with the new one
@@ -282,7 +284,6 @@ void FixServoHaversine::finish_cycle() {
     m_est_ = m_new;
     // the loading branch's own secant (softer when the cycle adds plastic
     // strain) drives the feed-forward while the target rises
-    const double sec = dq / (r.strain_max - strain_load_start_);
     m_load_ = (std::isfinite(sec) && sec > 0.0) ? std::max(0.2 * m_est_, std::min(m_est_, sec)) : m_est_;
   }
   if (fp_)
@@ -330,14 +331,13 @@ void FixServoHaversine::control(bool advance) {
   }
   // gains capped by the stress-wave time of the specimen (with its stiffness now)
   // (a bandwidth the user gave is taken as it is)
-  const double m_load = m_load_ > 0.0 ? m_load_ : m_est_;
-  const double w = w_set_ ? w_ : unsat::rig::servo_gain_cap(w_, height_, rho_bulk_, m_load);
+  const double w = w_set_ ? w_ : unsat::rig::servo_gain_cap(w_, height_, rho_bulk_, m_load_);
   const double wi = wi_set_ ? wi_ : w * w / 8.0;
-  const double m_ff = lp.rate > 0.0 ? m_load : m_est_;
+  const double m_ff = lp.rate > 0.0 ? m_load_ : m_est_;
   double u = unsat::rig::servo_velocity(height_, m_ff, m_est_, lp.rate, e, integ_ + e * update->dt, w, wi, vmax_);
   // contact-stress floor: below the contact stress the platen never backs
   // off, so it cannot lose contact with the specimen
-  const double floor = std::min(lp.target, prog_.seqs[std::min<int>(cur_seq_, prog_.seqs.size() - 1)].contact);
+  const double floor = std::min(lp.target, prog_.seqs[cur_seq_].contact);
   const bool floored = q_ < floor && u < 0.0;
   if (floored) u = 0.0;
   if (std::fabs(u) < vmax_ && !floored) integ_ += e * update->dt;  // no integral wind-up at a limit
@@ -345,14 +345,13 @@ void FixServoHaversine::control(bool advance) {
 }
 
 double FixServoHaversine::compute_vector(int k) {
-  const unsat::rig::LoadPoint lp = prog_.at(t_);
   switch (k) {
     case 0: return q_target_;
     case 1: return q_;
     case 2: return sigma_;
     case 3: return disp_ / height_;
     case 4: return u_;
-    case 5: return prog_.seqs[std::min<int>(cur_seq_, prog_.seqs.size() - 1)].id;
+    case 5: return prog_.seqs[cur_seq_].id;
     case 6: return cur_cycle_;
     case 7: return cycles_done_;
     case 8: return last_[0];
@@ -362,7 +361,7 @@ double FixServoHaversine::compute_vector(int k) {
     case 12: return last_[4];
     case 13: return inertial_;
     case 14: return m_est_;
-    case 15: return lp.done ? 1.0 : 0.0;
+    case 15: return prog_.at(t_).done ? 1.0 : 0.0;
     case 16: return prog_.duration();
     default: return 0.0;
   }

@@ -87,7 +87,7 @@ class FixServoHaversine : public Fix {
   double area_, height_, confining_;
   std::string cvar_;  // equal-style variable for the confining pressure, or empty
   int cvar_index_;
-  double m_est_, m_load_, w_, wi_, vmax_;  // m_load_: loading-branch modulus (0: m_est_)
+  double m_est_, m_load_, w_, wi_, vmax_;  // m_load_: loading-branch modulus
   bool w_set_, wi_set_, vmax_set_;
   double time_scale_;
   std::string specimen_, file_;
