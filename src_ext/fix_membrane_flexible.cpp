@@ -33,7 +33,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
       pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
-      p_now_(0), slack_(0.0), envelope_(true), envelope_factor_(1.0), cached_step_(-1) {
+      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool have_cyl = false, have_p = false, have_k = false;
@@ -76,6 +76,14 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(key, "link_slack") == 0) {
       slack_ = a.nonnegative(iarg, 0, "a slack strain >= 0 before the links pull");
       iarg += 2;
+    } else if (strcmp(key, "link_stop") == 0) {
+      stop_ratio_ = a.real(iarg, 0, "a stop stretch ratio > 1 (L_stop / nominal link length)");
+      if (!(stop_ratio_ > 1.0)) a.fail(std::string("keyword 'link_stop' expects a stop stretch ratio > 1, got '") + arg[iarg + 1] + "'");
+      iarg += 2;
+    } else if (strcmp(key, "stop_stiffness") == 0) {
+      k_stop_ = a.nonnegative(iarg, 0, "a stop stiffness >= 0 in N/m (0: no stop)");
+      k_stop_set_ = true;
+      iarg += 2;
     } else if (strcmp(key, "envelope") == 0) {
       envelope_ = a.yesno(iarg);
       iarg += 2;
@@ -90,7 +98,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     } else {
       a.fail(std::string("unknown keyword '") + key +
              "' (expected cylinder, type, pressure, link_stiffness, ball_diameter, specimen, density, damping, "
-             "link_compression, link_slack, envelope, attach_bottom or attach_top)");
+             "link_compression, link_slack, link_stop, stop_stiffness, envelope, attach_bottom or attach_top)");
     }
   }
   if (!have_cyl) a.fail("keyword 'cylinder xc yc R zlo zhi' is required");
@@ -100,6 +108,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
   if (!(d_ > 0.0) && specimen_.empty())
     a.fail("give 'ball_diameter' or 'specimen GROUP' (the default diameter is the specimen's smallest)");
   if (!atom->radius_flag || !atom->rmass_flag) a.fail("needs atom_style granular (radius and mass per atom)");
+  if (!(stop_ratio_ > 1.0 + slack_)) a.fail("keyword 'link_stop' expects a stop ratio above 1 + link_slack");
 
   vector_flag = 1;
   size_vector = NOUT;
@@ -222,12 +231,24 @@ void FixMembraneFlexible::init() {
   if ((!attach_bot_.empty() && ig_bot_ < 0) || (!attach_top_.empty() && ig_top_ < 0))
     error->all(FLERR, (std::string(kStyle) + ": an attach group no longer exists").c_str());
   // explicit integration of the links: dt well below the period of one ball on its links
+  // (a ball on six links k has the period 2 pi sqrt(m / 6k); tcrit = 2 sqrt(m / 6k))
   const double m = rho_ * 4.0 / 3.0 * unsat::rig::kPiRig * std::pow(0.5 * d_, 3);
+  const double dt = update->dt;
   const double tcrit = 2.0 * std::sqrt(m / (6.0 * k_link_));
-  if (comm->me == 0 && update->dt > 0.2 * tcrit) {
+  if (comm->me == 0 && dt > 0.2 * tcrit) {
     char w[256];
-    snprintf(w, sizeof w, "%s: time step %g s is more than 0.2 x the link stability limit %g s", kStyle, update->dt, tcrit);
+    snprintf(w, sizeof w, "%s: time step %g s is more than 0.2 x the link stability limit %g s", kStyle, dt, tcrit);
     error->warning(FLERR, w);
+  }
+  // the link stop: by default the stiffest stop that stays well inside the
+  // explicit stability limit, dt = 0.1 x 2 sqrt(m / 6 (k + k_stop))
+  const double k_total_max = 0.04 * m / (6.0 * dt * dt);
+  if (!k_stop_set_) k_stop_ = std::max(0.0, k_total_max - k_link_);
+  else if (k_stop_ + k_link_ > 6.25 * k_total_max) {  // dt > 0.25 x tcrit of the stopped links
+    char w[320];
+    snprintf(w, sizeof w, "%s: keyword 'stop_stiffness' expects a stiffness below %g N/m for this time step "
+             "(dt <= 0.25 x 2 sqrt(m / 6 (k + k_stop))), got %g", kStyle, 6.25 * k_total_max - k_link_, k_stop_);
+    error->all(FLERR, w);
   }
 }
 
@@ -377,7 +398,8 @@ void FixMembraneFlexible::post_force(int) {
     for (int q = 0; q < 6; ++q) {
       if (!present[q]) continue;
       const double L0 = ((q == 0 || q == 3) ? L_ring_ : L_diag_) * (1.0 + slack_);
-      const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_);
+      const double Lstop = ((q == 0 || q == 3) ? L_ring_ : L_diag_) * stop_ratio_;
+      const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_, Lstop, k_stop_);
       for (int c = 0; c < 3; ++c) F[c] += fl[c];
     }
     for (int c = 0; c < 3; ++c) {

@@ -101,6 +101,9 @@ class FixMembraneFlexible : public Fix {
   double dtv_, dtf_;
   double p_now_;
   double slack_;                   // links pull beyond L0 (1 + slack)
+  double stop_ratio_;              // link stop at this x the nominal length [-]
+  double k_stop_;                  // stop stiffness [N/m] (0 until init: default)
+  bool k_stop_set_;
   bool envelope_;                  // pressure on the inner envelope (default) or the centre surface
   double envelope_factor_;        // c of this step (step_collective)
   unsat::ExactSum carried_fn_, carried_area_;  // this step, rank-local; summed at output

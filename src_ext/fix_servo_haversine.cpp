@@ -32,7 +32,10 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       wi_(0), vmax_(0), w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0),
       rho_mean_(0), rho_bulk_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
       q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
-      q_load_start_(0) {
+      q_load_start_(0), gain_(1.0), terminated_(false), cycled_(false), strain_cyc0_(0.0), perm_total_(0.0) {
+  peak_control_ = true;
+  max_perm_ = 0.05;
+  strain_offset_ = 0.0;
   for (int k = 0; k < 6; ++k) last_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool custom = false;
@@ -96,6 +99,15 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       vmax_ = a.positive(iarg, 0, "a velocity limit > 0 in m/s");
       vmax_set_ = true;
       iarg += 2;
+    } else if (strcmp(key, "peak_control") == 0) {
+      peak_control_ = a.yesno(iarg);
+      iarg += 2;
+    } else if (strcmp(key, "max_strain") == 0) {
+      max_perm_ = a.positive(iarg, 0, "a total permanent axial strain limit > 0 (T307: 0.05)");
+      iarg += 2;
+    } else if (strcmp(key, "strain_offset") == 0) {
+      strain_offset_ = a.real(iarg, 0, "the permanent axial strain of earlier stages (a number)");
+      iarg += 2;
     } else if (strcmp(key, "specimen") == 0) {
       specimen_ = a.word(iarg, 0, "a group ID");
       if (group->find(specimen_.c_str()) < 0) a.fail("keyword 'specimen': group '" + specimen_ + "' does not exist");
@@ -106,7 +118,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
     } else {
       a.fail(std::string("unknown keyword '") + key +
              "' (expected area, height, sequence, custom, cycles, t_load, t_rest, hold, time_scale, confining, "
-             "modulus, bandwidth, integral, vmax, specimen or file)");
+             "modulus, bandwidth, integral, vmax, peak_control, max_strain, strain_offset, specimen or file)");
     }
   }
   if (!(area_ > 0.0)) a.fail("keyword 'area' (specimen cross-section in m^2) is required");
@@ -132,7 +144,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       const unsat::rig::Sequence s = unsat::rig::t307_sequence(id);
       prog_.seqs.push_back(s);
       prog_.cycles.push_back(cycles_ > 0 ? cycles_ : s.cycles);
-      if (comm->me == 0 && std::fabs(s.confining - confining_) > 1e-6 * s.confining) {
+      if (comm->me == 0 && cvar_.empty() && std::fabs(s.confining - confining_) > 1e-6 * s.confining) {
         char m[256];
         snprintf(m, sizeof m, "%s: T307 sequence %d is at %g Pa confining, the fix's 'confining' is %g Pa", kStyle, id,
                  s.confining, confining_);
@@ -150,7 +162,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
     fprintf(fp_,
             "# fix servo/haversine %s: one line per loading cycle (SI units; strains compression +)\n"
             "# seq cycle time_s q_max_Pa q_min_Pa strain_max strain_perm strain_rec Mr_Pa peak_err rms_err "
-            "inertial_max\n",
+            "inertial_max peak_gain perm_total\n",
             id);
     fflush(fp_);
   }
@@ -286,9 +298,26 @@ void FixServoHaversine::finish_cycle() {
     // strain) drives the feed-forward while the target rises
     m_load_ = (std::isfinite(sec) && sec > 0.0) ? std::max(0.2 * m_est_, std::min(m_est_, sec)) : m_est_;
   }
+  // AASHTO T307: the test stops when the total permanent axial strain passes
+  // the limit (5 %); the platen then holds the contact stress
+  // (counted from the start of the first cycle: the seating hold before it
+  // is not cyclic loading; strain_offset carries the conditioning's)
+  perm_total_ = r.strain_end - strain_cyc0_ + strain_offset_;
   if (fp_)
-    fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g\n", s.id, cur_cycle_, t_, r.stress_max,
-            r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5]);
+    fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g %.6g %.9g\n", s.id, cur_cycle_, t_, r.stress_max,
+            r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5], gain_, perm_total_);
+  // peak control: the next cycle's command amplitude (docs/rig.md)
+  // (not from a sequence's first cycle: it starts from the hold's state and
+  // is not repeated by the cycles after it)
+  if (peak_control_ && cur_cycle_ > 1) gain_ = unsat::rig::peak_gain_update(gain_, s.cyclic, r.stress_max - s.contact);
+  if (!terminated_ && perm_total_ > max_perm_) {
+    terminated_ = true;
+    char m[256];
+    snprintf(m, sizeof m, "%s: total permanent axial strain %.4g > max_strain %.4g after sequence %d cycle %d: test terminated (T307)",
+             kStyle, perm_total_, max_perm_, s.id, cur_cycle_);
+    if (comm->me == 0) error->warning(FLERR, m);
+    if (fp_) fprintf(fp_, "# terminated: total permanent axial strain %.6g > %.6g\n", perm_total_, max_perm_);
+  }
   if (fp_) fflush(fp_);
 }
 
@@ -302,13 +331,28 @@ void FixServoHaversine::control(bool advance) {
   const double conf = confining_now();
   q_ = sigma_ - conf;
   const double strain = disp_ / height_;
-  const unsat::rig::LoadPoint lp = prog_.at(t_);
+  unsat::rig::LoadPoint lp = prog_.at(t_);
+  // after a T307 stop the platen holds the contact stress: no more cycles
+  const auto hold_contact = [this](unsat::rig::LoadPoint &p) {
+    p.seq = cur_seq_;
+    p.cycle = 0;
+    p.done = true;
+    p.target = prog_.seqs[cur_seq_].contact;
+    p.rate = 0.0;
+  };
+  if (terminated_) hold_contact(lp);
   // cycle bookkeeping
   if (advance && (lp.seq != cur_seq_ || lp.cycle != cur_cycle_ || lp.done)) {
     if (cur_cycle_ > 0 && rec_.samples() > 0) finish_cycle();
+    if (terminated_) hold_contact(lp);  // this cycle's end may have stopped the test
     cur_seq_ = lp.seq;
     cur_cycle_ = lp.done ? 0 : lp.cycle;
     if (cur_cycle_ > 0) {
+      if (!cycled_) {
+        cycled_ = true;
+        strain_cyc0_ = strain;
+        perm_total_ = strain_offset_;
+      }
       rec_.start(strain);
       err2_ = 0.0;
       err_n_ = 0;
@@ -318,7 +362,15 @@ void FixServoHaversine::control(bool advance) {
     }
   }
   q_target_ = lp.target;
-  const double e = lp.target - q_;
+  const double e = lp.target - q_;  // error against the target (reported)
+  // the feedback follows the peak-controlled command during cycles
+  double cmd = lp.target, cmd_rate = lp.rate;
+  if (peak_control_ && cur_cycle_ > 0) {
+    const double c = prog_.seqs[cur_seq_].contact;
+    cmd = c + gain_ * (lp.target - c);
+    cmd_rate = gain_ * lp.rate;
+  }
+  const double ec = cmd - q_;
   // inertial number I = (strain rate) d / sqrt(p / rho), p the mean stress
   const double p = (sigma_ + 2.0 * conf) / 3.0;
   inertial_ = (p > 0.0 && rho_mean_ > 0.0) ? std::fabs(u_) / height_ * d_mean_ / std::sqrt(p / rho_mean_) : 0.0;
@@ -333,14 +385,14 @@ void FixServoHaversine::control(bool advance) {
   // (a bandwidth the user gave is taken as it is)
   const double w = w_set_ ? w_ : unsat::rig::servo_gain_cap(w_, height_, rho_bulk_, m_load_);
   const double wi = wi_set_ ? wi_ : w * w / 8.0;
-  const double m_ff = lp.rate > 0.0 ? m_load_ : m_est_;
-  double u = unsat::rig::servo_velocity(height_, m_ff, m_est_, lp.rate, e, integ_ + e * update->dt, w, wi, vmax_);
+  const double m_ff = cmd_rate > 0.0 ? m_load_ : m_est_;
+  double u = unsat::rig::servo_velocity(height_, m_ff, m_est_, cmd_rate, ec, integ_ + ec * update->dt, w, wi, vmax_);
   // contact-stress floor: below the contact stress the platen never backs
   // off, so it cannot lose contact with the specimen
   const double floor = std::min(lp.target, prog_.seqs[cur_seq_].contact);
   const bool floored = q_ < floor && u < 0.0;
   if (floored) u = 0.0;
-  if (std::fabs(u) < vmax_ && !floored) integ_ += e * update->dt;  // no integral wind-up at a limit
+  if (std::fabs(u) < vmax_ && !floored) integ_ += ec * update->dt;  // no integral wind-up at a limit
   u_ = u;
 }
 
@@ -361,24 +413,28 @@ double FixServoHaversine::compute_vector(int k) {
     case 12: return last_[4];
     case 13: return inertial_;
     case 14: return m_est_;
-    case 15: return prog_.at(t_).done ? 1.0 : 0.0;
+    case 15: return (terminated_ || prog_.at(t_).done) ? 1.0 : 0.0;
     case 16: return prog_.duration();
+    case 17: return gain_;
+    case 18: return terminated_ ? 1.0 : 0.0;
+    case 19: return cycled_ ? perm_total_ : strain_offset_;
     default: return 0.0;
   }
 }
 
 void FixServoHaversine::write_restart(FILE *fp) {
   const std::array<double, 6> rs = rec_.state();
-  double list[] = {1.0, started_ ? 1.0 : 0.0, t_, disp_, integ_, u_, double(cur_seq_), double(cur_cycle_),
+  double list[] = {2.0, started_ ? 1.0 : 0.0, t_, disp_, integ_, u_, double(cur_seq_), double(cur_cycle_),
                    double(cycles_done_), m_est_, prog_.q_start, err2_, double(err_n_), inertial_max_,
                    strain_load_start_, q_load_start_, last_[0], last_[1], last_[2], last_[3], last_[4], last_[5],
-                   rs[0], rs[1], rs[2], rs[3], rs[4], rs[5], m_load_};
+                   rs[0], rs[1], rs[2], rs[3], rs[4], rs[5], m_load_, gain_,
+                   terminated_ ? 1.0 : 0.0, cycled_ ? 1.0 : 0.0, strain_cyc0_, perm_total_};
   unsat::write_restart_doubles(fp, comm->me, list, static_cast<int>(sizeof list / sizeof list[0]));
 }
 
 void FixServoHaversine::restart(char *buf) {
   const double *l = reinterpret_cast<double *>(buf);
-  if (l[0] != 1.0) error->all(FLERR, (std::string(kStyle) + ": restart data of an unknown version").c_str());
+  if (l[0] != 2.0) error->all(FLERR, (std::string(kStyle) + ": restart data of an unknown version (written by another build)").c_str());
   started_ = l[1] != 0.0;
   t_ = l[2]; disp_ = l[3]; integ_ = l[4]; u_ = l[5];
   cur_seq_ = static_cast<int>(l[6]);
@@ -394,4 +450,9 @@ void FixServoHaversine::restart(char *buf) {
   for (int k = 0; k < 6; ++k) last_[k] = l[16 + k];
   rec_.set_state({l[22], l[23], l[24], l[25], l[26], l[27]});
   m_load_ = l[28];
+  gain_ = l[29];
+  terminated_ = l[30] != 0.0;
+  cycled_ = l[31] != 0.0;
+  strain_cyc0_ = l[32];
+  perm_total_ = l[33];
 }

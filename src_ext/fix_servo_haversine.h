@@ -72,7 +72,7 @@ class FixServoHaversine : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 17 };
+  enum { NOUT = 20 };
 
  private:
   double measure();
@@ -90,6 +90,9 @@ class FixServoHaversine : public Fix {
   double m_est_, m_load_, w_, wi_, vmax_;  // m_load_: loading-branch modulus
   bool w_set_, wi_set_, vmax_set_;
   double time_scale_;
+  bool peak_control_;     // amplitude compensation (unsat::rig::peak_gain_update)
+  double max_perm_;       // T307 stop: total permanent strain above this [-]
+  double strain_offset_;  // permanent strain of earlier stages (conditioning) [-]
   std::string specimen_, file_;
   FILE *fp_;
   double d_mean_, rho_mean_;  // specimen scale for the inertial number
@@ -108,6 +111,11 @@ class FixServoHaversine : public Fix {
   int err_n_;
   double last_[6];     // Mr, eps_r, eps_perm, peak err, rms err, inertial max
   double strain_load_start_, q_load_start_;
+  double gain_;        // peak-control gain g [-]
+  bool terminated_;    // the T307 permanent-strain limit was passed
+  bool cycled_;        // the first cycle has started
+  double strain_cyc0_; // strain at the start of the first cycle [-]
+  double perm_total_;  // permanent strain for T307: since the first cycle + strain_offset [-]
 };
 
 }  // namespace LAMMPS_NS

@@ -159,6 +159,22 @@ inline double servo_velocity(double H, double M_ff, double M_fb, double rate, do
   return std::max(-vmax, std::min(vmax, u));
 }
 
+/** Peak (amplitude) compensation, as servo-hydraulic testers do it ("peak
+ *  control"): the feedback loop follows the command
+ *    q_cmd = contact + g (q* - contact),
+ *  and after each cycle the gain g [-] is corrected by the ratio of the
+ *  target cyclic amplitude to the achieved one (peak - contact stress) [Pa]:
+ *    g' = g (1 + relax (target / achieved - 1)),  0.5 <= g' <= 2.
+ *  On a repeatable (linear) specimen the peak error shrinks by the factor
+ *  1 - relax per cycle (docs/rig.md, "Peak control").  A cycle whose
+ *  achieved amplitude is below a fifth of the target (lost contact,
+ *  failure) leaves g as it is. */
+inline double peak_gain_update(double g, double target_amp, double achieved_amp, double relax = 0.8) {
+  if (!(target_amp > 0.0) || !(achieved_amp > 0.2 * target_amp) || !std::isfinite(achieved_amp)) return g;
+  const double gn = g * (1.0 + relax * (target_amp / achieved_amp - 1.0));
+  return std::max(0.5, std::min(2.0, gn));
+}
+
 /** What one loading cycle gives ([T307] Sec. 10; [PH] Sec. 3). */
 struct CycleResult {
   double stress_max, stress_min;  // measured axial stress, Pa
@@ -344,12 +360,18 @@ inline Vec3 vertex_area_from_ring(const Vec3 &v, const Vec3 *n, const bool *pres
 /** Force on ball a from an elastic link to ball b: k (L - L0) along a->b
  *  (stiffness k [N/m], rest length L0 [m]); with compression = false the
  *  link is slack when shorter than L0 (a rubber membrane buckles rather
- *  than carry hoop compression; docs/rig.md). */
-inline Vec3 link_force(const Vec3 &a, const Vec3 &b, double L0, double k, bool compression) {
+ *  than carry hoop compression; docs/rig.md).  Beyond the stop length
+ *  L_stop [m] a second, stiff spring k_stop [N/m] adds k_stop (L - L_stop):
+ *  the net stays soft for the specimen's bulging but no grain can push two
+ *  balls apart and slip through (docs/rig.md, "Link stop"). */
+inline Vec3 link_force(const Vec3 &a, const Vec3 &b, double L0, double k, bool compression, double L_stop = 0.0,
+                       double k_stop = 0.0) {
   const double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
   const double L = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
   if (!(L > 0.0) || (!compression && L <= L0)) return Vec3{0.0, 0.0, 0.0};
-  const double s = k * (L - L0) / L;
+  double F = k * (L - L0);
+  if (k_stop > 0.0 && L > L_stop) F += k_stop * (L - L_stop);
+  const double s = F / L;
   return Vec3{s * d[0], s * d[1], s * d[2]};
 }
 

@@ -113,6 +113,10 @@ CASES += [
      "link_stiffness"),
     ("membrane_damping", dict(fix=MEM + " damping 1.5"), "damping"),
     ("membrane_unknown", dict(fix=MEM + " bogus 1"), "bogus"),
+    ("membrane_link_stop", dict(fix=MEM + " link_stop 0.9"), "link_stop"),
+    ("membrane_link_stop_slack", dict(fix=MEM + " link_slack 0.5 link_stop 1.2"), "link_stop"),
+    ("membrane_stop_stiffness", dict(fix=MEM + " stop_stiffness -1"), "stop_stiffness"),
+    ("membrane_stop_unstable", dict(fix=MEM + " stop_stiffness 1e12"), "stop_stiffness"),
     ("servo_no_area", dict(fix=SERVO.replace("area 3e-6 ", "")), "area"),
     ("servo_height", dict(fix=SERVO.replace("height 2e-3", "height -1")), "height"),
     ("servo_sequence", dict(fix=SERVO + " sequence 16"), "sequence"),
@@ -122,6 +126,9 @@ CASES += [
     ("servo_t_load", dict(fix=SERVO + " t_load 0"), "t_load"),
     ("servo_empty_group", dict(fix=SERVO.replace("id 1", "id 99")), "empty"),
     ("servo_unknown", dict(fix=SERVO + " bogus 1"), "bogus"),
+    ("servo_peak_control", dict(fix=SERVO + " peak_control maybe"), "peak_control"),
+    ("servo_max_strain", dict(fix=SERVO + " max_strain 0"), "max_strain"),
+    ("servo_strain_offset", dict(fix=SERVO + " strain_offset x"), "strain_offset"),
 ]
 
 

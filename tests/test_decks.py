@@ -18,6 +18,7 @@ import pytest
 
 from conftest import INPUTS, run_lmp
 from unsatpost.grading import read_grading
+from unsatpost.readers import read_dump_custom
 
 D, H, RHO = 8e-3, 8e-3, 2690.0
 
@@ -50,30 +51,84 @@ def test_specimen_preparation(specimen):
     assert (specimen / "specimen.data").is_file() and (specimen / "specimen.restart").is_file()
 
 
+MAX_STRAIN = 0.008  # a T307-style stop inside this short run (the standard's is 0.05)
+
+
 @pytest.fixture(scope="module")
 def mr_run(specimen, tmp_path_factory):
+    """Sequence 6 (13.8 kPa deviator, nearly elastic here) three cycles, then
+    sequence 8 (41.4 kPa: this loose specimen yields, about 0.3-0.6 % permanent
+    strain per cycle) until the permanent-strain stop ends the test."""
     wd = tmp_path_factory.mktemp("mr")
     proc = run_lmp(INPUTS / "mr_test.in", wd, np_ranks=2, timeout=900,
-                   variables={"specimen": specimen / "specimen.data", "D": D, "Sr": 0, "seqs": 6, "cycles": 2,
-                              "cond": 0, "ts": 0.02, "hist": 20, "out": wd})
+                   variables={"specimen": specimen / "specimen.data", "D": D, "Sr": 0, "seqs": "6 8", "cycles": 3,
+                              "cond": 0, "ts": 0.1, "hist": 20, "max_strain": MAX_STRAIN, "out": wd})
     return wd, proc.stdout
+
+
+# cycles.txt columns
+SEQ, CYC, QMAX, QMIN, EMAX, EPERM, MR, PEAK_ERR, RMS_ERR, INERTIAL, PERM_TOTAL = 0, 1, 3, 4, 5, 6, 8, 9, 10, 11, 13
 
 
 def test_mr_deck(mr_run):
     wd, stdout = mr_run
-    assert "MR_TEST_DONE" in stdout and (wd / "final.dump").is_file()
+    assert (wd / "final.dump").is_file()
     c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
-    # seq cycle time q_max q_min strain_max strain_perm strain_rec Mr ...
-    assert c.shape[0] == 2 and np.all(c[:, 0] == 6)
+    s6 = c[c[:, SEQ] == 6]
+    assert list(s6[:, CYC]) == [1, 2, 3]
     h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
     # time seq cycle q_target q strain carried eps_v Sr suction inertial
-    for k, row in zip((1, 2), c):
-        sel = h[:, 2] == k
+    for row in s6:
+        sel = (h[:, 1] == 6) & (h[:, 2] == row[CYC])
         q, eps = h[sel, 4], h[sel, 5]
         mr_hist = (q.max() - q.min()) / (eps.max() - eps[-1])
-        assert row[8] == pytest.approx(mr_hist, rel=0.03)  # Mr of the fix = the history's (sampled every 20 steps)
-        assert q.min() > 0  # the platen never loses contact
+        assert row[MR] == pytest.approx(mr_hist, rel=0.03)  # Mr of the fix = the history's (sampled every 20 steps)
+    assert h[h[:, 2] > 0, 4].min() > 0  # the platen never loses contact
+    # no grain got through the membrane, even in the yielding cycles (the
+    # link stop): each specimen centre is nearer the axis than the nearest ball
+    a = read_dump_custom(wd / "final.dump")[-1][1]
+    spec, mem = a["type"] == 1, a["type"] == 4
+    p = np.c_[a["x"], a["y"], a["z"]]
+    nearest = ((p[spec][:, None, :] - p[mem][None, :, :]) ** 2).sum(axis=2).argmin(axis=1)
+    r = np.hypot(a["x"], a["y"])
+    assert np.all(r[spec] < r[mem][nearest])
     # rest phases: the membrane holds the confining stress (27.6 kPa) within
     # 5 % (membrane tension T/R and D/d = 11 here)
-    rest = h[(h[:, 2] > 0) & (h[:, 3] == h[:, 3].min())]
+    rest = h[(h[:, 1] == 6) & (h[:, 2] > 0) & (h[:, 3] == h[h[:, 1] == 6, 3].min())]
     assert np.all(np.abs(rest[:, 6] / 27.6e3 - 1) < 0.05)
+
+
+def test_servo_tracking_on_a_specimen(mr_run):
+    """Issue 4's tracking criteria on a granular specimen (sequence 6): in
+    every cycle after the first the peak is within 2 % of the target and the
+    RMS error below 5 % of the cyclic amplitude (both measured by the fix
+    against the T307 target, 12.42 kPa cyclic on 1.38 kPa contact); the run
+    is quasi-static (inertial number below 1e-3)."""
+    wd, _ = mr_run
+    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
+    s6 = c[c[:, SEQ] == 6]
+    assert np.all(np.abs(s6[1:, PEAK_ERR]) < 0.02), s6[:, PEAK_ERR]
+    assert np.all(s6[1:, RMS_ERR] < 0.05), s6[:, RMS_ERR]
+    assert np.all(s6[:, INERTIAL] < 1e-3)
+    # the peak really is the T307 maximum axial stress (13.8 kPa), from the history
+    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
+    for row in s6[1:]:
+        sel = (h[:, 1] == 6) & (h[:, 2] == row[CYC])
+        assert h[sel, 4].max() == pytest.approx(13.8e3, rel=0.02)
+
+
+def test_t307_permanent_strain_stop(mr_run):
+    """The test ends after the first cycle whose total permanent strain
+    (since the first cycle) passes max_strain, with MR_TEST_TERMINATED; the
+    total is the cycle's permanent strain minus the strain when the first
+    cycle began, recomputed here from the history."""
+    wd, stdout = mr_run
+    assert "MR_TEST_TERMINATED" in stdout and "MR_TEST_DONE" not in stdout
+    assert "# terminated" in (wd / "cycles.txt").read_text()
+    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
+    over = np.nonzero(c[:, PERM_TOTAL] > MAX_STRAIN)[0]
+    assert len(over) == 1 and over[0] == len(c) - 1  # the stop comes right after the first one over
+    assert len(c) < 6  # sequence 8 did not run its three cycles
+    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
+    eps0 = h[h[:, 2] > 0, 5][0]  # strain at the first sample of the first cycle (every 20 steps)
+    assert c[-1, PERM_TOTAL] == pytest.approx(c[-1, EPERM] - eps0, abs=2e-5)

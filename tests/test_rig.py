@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, run_lmp
+from unsatpost.readers import read_dump_custom
 
 DECKS = ROOT / "tests" / "decks"
 P_CONF = 27.6e3
@@ -31,9 +32,8 @@ def history(path: Path) -> np.ndarray:
 
 
 def last_dump(path: Path) -> np.ndarray:
-    lines = path.read_text().splitlines()
-    start = max(k for k, line in enumerate(lines) if line.startswith("ITEM: ATOMS"))
-    return np.array([[float(v) for v in line.split()] for line in lines[start + 1:] if line.strip()])
+    """The last snapshot of a text dump as an array (columns in file order)."""
+    return read_dump_custom(path)[-1][1].data
 
 
 def staggered_membrane_volume(r: float, z0: float, z1: float, d: float) -> float:

@@ -193,6 +193,31 @@ TEST(Rig, LinkForce) {
   EXPECT_EQ(s[0], 0.0);
   const Vec3 c = link_force(a, b, 6e-3, 100.0, true);   // compressed link pushes a away
   EXPECT_NEAR(c[0], -0.1 * 0.6, 1e-15);
+  // stop at 4.5 mm, 1000 N/m: 100 (1 mm) + 1000 (0.5 mm) = 0.6 N towards b
+  const Vec3 st = link_force(a, b, 4e-3, 100.0, false, 4.5e-3, 1000.0);
+  EXPECT_NEAR(st[0], 0.6 * 0.6, 1e-15);
+  EXPECT_NEAR(st[1], 0.6 * 0.8, 1e-15);
+  // below the stop length the stop adds nothing
+  const Vec3 ns = link_force(a, b, 4e-3, 100.0, false, 5.5e-3, 1000.0);
+  EXPECT_NEAR(ns[0], 0.1 * 0.6, 1e-15);
+}
+
+// Peak control: the gain moves by 0.8 of the relative amplitude error and
+// stays in [0.5, 2]; a cycle without a real amplitude leaves it alone.
+TEST(Rig, PeakGainUpdate) {
+  EXPECT_DOUBLE_EQ(peak_gain_update(1.0, 10e3, 10e3), 1.0);
+  EXPECT_NEAR(peak_gain_update(1.0, 10e3, 8e3), 1.0 + 0.8 * 0.25, 1e-15);   // undershoot: g up
+  EXPECT_NEAR(peak_gain_update(1.2, 10e3, 12.5e3), 1.2 * (1.0 - 0.8 * 0.2), 1e-15);  // overshoot: g down
+  EXPECT_DOUBLE_EQ(peak_gain_update(1.0, 10e3, 2.1e3), 2.0);  // clamped
+  EXPECT_DOUBLE_EQ(peak_gain_update(1.3, 10e3, 1e3), 1.3);    // no real amplitude
+  EXPECT_DOUBLE_EQ(peak_gain_update(1.3, 0.0, 1e3), 1.3);     // no cyclic stress
+  // on a linear plant (achieved = g x target) one update with relax 1 is exact,
+  // and the default relax converges geometrically (factor 0.2 per cycle)
+  const double plant = 0.9;  // the loop delivers 90 % of the command amplitude
+  EXPECT_NEAR(peak_gain_update(1.0, 1.0, plant * 1.0, 1.0) * plant, 1.0, 1e-15);
+  double g = 1.0;
+  for (int k = 0; k < 4; ++k) g = peak_gain_update(g, 1.0, plant * g);
+  EXPECT_NEAR(plant * g, 1.0, 1e-3);
 }
 
 // The loading programme: holds, cycles and the end, against the haversine.
