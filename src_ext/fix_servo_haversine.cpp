@@ -32,7 +32,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       wi_(0), vmax_(0), w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0),
       rho_mean_(0), rho_bulk_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
       q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
-      q_load_start_(0), gain_(1.0), terminated_(false), cycled_(false), strain_cyc0_(0.0), perm_total_(0.0) {
+      q_load_start_(0), gain_(1.0), terminated_(false), cycled_(false), restored_(false), strain_cyc0_(0.0), perm_total_(0.0) {
   peak_control_ = true;
   max_perm_ = 0.05;
   strain_offset_ = 0.0;
@@ -156,15 +156,18 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
   if (!w_set_) w_ = 30.0 / prog_.t_load;
   if (!wi_set_) wi_ = w_ * w_ / 8.0;
 
-  if (!file_.empty() && comm->me == 0) {
-    fp_ = fopen(file_.c_str(), "w");
-    if (!fp_) a.fail("keyword 'file': cannot open '" + file_ + "' for writing");
-    fprintf(fp_,
-            "# fix servo/haversine %s: one line per loading cycle (SI units; strains compression +)\n"
-            "# seq cycle time_s q_max_Pa q_min_Pa strain_max strain_perm strain_rec Mr_Pa peak_err rms_err "
-            "inertial_max peak_gain perm_total\n",
-            id);
-    fflush(fp_);
+  // the file is opened at the first init(): truncated for a new test, appended
+  // to when the fix continues from a restart file (restart() runs after this
+  // constructor); here only checked for writing, on every rank's behalf
+  if (!file_.empty()) {
+    int ok = 1;
+    if (comm->me == 0) {
+      FILE *f = fopen(file_.c_str(), "a");
+      ok = f != NULL;
+      if (f) fclose(f);
+    }
+    MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+    if (!ok) a.fail("keyword 'file': cannot open '" + file_ + "' for writing");
   }
   vector_flag = 1;
   size_vector = NOUT;
@@ -181,6 +184,17 @@ FixServoHaversine::~FixServoHaversine() {
 int FixServoHaversine::setmask() { return INITIAL_INTEGRATE | POST_FORCE; }
 
 void FixServoHaversine::init() {
+  if (!file_.empty() && comm->me == 0 && !fp_) {
+    fp_ = fopen(file_.c_str(), restored_ ? "a" : "w");
+    if (!fp_) error->one(FLERR, (std::string(kStyle) + ": keyword 'file': cannot open '" + file_ + "'").c_str());
+    if (!restored_)
+      fprintf(fp_,
+              "# fix servo/haversine %s: one line per loading cycle (SI units; strains compression +)\n"
+              "# seq cycle time_s q_max_Pa q_min_Pa strain_max strain_perm strain_rec Mr_Pa peak_err rms_err "
+              "inertial_max peak_gain perm_total\n",
+              id);
+    fflush(fp_);
+  }
   const double dt = update->dt, skin = neighbor->skin;
   if (vmax_set_ && !(vmax_ < skin / (2.0 * dt))) {
     char m[256];
@@ -418,6 +432,7 @@ double FixServoHaversine::compute_vector(int k) {
     case 17: return gain_;
     case 18: return terminated_ ? 1.0 : 0.0;
     case 19: return cycled_ ? perm_total_ : strain_offset_;
+    case 20: return t_;  // programme time (restart-safe, unlike LIGGGHTS' 'time' after read_restart)
     default: return 0.0;
   }
 }
@@ -434,6 +449,7 @@ void FixServoHaversine::write_restart(FILE *fp) {
 
 void FixServoHaversine::restart(char *buf) {
   const double *l = reinterpret_cast<double *>(buf);
+  restored_ = true;
   if (l[0] != 2.0) error->all(FLERR, (std::string(kStyle) + ": restart data of an unknown version (written by another build)").c_str());
   started_ = l[1] != 0.0;
   t_ = l[2]; disp_ = l[3]; integ_ = l[4]; u_ = l[5];

@@ -72,7 +72,7 @@ class FixServoHaversine : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 20 };
+  enum { NOUT = 21 };
 
  private:
   double measure();
@@ -114,6 +114,7 @@ class FixServoHaversine : public Fix {
   double gain_;        // peak-control gain g [-]
   bool terminated_;    // the T307 permanent-strain limit was passed
   bool cycled_;        // the first cycle has started
+  bool restored_;      // state read from a restart file (the cycle file is appended to)
   double strain_cyc0_; // strain at the start of the first cycle [-]
   double perm_total_;  // permanent strain for T307: since the first cycle + strain_offset [-]
 };

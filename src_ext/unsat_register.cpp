@@ -13,6 +13,7 @@
  * instantiation below captures the pointer-to-member &Modify::fix_map in a
  * friend function.  This is the only such access in the project.
  */
+#include <dlfcn.h>
 #include <mpi.h>
 
 #include "fix_insert_stream.h"  // must precede the Debian stub fix_insert_stream_predefined.h
@@ -94,6 +95,27 @@ void register_fix_styles(LAMMPS *lmp) {
   (*map)["membrane/flexible"] = &fix_creator<FixMembraneFlexible>;
   (*map)["servo/haversine"] = &fix_creator<FixServoHaversine>;
 }
+
+}  // namespace unsat
+
+/* LAMMPS::post_create() runs at the end of the LAMMPS constructor and of the
+ * 'clear' command (Input::clear: destroy, create, post_create), right after
+ * a new Modify with the stock fix map was made.  lmp_unsat defines it, so
+ * the library's calls bind here (ELF symbol interposition: libliggghts.so
+ * calls it through its PLT; the restart-split decks of tests/test_rig.py
+ * use 'clear'): it runs the library's own post_create (the -sf gpu/omp package
+ * commands), then adds the project's fix styles to the new map.  Without it
+ * a deck using 'clear' would lose fix unsat/water, membrane/flexible and
+ * servo/haversine ("Invalid fix style"). */
+void LAMMPS_NS::LAMMPS::post_create() {
+  typedef void (*PostCreate)(LAMMPS *);
+  static const PostCreate library =
+      reinterpret_cast<PostCreate>(dlsym(RTLD_NEXT, "_ZN9LAMMPS_NS6LAMMPS11post_createEv"));
+  if (library) library(this);
+  unsat::register_fix_styles(this);
+}
+
+namespace unsat {
 
 void print_styles(FILE *out) {
   std::fprintf(out,

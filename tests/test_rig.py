@@ -141,7 +141,7 @@ def test_servo_tracks_haversine(servo_runs, np_ranks):
     assert np.all(np.abs(later[:, 9]) < 0.02)  # peak within 2 % of target
     assert np.all(later[:, 10] < 0.05)  # RMS error below 5 % of the cyclic stress
     # independently from the history: peak and RMS error per cycle
-    h = history(wd / "history.txt")  # time cycle q_target q strain
+    h = history(wd / "history1.txt")  # time cycle q_target q strain
     for k in (2, 3):
         sel = h[:, 1] == k
         q, qt = h[sel, 3], h[sel, 2]
@@ -158,7 +158,7 @@ def test_servo_mr_known_stiffness(servo_runs, np_ranks):
     kn, d = 1.0e4, 1.0e-3
     assert np.all(np.abs(c[1:, 8] / (kn / d) - 1) < 0.02)  # closed form k_n / d
     # independent slope: least squares of q against strain on each cycle's loading half
-    h = history(wd / "history.txt")
+    h = history(wd / "history1.txt")
     for k, mr in zip((2, 3), c[1:, 8]):
         sel = h[:, 1] == k
         t, q, e = h[sel, 0], h[sel, 3], h[sel, 4]
@@ -170,3 +170,55 @@ def test_servo_mr_known_stiffness(servo_runs, np_ranks):
 def test_servo_same_on_1_and_2_ranks(servo_runs):
     c1, c2 = cycles(servo_runs[1][0]), cycles(servo_runs[2][0])
     np.testing.assert_allclose(c2[:, 3:9], c1[:, 3:9], rtol=1e-6)
+
+
+def test_servo_restart_split(servo_runs, tmp_path):
+    """A run split by write_restart / clear / read_restart in the middle of the
+    second cycle's loading pulse (step 11,200 of 25,003: hold 2,500 steps,
+    cycles of 7,500 with a 2,500-step pulse; the cycle file is appended to)
+    gives the uninterrupted run's cycles and history: the servo's state
+    (programme time, integral, peak-control gain, recorder, stiffness
+    estimates) travels in the restart file, so the target is the same to the
+    last bit.  The response is not bitwise equal, for a reason outside the
+    fix: velocity Verlet evaluates the damping forces (gamman) with half-step
+    velocities during a run but with the full-step velocities stored in the
+    restart file at the first force evaluation after it; that one-step jump
+    is 5e-7 of the stress and decays (without damping the split run is
+    bitwise equal: test_servo_restart_split_undamped).  Tolerances:
+    stresses 1e-6 relative, strains 1e-9 absolute (0.006 peak)."""
+    whole = servo_runs[2][0]
+    proc = run_lmp(DECKS / "rig_sc.in", tmp_path, np_ranks=2, variables={"out": tmp_path, "ncyc": 3, "split": 11200})
+    assert "AREA" in proc.stdout
+    c_whole, c_split = cycles(whole), cycles(tmp_path)
+    assert c_split.shape == c_whole.shape == (3, 14)
+    np.testing.assert_array_equal(c_split[:, :3], c_whole[:, :3])  # seq, cycle, programme time
+    np.testing.assert_allclose(c_split[:, 3:5], c_whole[:, 3:5], rtol=1e-6)  # q max, q min
+    np.testing.assert_allclose(c_split[:, 5:8], c_whole[:, 5:8], rtol=0, atol=1e-9)  # strains
+    np.testing.assert_allclose(c_split[:, 8], c_whole[:, 8], rtol=1e-6)  # Mr
+    np.testing.assert_allclose(c_split[:, 9:11], c_whole[:, 9:11], rtol=0, atol=1e-6)  # peak, RMS error
+    np.testing.assert_array_equal(c_split[:, 12], c_whole[:, 12])  # peak-control gain
+    # history (every 10 steps): time cycle q_target q strain; part 1 is the
+    # uninterrupted run's first 1,120 lines bit for bit, part 2 the rest
+    h_whole = history(whole / "history1.txt")
+    h1, h2 = history(tmp_path / "history1.txt"), history(tmp_path / "history2.txt")
+    assert len(h1) == 1120 and len(h1) + len(h2) == len(h_whole)
+    np.testing.assert_array_equal(h1, h_whole[:1120])
+    rest = h_whole[1120:]
+    np.testing.assert_array_equal(h2[:, 1:3], rest[:, 1:3])  # cycle and target: exact
+    assert np.abs(h2[:, 3] - rest[:, 3]).max() < 1e-6 * 62010
+    assert np.abs(h2[:, 4] - rest[:, 4]).max() < 1e-9
+
+
+def test_servo_restart_split_undamped(tmp_path):
+    """Without velocity-dependent forces (gamman = 0) a run split by a
+    restart file is bitwise the uninterrupted one: cycles and history."""
+    runs = {}
+    for name, split in (("whole", 0), ("split", 11200)):
+        wd = tmp_path / name
+        wd.mkdir()
+        run_lmp(DECKS / "rig_sc.in", wd, np_ranks=2, variables={"out": wd, "ncyc": 3, "gn": 0, "split": split})
+        runs[name] = wd
+    np.testing.assert_array_equal(cycles(runs["split"]), cycles(runs["whole"]))
+    h_split = np.vstack([history(runs["split"] / "history1.txt"), history(runs["split"] / "history2.txt")])
+    h_whole = history(runs["whole"] / "history1.txt")
+    np.testing.assert_array_equal(h_split[:, 1:], h_whole[:, 1:])  # (LIGGGHTS' time restarts at 0)
