@@ -132,3 +132,86 @@ def test_t307_permanent_strain_stop(mr_run):
     h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
     eps0 = h[h[:, 2] > 0, 5][0]  # strain at the first sample of the first cycle (every 20 steps)
     assert c[-1, PERM_TOTAL] == pytest.approx(c[-1, EPERM] - eps0, abs=2e-5)
+
+
+def read_specimen_atoms(path):
+    """(type, diameter, x, y, z) from the Atoms section of a specimen.data
+    (atom style granular: id type diameter density x y z)."""
+    lines = path.read_text().splitlines()
+    start = lines.index("Atoms") + 2
+    rows = []
+    for line in lines[start:]:
+        if not line.strip():
+            break
+        v = line.split()
+        rows.append([float(v[1]), float(v[2]), float(v[4]), float(v[5]), float(v[6])])
+    return np.array(rows)
+
+
+def sphere_in_cylinder(r, rho, zc, R, z0, z1, n=400):
+    """Volume of a sphere (radius r, centre at distance rho from the axis,
+    height zc) inside the cylinder of radius R between z0 and z1: slices
+    through the sphere are discs whose part inside the circle of radius R
+    is the disc-circle lens (closed form), integrated over z by
+    Gauss-Legendre with n nodes.  Independent of the C++ region code."""
+    lo, hi = max(zc - r, z0), min(zc + r, z1)
+    if hi <= lo:
+        return 0.0
+    if rho + r <= R and lo == zc - r and hi == zc + r:
+        return 4.0 / 3.0 * math.pi * r ** 3
+    t, w = np.polynomial.legendre.leggauss(n)
+    zz = 0.5 * (hi - lo) * t + 0.5 * (hi + lo)
+    a = np.sqrt(np.maximum(r * r - (zz - zc) ** 2, 0.0))
+    area = np.pi * a * a
+    cut = rho + a > R
+    if np.any(cut):
+        ac = np.maximum(a[cut], 1e-300)
+        c1 = np.clip((rho ** 2 + ac ** 2 - R ** 2) / (2 * rho * ac), -1, 1)
+        c2 = np.clip((rho ** 2 + R ** 2 - ac ** 2) / (2 * rho * R), -1, 1)
+        k = (-rho + ac + R) * (rho + ac - R) * (rho - ac + R) * (rho + ac + R)
+        lens = ac ** 2 * np.arccos(c1) + R ** 2 * np.arccos(c2) - 0.5 * np.sqrt(np.maximum(k, 0.0))
+        area[cut] = np.where(rho >= R + ac, 0.0, lens)
+    return float(0.5 * (hi - lo) * np.sum(w * area))
+
+
+def test_sphere_in_cylinder_reference():
+    """The reference itself: a whole sphere, a hemisphere (cut by a plane
+    through its centre), and half a sphere centred on the cylinder surface
+    of a large cylinder (a plane cut in the limit)."""
+    v = 4.0 / 3.0 * math.pi
+    assert sphere_in_cylinder(1.0, 0.0, 0.0, 5.0, -2, 2) == pytest.approx(v, rel=1e-12)
+    assert sphere_in_cylinder(1.0, 0.0, 0.0, 5.0, 0, 2) == pytest.approx(v / 2, rel=1e-9)
+    assert sphere_in_cylinder(1.0, 1e4, 0.0, 1e4, -2, 2, n=2000) == pytest.approx(v / 2, rel=1e-4)
+
+
+def test_swcc_series_on_a_specimen(specimen, tmp_path):
+    """The wetting series on a prepared specimen (issue 3, Sec. 4): grains
+    wet, platens dry, Sr over the cylinder between the platens.  The void
+    volume is checked against an independent count (cylinder minus the
+    grains inside it, grains cut by the platen planes and by the cylinder --
+    they press up to 16 um into the mould wall -- by their share, integrated
+    in sphere_in_cylinder); Sr rises
+    with N, bulk water appears once triangles close, water counted once is
+    never more than the bridges hold, and Sr stays below 100 %."""
+    from unsatpost.swcc import read_series
+    run_lmp(INPUTS / "swcc_series.in", tmp_path, np_ranks=2,
+            variables={"fromspecimen": 1, "specimen": specimen / "specimen.data", "D": D, "overlap": 64,
+                       "out": tmp_path})
+    s = read_series(tmp_path / "log.liggghts")
+    a = read_specimen_atoms(specimen / "specimen.data")
+    typ, dia, z = a[:, 0], a[:, 1], a[:, 4]
+    dp = dia[typ == 3].max()
+    z0 = z[typ == 2].mean() + 0.5 * dp
+    z1 = z[typ == 3].mean() - 0.5 * dp
+    g = typ == 1
+    solids = sum(sphere_in_cylinder(0.5 * d, math.hypot(x, y), zc, 0.5 * D, z0, z1)
+                 for d, x, y, zc in zip(dia[g], a[g, 2], a[g, 3], z[g]))
+    void = math.pi * (0.5 * D) ** 2 * (z1 - z0) - solids
+    assert np.all(s["void_volume_m3"] == pytest.approx(void, rel=1e-6))
+    sr = s["Sr"]
+    assert len(sr) >= 12 and np.all(np.diff(sr) > 0) and sr[0] < 0.02 and sr[-1] < 1.0
+    assert np.all(s["water_once_m3"] <= s["bridge_water_m3"] * (1 + 1e-12))
+    assert np.all(sr == pytest.approx(s["water_once_m3"] / s["void_volume_m3"], rel=1e-10))  # (12 digits printed)
+    bulk = s["bulk_water_m3"] > 0
+    assert np.all(bulk == (s["triangles"] > 0)) and bulk[-1] and not bulk[0]
+    assert np.all(np.diff(s.bulk_fraction[bulk]) >= -1e-12)  # bulk water takes over as N grows

@@ -21,6 +21,8 @@ SERIES_COLUMNS = ["N", "Sr", "bridges", "meniscus_bonds", "bulk_bonds", "meniscu
                   "bridge_water_m3", "suction_Pa", "triangles", "clusters", "largest_cluster", "void_volume_m3",
                   "water_once_m3", "overlap_m3"]
 
+SERIES_FIRST = "f_water[21]"  # the header name of N, the series' first column
+
 # paper's Eq. (2): Sr = 7.6N^5 - 28.9N^4 + 36.7N^3 + 18.2N^2 + 4.2N - 0.3 (as printed)
 PAPER_EQ2 = (7.6, -28.9, 36.7, 18.2, 4.2, -0.3)
 
@@ -61,10 +63,17 @@ def read_series(log: Union[str, Path]) -> Series:
     """
     rows = []
     for block in read_thermo(log):
+        # a series row starts with N (f_water[21]); other blocks (a set-up
+        # 'run 0' reading sizes off a specimen) are not part of the series
+        # (LIGGGHTS prints 'f_water[21]' cut to 'water[21')
+        if len(block.columns) < 2 or block.columns[1] not in (SERIES_FIRST, SERIES_FIRST[2:10]):
+            continue
         if len(block.columns) != 1 + len(SERIES_COLUMNS):
             raise MalformedFileError(log, 0, f"thermo block with {len(block.columns)} columns, expected "
                                              f"{1 + len(SERIES_COLUMNS)} (Step + {SERIES_COLUMNS})")
         rows.append(block.data[-1, 1:])
+    if not rows:
+        raise MalformedFileError(log, 0, f"no wetting-series thermo block (a header starting 'Step {SERIES_FIRST}')")
     return Series(Table(list(SERIES_COLUMNS), np.asarray(rows), str(log)))
 
 
