@@ -54,6 +54,25 @@ def test_specimen_preparation(specimen):
 MAX_STRAIN = 0.008  # a T307-style stop inside this short run (the standard's is 0.05)
 
 
+def test_specimen_to_a_target_void_ratio(specimen, tmp_path):
+    """From the same loose packing (from_loose: no new layers), vibration
+    stops at the first settled reading at or below a target void ratio
+    between e_max and the 3-cycle e, and the final specimen (re-seated by
+    the servo at 13.8 kPa) is at the target or below it by less than one
+    vibration cycle's compaction (0.05 here)."""
+    first = json.loads((specimen / "specimen.json").read_text())
+    target = 0.58
+    assert first["e_max"] > target > first["e"]  # the target is between the loose state and 3 cycles
+    run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=1, timeout=900,
+            variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": H, "vib_max": 10, "from_loose": 1,
+                       "loose_file": specimen / "loose.restart", "e_target": target, "out": tmp_path})
+    s = json.loads((tmp_path / "specimen.json").read_text())
+    assert s["stopped_by"] == 1 and s["e_max"] == pytest.approx(first["e_max"], rel=1e-9)
+    assert target - 0.05 < s["e"] <= target
+    c = np.loadtxt(tmp_path / "compaction.txt", comments="#", ndmin=2)
+    assert c[-1, 1] <= target and np.all(c[:-1, 1] > target) and c[-1, 0] == s["vibration_cycles"]
+
+
 @pytest.fixture(scope="module")
 def mr_run(specimen, tmp_path_factory):
     """Sequence 6 (13.8 kPa deviator, nearly elastic here) three cycles, then
