@@ -17,6 +17,7 @@
 #include "fix_property_atom.h"
 #include "force.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "pair.h"
 #include "update.h"
 #include "unsat_lmp_util.h"
@@ -290,7 +291,25 @@ void FixUnsatWater::setup(int) {
     w0_ = out_[3];
     have_w0_ = true;
     out_[6] = 0.0;
+  } else if (std::fabs(out_[6]) > drift_tol_) {
+    // water is never lost: between two runs nothing may change it
+    char msg[640];
+    snprintf(msg, sizeof msg,
+             "fix unsat/water: the total water changed by %.3e (relative; %.6e -> %.6e m^3, %g bridges now) before "
+             "this run: the bridges' contact history was discarded (LIGGGHTS rebuilds its neighbour lists, and "
+             "drops the pair history, when 'neigh_modify one/page' or the pair style changed after the water was "
+             "made; set them before wetting) or atoms were deleted (then define a new fix unsat/water)",
+             out_[6], w0_, out_[3], out_[0]);
+    error->all(FLERR, msg);
   }
+  // LIGGGHTS 3.8 (src/neighbor.cpp): Neighbor::init compares pgsize/oneatom
+  // with old_pgsize/old_oneatom, which only 'neigh_modify' sets, so after one
+  // 'neigh_modify one/page' every later run recreates the neighbour lists
+  // at init -- before FixContactHistory copies the pair history out of them
+  // -- and every bridge made in the previous run (including its water)
+  // vanishes.  The lists now have the new sizes: record them as current.
+  neighbor->old_pgsize = neighbor->pgsize;
+  neighbor->old_oneatom = neighbor->oneatom;
 }
 
 void FixUnsatWater::gather() {

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -234,3 +235,27 @@ def test_swcc_series_on_a_specimen(specimen, tmp_path):
     bulk = s["bulk_water_m3"] > 0
     assert np.all(bulk == (s["triangles"] > 0)) and bulk[-1] and not bulk[0]
     assert np.all(np.diff(s.bulk_fraction[bulk]) >= -1e-12)  # bulk water takes over as N grows
+
+
+def test_wet_mr_deck(specimen, tmp_path):
+    """The Mr deck's wet path (issue 4, Sec. 4) on the tiny specimen, short
+    (one cycle of sequence 6): the specimen is wetted to the target
+    Sr within 0.5 percentage points (over the cylinder between the platens),
+    (ts 0.01: t_load 1 ms, not quasi-static -- this test is about water),
+    then loaded with the membrane on; the total water (bridges + particle
+    films, f_water[4]) does not change through the loading -- relative drift
+    below 1e-12 at every history line, whatever bridges rupture or form --
+    and the suction is that of wet bridges (positive at Sr = 10 %)."""
+    proc = run_lmp(INPUTS / "mr_test.in", tmp_path, np_ranks=2, timeout=900,
+                   variables={"specimen": specimen / "specimen.data", "D": D, "Sr": 0.10, "seqs": 6, "cycles": 1,
+                              "cond": 0, "ts": 0.01, "t_ramp": 0.005, "hist": 50, "out": tmp_path})
+    assert "MR_TEST_DONE" in proc.stdout
+    m = re.search(r"wetted to Sr ([0-9.eE+-]+) \(target ([0-9.eE+-]+)\)", proc.stdout)
+    assert m and abs(float(m.group(1)) - 0.10) < 0.005
+    h = np.loadtxt(tmp_path / "history.txt", comments="#", ndmin=2)
+    # time seq cycle q_target q strain carried eps_v Sr suction inertial water drift ruptures formations
+    water, drift = h[:, 11], h[:, 12]
+    assert water[0] > 0 and np.all(np.abs(water / water[0] - 1) < 1e-12) and np.all(np.abs(drift) < 1e-12)
+    assert np.all(h[:, 9] > 0)  # suction
+    c = np.loadtxt(tmp_path / "cycles.txt", comments="#", ndmin=2)
+    assert c.shape[0] == 1 and c[0, MR] > 0

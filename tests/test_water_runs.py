@@ -1,0 +1,46 @@
+"""Water across several 'run' commands (the guide: water is never lost).
+
+LIGGGHTS 3.8 recreates its neighbour lists at every run's init once
+'neigh_modify one/page' was used (Neighbor::init compares the sizes with
+old_pgsize/old_oneatom, which only neigh_modify sets), and the pair
+history in them -- every bridge with its water -- was dropped before the
+contact-history fix could save it.  Found on the Mr deck (its large 'one'
+for wide gradings): Sr 10 % at the wetting 'run 0', 0 in the next run, no
+rupture.  fix unsat/water now records the sizes as current at setup, and
+stops a run whose water changed since the previous one.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conftest import ROOT, run_lmp
+from unsatpost.readers import read_thermo
+
+DECK = ROOT / "tests" / "decks" / "water_runs.in"
+
+
+def blocks(wd):
+    return [b.data for b in read_thermo(wd / "log.liggghts")]
+
+
+def test_water_kept_across_runs_after_neigh_modify(tmp_path):
+    """page = 1: one/page set before the wetting; the bridges and the total
+    water after both later runs equal those of the wetting run 0 (bridge
+    count exactly, water to 1e-15: the packing sits still), drift 0."""
+    proc = run_lmp(DECK, tmp_path, np_ranks=2, variables={"page": 1})
+    assert "WATER_RUNS_DONE" in proc.stdout
+    b = blocks(tmp_path)
+    wet = b[0][-1]
+    assert wet[1] > 100 and wet[2] > 0
+    for blk in b[1:]:
+        np.testing.assert_array_equal(blk[:, 1], wet[1])  # bridges
+        assert np.all(np.abs(blk[:, 2] / wet[2] - 1) < 1e-15) and np.all(np.abs(blk[:, 3]) < 1e-15)
+
+
+def test_history_dropped_between_runs_is_an_error(tmp_path):
+    """page = 2: one/page changed after the wetting; LIGGGHTS really drops
+    the pair history, and fix unsat/water stops the run naming the cause."""
+    proc = run_lmp(DECK, tmp_path, np_ranks=0, variables={"page": 2}, check=False)
+    assert proc.returncode != 0 and "WATER_RUNS_DONE" not in proc.stdout
+    assert "ERROR: fix unsat/water: the total water changed" in proc.stdout
+    assert "neigh_modify one/page" in proc.stdout
