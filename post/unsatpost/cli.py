@@ -1,4 +1,4 @@
-"""Command line: ``unsatpost run|water|swcc|grading|bridge``."""
+"""Command line: ``unsatpost run|water|swcc|mr|grading|bridge``."""
 from __future__ import annotations
 
 import argparse
@@ -26,6 +26,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     sw = sub.add_parser("swcc", help="wetting series (log of inputs/swcc_series.in) -> table, Eq. (2) fit, plot")
     sw.add_argument("log", type=Path)
     sw.add_argument("--out", type=Path, default=Path("."), help="output directory")
+    mr = sub.add_parser("mr", help="per-cycle file of fix servo/haversine -> reported Mr per sequence, table, plot")
+    mr.add_argument("cycles", type=Path)
+    mr.add_argument("--history", type=Path, default=None, help="history.txt of inputs/mr_test.in (loops)")
+    mr.add_argument("--out", type=Path, default=Path("."), help="output directory")
     gr = sub.add_parser("grading", help="grading CSV -> LIGGGHTS include file for the specimen deck")
     gr.add_argument("csv", type=Path)
     gr.add_argument("--out", type=Path, required=True, help="include file to write")
@@ -50,16 +54,28 @@ def main(argv: Optional[List[str]] = None) -> int:
                 p.error("--np must be >= 1")
             main_run(a.np, a.out, lmp=a.lmp, n=a.n, nsteps=a.steps)
         elif a.cmd == "swcc":
-            from .swcc import fit_sr_polynomial, plot_series, read_series
+            from .swcc import fit_sr_polynomial, plot_series, read_series, swcc_characteristics
 
             series = read_series(a.log)
             a.out.mkdir(parents=True, exist_ok=True)
             series.table.to_csv(a.out / "swcc.csv")
             fit = fit_sr_polynomial(series["N"], 100 * series["Sr"])
             plot_series(series, fit, a.out / "swcc.png")
-            (a.out / "swcc_fit.json").write_text(json.dumps({"fit_Sr_percent_of_N": fit,
-                                                             "swcc": series.records()}, indent=2) + "\n")
-            print(json.dumps(fit, indent=2))
+            out = {"fit_Sr_percent_of_N": fit, "swcc": series.records()}
+            out.update(swcc_characteristics(series))
+            (a.out / "swcc_fit.json").write_text(json.dumps(out, indent=2) + "\n")
+            print(json.dumps({k: out[k] for k in out if k != "swcc"}, indent=2))
+        elif a.cmd == "mr":
+            from .mr import plot_mr, read_cycles, reported_mr, terminated
+
+            t = read_cycles(a.cycles)
+            a.out.mkdir(parents=True, exist_ok=True)
+            t.to_csv(a.out / "mr_cycles.csv")
+            rep = [vars(r) for r in reported_mr(t)]
+            res = {"reported": rep, "terminated": terminated(a.cycles), "cycles": len(t)}
+            plot_mr(t, a.out / "mr.png", history=a.history)
+            (a.out / "mr.json").write_text(json.dumps(res, indent=2) + "\n")
+            print(json.dumps(res, indent=2))
         elif a.cmd == "grading":
             from .grading import read_grading, write_liggghts_include
 
@@ -73,7 +89,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         else:
             print(json.dumps(bridge(a.r1, a.r2, a.gap, neck_ratio=a.neck_ratio, volume=a.volume,
                                     theta_deg=a.theta, gamma=a.gamma), indent=2))
-    except (MalformedFileError, BridgeError, FileNotFoundError, RuntimeError) as exc:
+    except (MalformedFileError, BridgeError, FileNotFoundError, RuntimeError, ValueError) as exc:
         print(f"unsatpost: error: {exc}", file=sys.stderr)
         return 2
     return 0

@@ -137,3 +137,174 @@ def plot_series(series: Series, fit: Dict[str, object], path: Union[str, Path]) 
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+# ---------------------------------------------------------------------------
+# van Genuchten fit, air-entry value, residual state, suction stress
+# ---------------------------------------------------------------------------
+
+def van_genuchten(s: np.ndarray, alpha: float, n: float, sr_res: float, sr_sat: float = 1.0) -> np.ndarray:
+    """van Genuchten (1980) SWCC, Sr as a fraction.
+
+    ``Sr = Sr_res + (Sr_sat - Sr_res) [1 + (alpha s)^n]^(-m)``, ``m = 1 - 1/n``.
+
+    Parameters
+    ----------
+    s : array_like
+        Suction [kPa] (>= 0).
+    alpha : float
+        Inverse of the suction scale [1/kPa] (> 0).
+    n : float
+        Pore-size exponent [-] (> 1).
+    sr_res, sr_sat : float
+        Residual and saturated degree of saturation [-].
+    """
+    s = np.asarray(s, float)
+    m = 1.0 - 1.0 / n
+    return sr_res + (sr_sat - sr_res) * (1.0 + (alpha * np.clip(s, 0.0, None)) ** n) ** (-m)
+
+
+def _levenberg_marquardt(residual, p0: np.ndarray, max_iter: int = 200, tol: float = 1e-12) -> np.ndarray:
+    """Minimise sum(residual(p)^2) by Levenberg-Marquardt with a finite-difference Jacobian."""
+    p = np.asarray(p0, float).copy()
+    r = residual(p)
+    lam = 1e-3
+    for _ in range(max_iter):
+        J = np.empty((r.size, p.size))
+        for k in range(p.size):
+            h = 1e-7 * max(1.0, abs(p[k]))
+            dp = p.copy()
+            dp[k] += h
+            J[:, k] = (residual(dp) - r) / h
+        A = J.T @ J
+        g = J.T @ r
+        while True:
+            step = np.linalg.solve(A + lam * np.diag(np.diag(A) + 1e-15), -g)
+            r_new = residual(p + step)
+            if np.sum(r_new ** 2) < np.sum(r ** 2):
+                p, r_old, r = p + step, r, r_new
+                lam = max(lam / 10.0, 1e-12)
+                break
+            lam *= 10.0
+            if lam > 1e12:
+                return p
+        if abs(np.sum(r_old ** 2) - np.sum(r ** 2)) <= tol * max(np.sum(r_old ** 2), 1e-300):
+            break
+    return p
+
+
+def fit_van_genuchten(s_kpa: np.ndarray, sr: np.ndarray, sr_sat: float = 1.0) -> Dict[str, float]:
+    """Least-squares van Genuchten fit of an SWCC (Sr as a fraction).
+
+    Fits ``alpha`` [1/kPa], ``n`` [-] and ``sr_res`` [-] with ``Sr_sat``
+    fixed (1 by default), parametrised as ``log alpha``, ``log(n - 1)`` and
+    ``sr_res`` so that alpha > 0 and n > 1 hold; only points with a positive
+    suction are used.
+
+    Returns
+    -------
+    dict
+        ``alpha_per_kPa``, ``n``, ``m``, ``sr_res``, ``sr_sat``, ``rmse``
+        (in Sr, a fraction), ``r2`` and ``points``.
+
+    Raises
+    ------
+    ValueError
+        Fewer than four points with a positive suction.
+    """
+    s = np.asarray(s_kpa, float)
+    y = np.asarray(sr, float)
+    keep = s > 0
+    s, y = s[keep], y[keep]
+    if s.size < 4:
+        raise ValueError(f"a van Genuchten fit needs at least 4 points with suction > 0, got {s.size}")
+    # start: alpha from the suction at half the Sr range, n = 2, sr_res = min(Sr)
+    half = 0.5 * (y.max() + y.min())
+    s_half = float(np.exp(np.interp(half, y[np.argsort(y)], np.log(s[np.argsort(y)]))))
+    # sr_res = sr_sat / (1 + exp(-p2)) keeps 0 < sr_res < sr_sat
+    r0 = min(max(0.5 * float(y.min()), 1e-6), 0.5 * sr_sat)
+    p0 = np.array([np.log(1.0 / s_half), np.log(1.0), np.log(r0 / (sr_sat - r0))])
+
+    def unpack(p: np.ndarray):
+        return float(np.exp(p[0])), 1.0 + float(np.exp(p[1])), sr_sat / (1.0 + float(np.exp(-p[2])))
+
+    def res(p: np.ndarray) -> np.ndarray:
+        a, n, r = unpack(p)
+        return van_genuchten(s, a, n, r, sr_sat) - y
+
+    p = _levenberg_marquardt(res, p0)
+    r = res(p)
+    ss = float(np.sum((y - y.mean()) ** 2))
+    alpha, n, sr_res = unpack(p)
+    return {"alpha_per_kPa": alpha, "n": n, "m": 1.0 - 1.0 / n, "sr_res": sr_res,
+            "sr_sat": float(sr_sat), "rmse": float(np.sqrt(np.mean(r ** 2))),
+            "r2": 1.0 - float(np.sum(r ** 2)) / ss if ss > 0 else 1.0, "points": int(s.size)}
+
+
+def air_entry_and_residual(fit: Dict[str, float]) -> Dict[str, float]:
+    """Air-entry value and residual state of a fitted van Genuchten SWCC.
+
+    The graphical construction on the semi-logarithmic SWCC (Vanapalli et
+    al. 1998; Fredlund and Xing 1994): the tangent at the inflection point of
+    Sr against log10 s meets the line Sr = Sr_sat at the air-entry suction
+    and the line Sr = Sr_res at the residual suction.  For van Genuchten
+    the inflection point is at ``(alpha s_i)^n = 1/m`` (d2 Sr / d(ln s)^2 = 0).
+
+    Returns
+    -------
+    dict
+        ``air_entry_kPa``, ``residual_suction_kPa``, ``sr0`` (the residual
+        degree of saturation Sr_res, a fraction), ``inflection_kPa``,
+        ``inflection_sr`` and ``slope_per_decade`` (d Sr / d log10 s there).
+    """
+    a, n, m = fit["alpha_per_kPa"], fit["n"], fit["m"]
+    sr_res, sr_sat = fit["sr_res"], fit["sr_sat"]
+    si = (1.0 / m) ** (1.0 / n) / a
+    x = (a * si) ** n
+    sri = sr_res + (sr_sat - sr_res) * (1.0 + x) ** (-m)
+    # d Sr / d ln s = -(Sr_sat - Sr_res) m n x (1 + x)^(-m-1)
+    dln = -(sr_sat - sr_res) * m * n * x * (1.0 + x) ** (-m - 1.0)
+    slope10 = dln * np.log(10.0)
+    aev = si * 10 ** ((sr_sat - sri) / slope10)
+    res_s = si * 10 ** ((sr_res - sri) / slope10)
+    return {"air_entry_kPa": float(aev), "residual_suction_kPa": float(res_s), "sr0": float(sr_res),
+            "inflection_kPa": float(si), "inflection_sr": float(sri), "slope_per_decade": float(slope10)}
+
+
+def suction_stress(sr: np.ndarray, s_kpa: np.ndarray, sr0: float) -> np.ndarray:
+    """Suction stress of the paper's Eq. (1) (Karube and Kato 1994) [kPa].
+
+    ``p_s = (Sr - Sr0) / (100 - Sr0) s`` with Sr, Sr0 in per cent; Sr and
+    ``sr0`` are given here as fractions, so ``p_s = (Sr - Sr0)/(1 - Sr0) s``.
+    Below the residual state (Sr <= Sr0) the water is taken to add no
+    suction stress (p_s = 0): Eq. (1) is written for Sr >= Sr0.
+    """
+    sr = np.asarray(sr, float)
+    s = np.asarray(s_kpa, float)
+    if not (0.0 <= sr0 < 1.0):
+        raise ValueError(f"the residual degree of saturation Sr0 must be in [0, 1), got {sr0}")
+    return np.where(sr > sr0, (sr - sr0) / (1.0 - sr0) * s, 0.0)
+
+
+def swcc_characteristics(series: Series) -> Dict[str, object]:
+    """van Genuchten fit of a wetting series' SWCC (mean suction, Sr), its
+    air-entry and residual state, and the suction stress of Eq. (1) at each
+    point; ``{"van_genuchten": None, ...}`` with a ``reason`` when the series
+    has fewer than four points with a positive suction."""
+    s_kpa = series["suction_Pa"] / 1000.0
+    sr = series["Sr"]
+    # the SWCC is the branch on which suction falls as Sr rises: from the
+    # largest suction of the series on (at the smallest N, bridges on
+    # touching, slightly overlapping grains have a mean suction that still
+    # rises with N -- and is negative for the very smallest -- docs/model.md)
+    order = np.argsort(sr)
+    start = int(np.argmax(s_kpa[order]))
+    branch = order[start:]
+    try:
+        vg = fit_van_genuchten(s_kpa[branch], sr[branch])
+    except ValueError as exc:
+        return {"van_genuchten": None, "reason": str(exc), "suction_stress": []}
+    ch = air_entry_and_residual(vg)
+    ps = suction_stress(sr, s_kpa, max(0.0, ch["sr0"]))
+    return {"van_genuchten": vg, "air_entry_and_residual": ch, "swcc_branch_from_N": float(series["N"][order[start]]),
+            "suction_stress": [{"Sr": float(100 * a), "p_s_kPa": float(b)} for a, b in zip(sr, ps)]}

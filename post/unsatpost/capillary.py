@@ -1,0 +1,74 @@
+"""The micromechanical capillary stress tensor (physics.md Sec. 2; as YADE
+reports it): ``sigma_cap = (1/V) sum_b F_b (l_b x l_b) / |l_b|``, F_b the
+attractive capillary force of bridge b [N] (positive: pulling the grains
+together), l_b its branch vector [m] (centre to centre), V the volume [m^3].
+
+Sign: compression positive, like the suction stress of the paper's Eq. (1):
+attraction between grains acts on the skeleton as an all-round
+confinement, so ``p_cap = tr(sigma_cap) / 3 >= 0`` is the quantity to set
+beside ``p_s``.
+"""
+from __future__ import annotations
+
+from typing import Dict, Optional, Sequence
+
+import numpy as np
+
+
+def capillary_stress_tensor(xi: np.ndarray, xj: np.ndarray, force: Sequence[float], volume: float,
+                            box: Optional[Sequence[float]] = None) -> np.ndarray:
+    """Capillary stress tensor [Pa], compression positive.
+
+    Parameters
+    ----------
+    xi, xj : array_like, shape (nbonds, 3)
+        Centres of each bridge's two grains [m].
+    force : array_like, shape (nbonds,)
+        Attractive capillary force of each bridge [N].
+    volume : float
+        Volume the stress is averaged over [m^3] (> 0).
+    box : sequence of 3 floats, optional
+        Periodic box lengths [m] (0 or None for a non-periodic direction):
+        branch vectors are taken by the minimum image.
+    """
+    xi = np.atleast_2d(np.asarray(xi, float))
+    xj = np.atleast_2d(np.asarray(xj, float))
+    f = np.asarray(force, float)
+    if not volume > 0:
+        raise ValueError(f"the averaging volume must be > 0, got {volume}")
+    if xi.shape != xj.shape or xi.shape[1] != 3 or f.shape != (xi.shape[0],):
+        raise ValueError("xi and xj must be (n, 3) and force (n,)")
+    l = xj - xi
+    if box is not None:
+        for k, L in enumerate(box):
+            if L:
+                l[:, k] -= L * np.round(l[:, k] / L)
+    norm = np.linalg.norm(l, axis=1)
+    if np.any(norm <= 0):
+        raise ValueError("a bridge with coincident grain centres")
+    return np.einsum("b,bi,bj->ij", f / norm, l, l) / volume
+
+
+def capillary_pressure(sigma: np.ndarray) -> float:
+    """Mean capillary stress ``tr(sigma) / 3`` [Pa] (compression positive)."""
+    return float(np.trace(sigma) / 3.0)
+
+
+def bonds_to_tensor(bond_ids: np.ndarray, force: np.ndarray, atom_ids: np.ndarray, x: np.ndarray, volume: float,
+                    box: Optional[Sequence[float]] = None) -> Dict[str, object]:
+    """The tensor from a ``dump local`` of bonds (ids i, j and force per
+    bond) and a ``dump custom`` of the same step (id and position).
+
+    Raises
+    ------
+    KeyError
+        A bond names an atom that is not in the position dump.
+    """
+    index = {int(a): k for k, a in enumerate(np.asarray(atom_ids).astype(int))}
+    try:
+        ii = np.array([index[int(a)] for a in bond_ids[:, 0]], int)
+        jj = np.array([index[int(b)] for b in bond_ids[:, 1]], int)
+    except KeyError as exc:
+        raise KeyError(f"bond atom {exc.args[0]} is not in the position dump") from None
+    s = capillary_stress_tensor(x[ii], x[jj], force, volume, box)
+    return {"tensor_Pa": s, "p_cap_Pa": capillary_pressure(s), "bonds": int(len(force))}
