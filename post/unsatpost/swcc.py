@@ -226,7 +226,8 @@ def fit_van_genuchten(s_kpa: np.ndarray, sr: np.ndarray, sr_sat: float = 1.0) ->
     p0 = np.array([np.log(1.0 / s_half), np.log(1.0), np.log(r0 / (sr_sat - r0))])
 
     def unpack(p: np.ndarray):
-        return float(np.exp(p[0])), 1.0 + float(np.exp(p[1])), sr_sat / (1.0 + float(np.exp(-p[2])))
+        # (the logistic function as 0.5 (1 + tanh(p/2)): no overflow for any p)
+        return float(np.exp(p[0])), 1.0 + float(np.exp(p[1])), sr_sat * 0.5 * (1.0 + float(np.tanh(0.5 * p[2])))
 
     def res(p: np.ndarray) -> np.ndarray:
         a, n, r = unpack(p)
