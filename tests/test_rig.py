@@ -53,7 +53,7 @@ def membrane_runs(tmp_path_factory, built):
     out = {}
     made = tmp_path_factory.mktemp("membrane_specimen")
     run_lmp(DECKS / "membrane_iso.in", made, np_ranks=1, variables={"out": made, "make": 1})
-    for np_ranks in (1, 2):
+    for np_ranks in (1, 2, 4):
         wd = tmp_path_factory.mktemp(f"membrane_np{np_ranks}")
         proc = run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks,
                        variables={"out": wd, "data": made / "settled.data"})
@@ -108,19 +108,20 @@ def test_membrane_holds_isotropic_pressure(membrane_runs, np_ranks):
     assert spec.sum() > 900  # nothing lost
 
 
-def test_membrane_same_on_1_and_2_ranks(membrane_runs):
+@pytest.mark.parametrize("np_ranks", [2, 4])
+def test_membrane_same_on_1_2_and_4_ranks(membrane_runs, np_ranks):
     h1 = history(membrane_runs[1][0] / "history.txt")
-    h2 = history(membrane_runs[2][0] / "history.txt")
+    hn = history(membrane_runs[np_ranks][0] / "history.txt")
     # trajectories part by round-off (pair forces summed in another order);
     # the state they reach agrees
-    assert h2[-1, 4] == pytest.approx(h1[-1, 4], rel=5e-3)  # enclosed volume
-    assert h2[-1, 2] == pytest.approx(h1[-1, 2], rel=5e-3)  # carried stress
+    assert hn[-1, 4] == pytest.approx(h1[-1, 4], rel=5e-3)  # enclosed volume
+    assert hn[-1, 2] == pytest.approx(h1[-1, 2], rel=5e-3)  # carried stress
 
 
 @pytest.fixture(scope="module")
 def servo_runs(tmp_path_factory, built):
     out = {}
-    for np_ranks in (1, 2):
+    for np_ranks in (1, 2, 4):
         wd = tmp_path_factory.mktemp(f"servo_np{np_ranks}")
         proc = run_lmp(DECKS / "rig_sc.in", wd, np_ranks=np_ranks, variables={"out": wd, "ncyc": 3})
         out[np_ranks] = (wd, proc.stdout)
@@ -167,9 +168,10 @@ def test_servo_mr_known_stiffness(servo_runs, np_ranks):
         assert mr == pytest.approx(slope, rel=0.02)
 
 
-def test_servo_same_on_1_and_2_ranks(servo_runs):
-    c1, c2 = cycles(servo_runs[1][0]), cycles(servo_runs[2][0])
-    np.testing.assert_allclose(c2[:, 3:9], c1[:, 3:9], rtol=1e-6)
+@pytest.mark.parametrize("np_ranks", [2, 4])
+def test_servo_same_on_1_2_and_4_ranks(servo_runs, np_ranks):
+    c1, cn = cycles(servo_runs[1][0]), cycles(servo_runs[np_ranks][0])
+    np.testing.assert_allclose(cn[:, 3:9], c1[:, 3:9], rtol=1e-6)
 
 
 def test_servo_restart_split(servo_runs, tmp_path):
