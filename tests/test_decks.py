@@ -55,19 +55,24 @@ def test_specimen_preparation(specimen):
 MAX_STRAIN = 0.008  # a T307-style stop inside this short run (the standard's is 0.05)
 
 
-def test_specimen_to_a_target_void_ratio(specimen, tmp_path):
+@pytest.mark.parametrize("how", ["e", "dr"])
+def test_specimen_to_a_target_void_ratio(specimen, tmp_path, how):
     """From the same loose packing (from_loose: no new layers), vibration
     stops at the first settled reading at or below a target void ratio
     between e_max and the 3-cycle e, and the final specimen (re-seated by
     the servo at 13.8 kPa) is at the target or below it by less than one
-    vibration cycle's compaction (0.05 here)."""
+    vibration cycle's compaction (0.05 here).  The target is given as a
+    void ratio (0.58) or as the relative density that means the same with
+    e_max = 0.65, e_min = 0.50 (Dr = (0.65 - 0.58) / 0.15)."""
     first = json.loads((specimen / "specimen.json").read_text())
     target = 0.58
     assert first["e_max"] > target > first["e"]  # the target is between the loose state and 3 cycles
+    goal = {"e_target": target} if how == "e" else {"dr_target": (0.65 - target) / 0.15, "emax": 0.65, "emin": 0.50}
     run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=1, timeout=900,
             variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": H, "vib_max": 10, "from_loose": 1,
-                       "loose_file": specimen / "loose.restart", "e_target": target, "out": tmp_path})
+                       "loose_file": specimen / "loose.restart", "out": tmp_path, **goal})
     s = json.loads((tmp_path / "specimen.json").read_text())
+    assert s["e_target"] == pytest.approx(target, rel=1e-12)
     assert s["stopped_by"] == 1 and s["e_max"] == pytest.approx(first["e_max"], rel=1e-9)
     assert target - 0.05 < s["e"] <= target
     c = np.loadtxt(tmp_path / "compaction.txt", comments="#", ndmin=2)
