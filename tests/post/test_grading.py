@@ -40,11 +40,22 @@ def test_paper_grading_gives_the_papers_particle_count():
     assert s.expected_count(solids) == pytest.approx(g.expected_count(solids) / 8, rel=0.01)
 
 
-@pytest.mark.parametrize("name", ["paper", "scaled"])
+@pytest.mark.parametrize("name", ["paper", "scaled", "paper_gap"])
 def test_shipped_include_is_current(tmp_path, name):
     src = ROOT / "inputs" / "grading" / f"{name}.csv"
     out = write_liggghts_include(read_grading(src), tmp_path / "g.in", source=src.name)
     assert out.read_text() == (ROOT / "inputs" / "grading" / f"{name}.in").read_text()
+
+
+def test_gap_grading_keeps_the_papers_range_and_count():
+    """The gap-graded stand-in: two classes (the empty interval is left out),
+    30 % / 70 % by mass, about 20,000 particles at e = 0.36 in 10 x 20 mm."""
+    g = read_grading(ROOT / "inputs" / "grading" / "paper_gap.csv")
+    assert g.sizes_mm[0] == 0.3031 and g.sizes_mm[-1] == 2.0
+    cls = g.classes()
+    assert len(cls) == 2 and [f for _, f in cls] == pytest.approx([0.3, 0.7])
+    solids = math.pi * 5e-3 ** 2 * 20e-3 / 1.36
+    assert g.expected_count(solids) == pytest.approx(19539, rel=1e-3)
 
 
 def test_include_has_mass_fractions_summing_to_one(tmp_path):
