@@ -397,8 +397,8 @@ void FixMembraneFlexible::post_force(int) {
     double F[3] = {-pc * A[0], -pc * A[1], -pc * A[2]};  // pressure pushes inwards
     for (int q = 0; q < 6; ++q) {
       if (!present[q]) continue;
-      const double L0 = ((q == 0 || q == 3) ? L_ring_ : L_diag_) * (1.0 + slack_);
-      const double Lstop = ((q == 0 || q == 3) ? L_ring_ : L_diag_) * stop_ratio_;
+      const double Lnom = (q == 0 || q == 3) ? L_ring_ : L_diag_;  // E, W: along the ring; else diagonal
+      const double L0 = Lnom * (1.0 + slack_), Lstop = Lnom * stop_ratio_;
       const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_, Lstop, k_stop_);
       for (int c = 0; c < 3; ++c) F[c] += fl[c];
     }

@@ -29,13 +29,11 @@ const char *kStyle = "fix servo/haversine";
 
 FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), cycles_(0), area_(0), height_(0), confining_(0), cvar_index_(-1), m_est_(50e6), m_load_(0), w_(0),
-      wi_(0), vmax_(0), w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), fp_(NULL), d_mean_(0),
+      wi_(0), vmax_(0), w_set_(false), wi_set_(false), vmax_set_(false), time_scale_(1.0), peak_control_(true), max_perm_(0.05),
+      strain_offset_(0.0), fp_(NULL), d_mean_(0),
       rho_mean_(0), rho_bulk_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
       q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
       q_load_start_(0), gain_(1.0), terminated_(false), cycled_(false), restored_(false), strain_cyc0_(0.0), perm_total_(0.0) {
-  peak_control_ = true;
-  max_perm_ = 0.05;
-  strain_offset_ = 0.0;
   for (int k = 0; k < 6; ++k) last_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool custom = false;
@@ -121,6 +119,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
              "modulus, bandwidth, integral, vmax, peak_control, max_strain, strain_offset, specimen or file)");
     }
   }
+  perm_total_ = strain_offset_;  // before the first cycle: the earlier stages' (restart() overrides)
   if (!(area_ > 0.0)) a.fail("keyword 'area' (specimen cross-section in m^2) is required");
   if (!(height_ > 0.0)) a.fail("keyword 'height' (specimen height in m) is required");
   if (custom && !seq_ids_.empty()) a.fail("give either 'sequence' or 'custom', not both");
@@ -365,7 +364,6 @@ void FixServoHaversine::control(bool advance) {
       if (!cycled_) {
         cycled_ = true;
         strain_cyc0_ = strain;
-        perm_total_ = strain_offset_;
       }
       rec_.start(strain);
       err2_ = 0.0;
@@ -431,7 +429,7 @@ double FixServoHaversine::compute_vector(int k) {
     case 16: return prog_.duration();
     case 17: return gain_;
     case 18: return terminated_ ? 1.0 : 0.0;
-    case 19: return cycled_ ? perm_total_ : strain_offset_;
+    case 19: return perm_total_;
     case 20: return t_;  // programme time (restart-safe, unlike LIGGGHTS' 'time' after read_restart)
     default: return 0.0;
   }

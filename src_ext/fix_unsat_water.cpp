@@ -1,6 +1,7 @@
 /* LIGGGHTS-Unsat -- fix unsat/water (see fix_unsat_water.h, docs/fix_unsat_water.md) */
 #include "fix_unsat_water.h"
 
+#include <climits>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -38,9 +39,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
   int iarg = 3;
   while (iarg < narg) {
     if (strcmp(arg[iarg], "wet") == 0) {
-      if (iarg + 1 >= narg || (strcmp(arg[iarg + 1], "yes") && strcmp(arg[iarg + 1], "no")))
-        error->all(FLERR, "fix unsat/water: keyword 'wet' expects 'yes' or 'no'");
-      wet_ = strcmp(arg[iarg + 1], "yes") == 0;
+      wet_ = a.yesno(iarg);
       iarg += 2;
     } else if (strcmp(arg[iarg], "void_volume") == 0 && iarg + 1 < narg && strcmp(arg[iarg + 1], "auto") == 0) {
       void_auto_ = true;
@@ -75,24 +74,16 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
         error->all(FLERR, "fix unsat/water: keyword 'target_sr' expects a degree of saturation 0 < Sr < 1");
       iarg += 2;
     } else if (strcmp(arg[iarg], "overlap_samples") == 0) {
-      const double n = a.real(iarg, 0, "a whole number of points per bond >= 0");
-      if (!(n >= 0 && n <= 1e6 && n == static_cast<int>(n)))
-        error->all(FLERR, "fix unsat/water: keyword 'overlap_samples' expects a whole number of points per bond >= 0");
-      overlap_samples_ = static_cast<int>(n);
+      overlap_samples_ = a.integer(iarg, 0, 0, 1000000, "a whole number of points per bond >= 0");
       iarg += 2;
     } else if (strcmp(arg[iarg], "clusters") == 0) {
-      const double n = a.real(iarg, 0, "a whole number of steps >= 0");
-      if (!(n >= 0 && n == static_cast<int>(n)))
-        error->all(FLERR, "fix unsat/water: keyword 'clusters' expects a whole number of steps >= 0");
-      cluster_every_ = static_cast<int>(n);
+      cluster_every_ = a.integer(iarg, 0, 0, INT_MAX, "a whole number of steps >= 0");
       iarg += 2;
     } else if (strcmp(arg[iarg], "void_volume") == 0) {
-      void_volume_ = a.real(iarg, 0, "a void volume > 0 in m^3 or 'auto'");
-      if (!(void_volume_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'void_volume' expects a void volume > 0 in m^3");
+      void_volume_ = a.positive(iarg, 0, "a void volume > 0 in m^3 or 'auto'");
       iarg += 2;
     } else if (strcmp(arg[iarg], "drift_warning") == 0) {
-      drift_tol_ = a.real(iarg, 0, "a relative tolerance > 0");
-      if (!(drift_tol_ > 0.0)) error->all(FLERR, "fix unsat/water: keyword 'drift_warning' expects a relative tolerance > 0");
+      drift_tol_ = a.positive(iarg, 0, "a relative tolerance > 0");
       iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +

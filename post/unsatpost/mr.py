@@ -54,7 +54,8 @@ def read_cycles(path: PathLike) -> Table:
 
 def terminated(path: PathLike) -> bool:
     """True when the test was stopped by T307's permanent-strain limit."""
-    return any(line.startswith("# terminated") for line in open(path))
+    with open(path) as fh:
+        return any(line.startswith("# terminated") for line in fh)
 
 
 @dataclass
