@@ -2,6 +2,7 @@
 #   make          build build/lmp_unsat and build/unsat-bridge
 #   make test     the whole test suite (installs what it needs)
 #   make run      the main job on the embedded default case (NP ranks)
+#   make bench    the benchmarks (bench/results/), not part of the tests
 SHELL := /bin/bash
 .DEFAULT_GOAL := all
 .DELETE_ON_ERROR:
@@ -28,7 +29,7 @@ LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_
 LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
 KTEST_SRC := $(wildcard tests/kernel/*.cpp)
 
-.PHONY: all deps venv test test-kernel test-python run clean distclean
+.PHONY: all deps venv test test-kernel test-python run bench clean distclean
 
 all: $(BUILD)/lmp_unsat $(BUILD)/unsat-bridge
 
@@ -72,6 +73,10 @@ test: all venv $(BUILD)/test_kernel
 
 run: all venv
 	$(VENV)/bin/unsatpost run --np $(NP) --out results
+
+# benchmarks (not tests): bench/results/bench.{csv,md,json,png}; BENCH_ARGS=--quick for a smoke run
+bench: all venv
+	$(VENV)/bin/python bench/run_bench.py --np $(NP) $(BENCH_ARGS)
 
 clean:
 	rm -rf $(BUILD)

@@ -51,6 +51,7 @@ COHESION_MODEL(COHESION_CAPILLARY_UNSAT,capillary/unsat,21)
 #include "unsat_water_network.h"
 #include "unsat_water_state.h"
 #include "unsat_water_union.h"
+#include "unsat_water_voxels.h"
 
 namespace LIGGGHTS {
 namespace ContactModels {
@@ -62,7 +63,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       : CohesionModelBase(lmp, hsetup, cmb), is_wall_(cmb->is_wall()) {
     static const char *names[unsat::H_COUNT] = {
         "unsatVolume", "unsatNeck",    "unsatSuction", "unsatForce",   "unsatState",       "unsatPendingStep",
-        "unsatType",   "unsatCluster", "unsatAlphaLo", "unsatAlphaHi", "unsatForceGorge", "unsatForceBoundary"};
+        "unsatType",   "unsatCluster", "unsatAlphaLo", "unsatAlphaHi", "unsatForceGorge", "unsatForceBoundary",
+        "unsatLineGap", "unsatLineNeck", "unsatLineDNeck", "unsatLineSuction", "unsatLineDSuction",
+        "unsatLineAlpha1", "unsatLineDAlpha1", "unsatLineAlpha2", "unsatLineDAlpha2", "unsatLineForceGorge",
+        "unsatLineDForceGorge", "unsatLineForceBoundary", "unsatLineDForceBoundary", "unsatLineValid"};
     history_offset_ = hsetup->add_history_value(names[0], "0");
     for (int k = 1; k < unsat::H_COUNT; ++k) {
       const int off = hsetup->add_history_value(names[k], "0");
@@ -71,6 +75,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (!is_wall_) {
       unsat::water_state_registry()[lmp] = &state_;
       state_.compute_union = [this](int samples) { compute_union(samples); };
+      state_.compute_voxels = [this](const unsat::SrRegion &reg, double hv, int64_t *c) { compute_voxels(reg, hv, c); };
     }
   }
 
@@ -83,8 +88,24 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   // pair_style ... cohesion capillary/unsat [rupture_lian on|off]: rupture at
   // Lian et al.'s (1993) gap (1 + theta/2) V^(1/3) instead of the toroidal
   // existence limit (docs/model.md, "Rupture"); default off (the paper's rule)
-  void registerSettings(Settings &settings) { settings.registerOnOff("rupture_lian", rupture_lian_, false); }
-  void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+  //   ... [resolve_gap g]: between exact neck solves a bridge follows the line
+  // through its last solve while the gap moved by at most g * neck (default
+  // 2e-5; 0: solve every step), docs/performance.md
+  //   ... [bulk on|off]: off: every wet bond is meniscus water (no triangle
+  // search; for comparisons and benchmarks), default on
+  void registerSettings(Settings &settings) {
+    settings.registerOnOff("rupture_lian", rupture_lian_, false);
+    settings.registerDoubleSetting("resolve_gap", resolve_gap_, 2e-5);
+    settings.registerOnOff("bulk", bulk_on_, true);
+  }
+  void postSettings(IContactHistorySetup *, ContactModelBase *) {
+    if (!(resolve_gap_ >= 0.0 && resolve_gap_ <= 1e-2)) {
+      char msg[256];
+      snprintf(msg, sizeof msg, "cohesion model capillary/unsat: keyword 'resolve_gap' expects a gap change per neck "
+               "radius 0 <= g <= 0.01 (0: solve every step; default 2e-5), got %g", resolve_gap_);
+      error->all(FLERR, msg);
+    }
+  }
 
   void connectToProperties(PropertyRegistry &) {
     if (is_wall_) return;
@@ -147,13 +168,32 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // contact range: every bridge must rupture inside the neighbor range,
     // or its water would be dropped with the contact history.
     state_.range_factor = required_range_factor();
+    // optional cap (unsatContactRangeFactor): a smaller factor keeps the
+    // neighbour lists of a wide grading at a high N affordable; bridges then
+    // rupture at the cap if their own rupture gap lies beyond it (bond()),
+    // so no water is lost with a dropped contact (docs/capillary_unsat.md)
+    bool has_rf = false;
+    const double rf = scalar_property("unsatContactRangeFactor", false, has_rf);
+    range_capped_ = false;
+    if (has_rf) {
+      const double rf_min = 1.0 + kRangeMargin * state_.formation_gap / (2.0 * min_radius()) + 1e-3;
+      if (!(rf >= rf_min)) {
+        char msg[256];
+        snprintf(msg, sizeof msg, "a contact distance factor >= %.6g (1 + the formation gap over the smallest "
+                 "diameter, with a margin)", rf_min);
+        fail("unsatContactRangeFactor", msg, rf);
+      }
+      range_capped_ = rf < state_.range_factor;
+      state_.range_factor = std::min(rf, state_.range_factor);
+    }
     neighbor->register_contact_dist_factor(state_.range_factor);
     if (comm->me == 0) {
       char msg[256];
       snprintf(msg, sizeof msg,
-               "%s: gamma %g N/m, theta %g deg, %s %g, formation gap %g m, rupture %s; contact distance factor %.4f\n",
+               "%s: gamma %g N/m, theta %g deg, %s %g, formation gap %g m, rupture %s; contact distance factor %.4f%s\n",
                who, gamma, theta_deg, has_n ? "neck ratio" : "bridge volume [m^3]", has_n ? N : V, state_.formation_gap,
-               rupture_lian_ ? "Lian et al. 1993" : "toroidal", state_.range_factor);
+               rupture_lian_ ? "Lian et al. 1993" : "toroidal", state_.range_factor,
+               range_capped_ ? " (capped by unsatContactRangeFactor: larger bridges rupture at it)" : "");
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
@@ -248,7 +288,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
     int state = static_cast<int>(hist[unsat::H_STATE]);
-    unsat::Bridge br;  // the bridge's state this step, when it holds water
+    const int entry_state = state;
+    unsat::Bridge br;    // the bridge's state this step, when it holds water
+    bool fresh = false;  // br is an exact solve of this step (not the line)
 
     if (wetting_) {
       // [P] Sec. 2.2 step 1: water volume from the neck Y_b = N R2 at the
@@ -264,14 +306,28 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         if (br.exists()) {
           hist[unsat::H_VOLUME] = br.volume;
           state = unsat::BOND_BRIDGE;
+          fresh = true;
         }
       }
     } else if (state == unsat::BOND_BRIDGE || state == unsat::BOND_SATURATED) {
-      // [P] Sec. 2.2 step 4 / Fig. 3: constant volume, neck re-solved by secant
+      // [P] Sec. 2.2 step 4 / Fig. 3: constant volume, neck re-solved by
+      // secant; between solves, on the line through the last one while the
+      // gap stays within resolve_gap * neck of it (unsat::BridgeLine)
       const double V = hist[unsat::H_VOLUME];
-      // with rupture_lian the bridge breaks beyond Lian's gap (br stays "no bridge")
-      if (!(rupture_lian_ && h > unsat::rupture_gap_lian(V, L)))
-        br = solve(R1, R2, h, V, hist[unsat::H_NECK], weight);
+      // with rupture_lian the bridge breaks beyond Lian's gap, and every
+      // bridge at the contact range's end (br stays "no bridge")
+      if (!(rupture_lian_ && h > unsat::rupture_gap_lian(V, L)) && !(h > range_limit_ * (R1 + R2) / kRangeMargin)) {
+        const double y0 = hist[unsat::H_NECK0], h0 = hist[unsat::H_H0];
+        if (hist[unsat::H_LINE] > 0.0 && std::fabs(h - h0) <= resolve_gap_ * y0) {
+          br = unsat::bridge_on_line(load_line(hist, V, state), h);
+          state_.pass.n_line += weight;
+        } else {
+          // warm start: the line's neck at h (the last two solves), else the last neck
+          const double yl = y0 + (h - h0) * hist[unsat::H_DNECK];
+          br = solve(R1, R2, h, V, y0 > 0.0 && yl > 0.0 ? yl : hist[unsat::H_NECK], weight);
+          fresh = true;
+        }
+      }
       if (br.exists()) {
         state = unsat::BOND_BRIDGE;
       } else if (br.reason == unsat::NoBridge::VolumeTooLarge && br.neck > 0.0) {
@@ -297,6 +353,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       } else if (touching && aux[i][unsat::A_CPREV_STEP] == pstep && aux[j][unsat::A_CPREV_STEP] == pstep &&
                  aux[i][unsat::A_CPREV] >= 1.0 && aux[j][unsat::A_CPREV] >= 1.0) {
         state = form_from_films(hist, i, j, R1, R2, h, weight, nlocal, br);
+        fresh = true;
       } else {
         clear(hist);
         state = unsat::BOND_NONE;
@@ -334,11 +391,63 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // forces under the toroidal approximation; the mean acts on both
     // particles, equal and opposite (docs/model.md, "Bulk water").
     hist[unsat::H_FBOUND] = 0.5 * (br.force_boundary1 + br.force_boundary2);
+    if (fresh && resolve_gap_ > 0.0) {
+      // the line through the previous solve (if the bridge kept its kind)
+      // and this one; it may stand in for solves only if the two are close
+      const double y0 = hist[unsat::H_NECK0], h0 = hist[unsat::H_H0];
+      if (y0 > 0.0 && state == entry_state && h != h0) {
+        const unsat::BridgeLine prev = load_line(hist, hist[unsat::H_VOLUME], state);
+        store_line(hist, unsat::bridge_line(h0, prev.b0, h, br));
+        hist[unsat::H_LINE] = std::fabs(h - h0) <= 4.0 * resolve_gap_ * y0 ? 1.0 : 0.0;
+      } else {
+        unsat::BridgeLine flat;  // first solve: no slope yet
+        flat.h0 = h;
+        flat.b0 = br;
+        store_line(hist, flat);
+        hist[unsat::H_LINE] = 0.0;
+      }
+    }
     double **rows = fix_bonds_->array_atom;
     add_to_row(rows[i], tag[j], alpha_i, br.neck, tag[i]);
     if (j < nlocal) add_to_row(rows[j], tag[i], alpha_j, br.neck, tag[j]);
     visited_.push_back(Visited{i, j, hist, weight});
     return true;
+  }
+
+  static void store_line(double *hist, const unsat::BridgeLine &ln) {
+    hist[unsat::H_H0] = ln.h0;
+    hist[unsat::H_NECK0] = ln.b0.neck;
+    hist[unsat::H_DNECK] = ln.d_neck;
+    hist[unsat::H_S0] = ln.b0.suction;
+    hist[unsat::H_DS] = ln.d_suction;
+    hist[unsat::H_A10] = ln.b0.alpha1;
+    hist[unsat::H_DA1] = ln.d_alpha1;
+    hist[unsat::H_A20] = ln.b0.alpha2;
+    hist[unsat::H_DA2] = ln.d_alpha2;
+    hist[unsat::H_FG0] = ln.b0.force_gorge;
+    hist[unsat::H_DFG] = ln.d_force_gorge;
+    hist[unsat::H_FB0] = 0.5 * (ln.b0.force_boundary1 + ln.b0.force_boundary2);
+    hist[unsat::H_DFB] = ln.d_force_boundary;
+  }
+
+  static unsat::BridgeLine load_line(const double *hist, double V, int state) {
+    unsat::BridgeLine ln;
+    ln.h0 = hist[unsat::H_H0];
+    ln.b0.reason = state == unsat::BOND_SATURATED ? unsat::NoBridge::VolumeTooLarge : unsat::NoBridge::None;
+    ln.b0.volume = V;
+    ln.b0.neck = hist[unsat::H_NECK0];
+    ln.d_neck = hist[unsat::H_DNECK];
+    ln.b0.suction = hist[unsat::H_S0];
+    ln.d_suction = hist[unsat::H_DS];
+    ln.b0.alpha1 = hist[unsat::H_A10];
+    ln.d_alpha1 = hist[unsat::H_DA1];
+    ln.b0.alpha2 = hist[unsat::H_A20];
+    ln.d_alpha2 = hist[unsat::H_DA2];
+    ln.b0.force_gorge = hist[unsat::H_FG0];
+    ln.d_force_gorge = hist[unsat::H_DFG];
+    ln.b0.force_boundary1 = ln.b0.force_boundary2 = hist[unsat::H_FB0];
+    ln.d_force_boundary = hist[unsat::H_DFB];
+    return ln;
   }
 
   void add_to_row(double *row, int partner, double alpha, double neck, int owner) {
@@ -378,7 +487,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       // common wet neighbours k of i and j: merge of the two sorted rows
       int p = 0, q = 0;
       const int ni = row_i.count(), nj = row_j.count();
-      while (p < ni && q < nj && (!bulk || want_tri)) {
+      while (bulk_on_ && p < ni && q < nj && (!bulk || want_tri)) {
         const double ti = row_i.tag(p), tj = row_j.tag(q);
         if (ti < tj) { ++p; continue; }
         if (tj < ti) { ++q; continue; }
@@ -471,6 +580,62 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         state_.union_bridge.add(V * w);
       }
     }
+  }
+
+  /* Voxel count of the last pass in region reg (unsat_water_voxels.h):
+   * this rank counts the voxels whose centres lie in its subdomain, against
+   * every sphere and every bridge it has (local and ghost atoms; ghost rows
+   * come with the forward communication of classify_and_apply).  A bridge
+   * reaching into the subdomain has both particles within the ghost cutoff
+   * (the contact range, >= one diameter), so it is here. */
+  void compute_voxels(const unsat::SrRegion &reg, double hv, int64_t *counts) {
+    double lo[3], hi[3];
+    if (reg.kind == unsat::SrRegion::BLOCK) {
+      for (int d = 0; d < 3; ++d) { lo[d] = reg.lo[d]; hi[d] = reg.hi[d]; }
+    } else {
+      lo[0] = reg.xc - reg.R; hi[0] = reg.xc + reg.R;
+      lo[1] = reg.yc - reg.R; hi[1] = reg.yc + reg.R;
+      lo[2] = reg.zlo; hi[2] = reg.zhi;
+    }
+    unsat::VoxelRange g;
+    g.h = hv;
+    for (int d = 0; d < 3; ++d) {
+      g.lo[d] = lo[d];
+      const int64_t n = static_cast<int64_t>(std::ceil((hi[d] - lo[d]) / hv));
+      // the same expression on both sides of a subdomain boundary: every
+      // voxel is owned once; the outermost ranks take what lies beyond the box
+      const int64_t a = comm->myloc[d] == 0 ? 0 : unsat::voxel_index_from(domain->sublo[d], lo[d], hv);
+      const int64_t b = comm->myloc[d] == comm->procgrid[d] - 1 ? n : unsat::voxel_index_from(domain->subhi[d], lo[d], hv);
+      g.k0[d] = std::max<int64_t>(0, std::min(a, n));
+      g.k1[d] = std::max(g.k0[d], std::min(b, n));
+    }
+    const int nall = atom->nlocal + atom->nghost;
+    const int *const tag = atom->tag;
+    double **x = atom->x;
+    const double *rad = atom->radius;
+    double **rows = fix_bonds_->array_atom;
+    balls_.clear();
+    shapes_.clear();
+    for (int a = 0; a < nall; ++a) {
+      unsat::Ball ball;
+      for (int c = 0; c < 3; ++c) ball.x[c] = x[a][c];
+      ball.r = rad[a];
+      balls_.push_back(ball);
+      const unsat::BondRow row{rows[a]};
+      for (int k = 0; k < row.count(); ++k) {
+        const int tk = static_cast<int>(row.tag(k));
+        if (tk < tag[a]) continue;  // from the smaller tag (copies are harmless)
+        const int km = atom->map(tk);
+        if (km < 0) continue;
+        shapes_.push_back(shape(a, domain->closest_image(a, km), row.neck(k)));
+      }
+    }
+    const unsat::VoxelCount vc =
+        unsat::count_voxels(g, [&reg](const double *p) { return reg.inside(p); }, balls_.data(),
+                            static_cast<int>(balls_.size()), shapes_.data(), static_cast<int>(shapes_.size()), voxel_marks_);
+    counts[0] = vc.region;
+    counts[1] = vc.solid;
+    counts[2] = vc.wet;
   }
 
   /* The liquid region of the bridge between atoms a and b, with the larger
@@ -591,6 +756,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over
    * the bridges that wetting can create in this packing, with a margin. */
+  double min_radius() {
+    double rmin = 1e300;
+    for (int i = 0; i < atom->nlocal; ++i) rmin = std::min(rmin, atom->radius[i]);
+    double g = -rmin, gg;
+    MPI_Allreduce(&g, &gg, 1, MPI_DOUBLE, MPI_MAX, world);
+    return -gg < 1e300 ? -gg : 1.0;
+  }
+
   double required_range_factor() {
     double rmin = 1e300, rmax = 0.0;
     const int nlocal = atom->nlocal;
@@ -645,9 +818,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   std::vector<Visited> visited_;  // wet bonds of this pass (capacity kept between passes)
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union
   std::vector<unsat::Ball> balls_;
+  std::vector<unsigned char> voxel_marks_;  // scratch for compute_voxels
   bool is_wall_;
   bool computeflag_ = true;
   bool rupture_lian_ = false;
+  double resolve_gap_ = 2e-5;  // line between solves while |h - h0| <= this * neck [-]
+  bool bulk_on_ = true;        // classify bulk water (off: all meniscus)
+  bool range_capped_ = false;  // unsatContactRangeFactor below the worst-case factor
   bool wetting_ = false;
   double wet_N_ = 0.0;  // neck ratio of the current wetting pass
   int history_offset_ = 0;

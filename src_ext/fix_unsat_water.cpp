@@ -30,7 +30,7 @@ using namespace FixConst;
 
 FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), wet_(false), wet_posted_(false), target_sr_(0.0), target_iterations_(0),
-      overlap_samples_(64),
+      overlap_samples_(64), voxel_h_(0.0),
       void_volume_(0.0), void_auto_(false),
       cluster_every_(0), collecting_(false), n_clusters_(0), largest_cluster_(0), n_triangles_(0), drift_tol_(1e-10),
       drift_warned_(false), w0_(0.0), have_w0_(false), cached_step_(-1) {
@@ -76,6 +76,9 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(arg[iarg], "overlap_samples") == 0) {
       overlap_samples_ = a.integer(iarg, 0, 0, 1000000, "a whole number of points per bond >= 0");
       iarg += 2;
+    } else if (strcmp(arg[iarg], "sr_voxel") == 0) {
+      voxel_h_ = a.positive(iarg, 0, "a voxel edge > 0 in m (a small fraction of the smallest grain)");
+      iarg += 2;
     } else if (strcmp(arg[iarg], "clusters") == 0) {
       cluster_every_ = a.integer(iarg, 0, 0, INT_MAX, "a whole number of steps >= 0");
       iarg += 2;
@@ -87,7 +90,7 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
       iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
-                      "' (expected wet, void_volume, sr_region, target_sr, overlap_samples, clusters or drift_warning)";
+                      "' (expected wet, void_volume, sr_region, sr_voxel, target_sr, overlap_samples, clusters or drift_warning)";
       error->all(FLERR, m.c_str());
     }
   }
@@ -95,6 +98,8 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     error->all(FLERR, "fix unsat/water: keyword 'target_sr' needs 'wet yes'");
   if (target_sr_ > 0.0 && region_.kind == unsat::SrRegion::NONE && !void_auto_ && !(void_volume_ > 0.0))
     error->all(FLERR, "fix unsat/water: keyword 'target_sr' needs 'void_volume' or 'sr_region' to define Sr");
+  if (voxel_h_ > 0.0 && region_.kind == unsat::SrRegion::NONE)
+    error->all(FLERR, "fix unsat/water: keyword 'sr_voxel' needs 'sr_region' (the voxels fill that region)");
   if (region_.kind != unsat::SrRegion::NONE && (void_auto_ || void_volume_ > 0.0))
     error->all(FLERR, "fix unsat/water: give either 'void_volume' or 'sr_region', not both");
   vector_flag = 1;
@@ -317,10 +322,10 @@ void FixUnsatWater::gather() {
   unsat::sum_exact({&vb, &vs, &vp, &vm, &vk}, world);
   unsat::ExactSum tot = vb;
   tot.add(vp);
-  double loc[9] = {s->pass.n_bridge,  s->cum_ruptured, s->cum_formed,        s->pass.n_saturated, s->pass.n_pending,
-                   s->pass.n_solves,  s->pass.n_iterations, s->pass.n_meniscus, s->pass.n_bulk};
-  double glob[9];
-  MPI_Allreduce(loc, glob, 9, MPI_DOUBLE, MPI_SUM, world);
+  double loc[10] = {s->pass.n_bridge,  s->cum_ruptured,       s->cum_formed,        s->pass.n_saturated, s->pass.n_pending,
+                    s->pass.n_solves,  s->pass.n_iterations, s->pass.n_meniscus, s->pass.n_bulk,      s->pass.n_line};
+  double glob[10];
+  MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
   unsat::ExactSum once = vp;  // films + bridges counted once
   if (overlap_samples_ > 0 && s->compute_union) {
     s->compute_union(overlap_samples_);
@@ -333,6 +338,17 @@ void FixUnsatWater::gather() {
   double vvoid = 0.0, sr_region = 0.0;
   if (region_.kind != unsat::SrRegion::NONE) sr_region = region_saturation(vvoid);
   else vvoid = void_volume();
+  // Sr on voxels (never above 1): wet / void voxel counts, exact integer sums
+  double sr_vox = 0.0, vox_water = 0.0, vox_void = 0.0;
+  if (voxel_h_ > 0.0) {
+    int64_t c[3] = {0, 0, 0}, cg[3];
+    if (s->compute_voxels) s->compute_voxels(region_, voxel_h_, c);
+    MPI_Allreduce(c, cg, 3, MPI_INT64_T, MPI_SUM, world);
+    const double h3 = voxel_h_ * voxel_h_ * voxel_h_;
+    vox_void = static_cast<double>(cg[0] - cg[1]) * h3;
+    vox_water = static_cast<double>(cg[2]) * h3;
+    sr_vox = cg[0] > cg[1] ? static_cast<double>(cg[2]) / static_cast<double>(cg[0] - cg[1]) : 0.0;
+  }
   const double Vb = vb.value(), W = tot.value();
   out_[0] = glob[0];
   out_[1] = Vb;
@@ -340,7 +356,8 @@ void FixUnsatWater::gather() {
   out_[3] = W;
   out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
   const double Wonce = once.value();
-  out_[5] = region_.kind != unsat::SrRegion::NONE ? sr_region : (vvoid > 0.0 ? Wonce / vvoid : 0.0);
+  out_[5] = voxel_h_ > 0.0 ? sr_vox
+            : region_.kind != unsat::SrRegion::NONE ? sr_region : (vvoid > 0.0 ? Wonce / vvoid : 0.0);
   out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
   out_[7] = glob[1];
   out_[8] = glob[2];
@@ -358,6 +375,9 @@ void FixUnsatWater::gather() {
   out_[20] = s->last_wet_neck_ratio;
   out_[21] = Wonce;
   out_[22] = W - Wonce;
+  out_[23] = vox_water;
+  out_[24] = vox_void;
+  out_[25] = glob[0] > 0.0 ? glob[9] / glob[0] : 0.0;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
   if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
     char msg[256];

@@ -49,7 +49,7 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 23 };
+  enum { NOUT = 26 };
 
  private:
   unsat::WaterState *state();
@@ -65,6 +65,7 @@ class FixUnsatWater : public Fix {
   double target_sr_;   // wet to this degree of saturation [-] (0: no target)
   int target_iterations_;
   int overlap_samples_; // points per bond for the water counted once (0: plain sums)
+  double voxel_h_;      // > 0: Sr on a voxel grid of this edge [m] (unsat_water_voxels.h)
   double void_volume_; // m^3, 0 = unknown
   bool void_auto_;     // void volume = box volume - solids of the group
   unsat::SrRegion region_;  // specimen region for Sr (kind NONE: not used)

@@ -332,9 +332,11 @@ inline NeckSolve neck_from_volume(double R1, double R2, double h, double V, cons
         const double y2 = y1 - f1 * (y1 - y0) / df;
         if (!(y2 > 0.0 && y2 < R2)) break;
         if (std::fabs(y2 - y1) <= rel_tol * y2) {
-          bool ok2 = false;
-          f(y2, ok2);
-          if (ok2) return finish(y2);
+          // finish() evaluates the bridge at y2 (valid or not) once
+          ++it;
+          const NeckSolve done = finish(y2);
+          if (done.bridge.exists()) return done;
+          out.bridge = Bridge();
           break;
         }
         y0 = y1; f0 = f1;
@@ -451,6 +453,53 @@ inline double rupture_gap(double R1, double R2, double V, const Liquid &L, doubl
     if (exists(mid)) lo = mid; else hi = mid;
   }
   return lo;
+}
+
+/** First-order model of a constant-volume bridge between exact neck
+ *  solves, for the steps in between (docs/performance.md): the line through
+ *  the exact bridges at the last two solves,
+ *      Q(h) = Q0 + (h - h0) (Q0 - Qp) / (h0 - hp),
+ *  for the neck, suction, half-filling angles and forces.  At constant V the
+ *  bridge is a smooth function of the gap alone (the radii are fixed), so
+ *  the error at h is Q''/2 |(h - h0)(h - hp)|: with |h - h0| <= delta and
+ *  |h0 - hp| <= 4 delta (the pair style keeps no line otherwise) it is at
+ *  most 2.5 delta^2 max|Q''| (measured in tests/kernel/test_bridge.cpp).
+ *  The boundary force is the mean of the two contact lines' forces. */
+struct BridgeLine {
+  double h0 = 0.0;               // gap of the last exact solve [m]
+  Bridge b0;                     // the exact bridge at h0
+  double d_neck = 0.0, d_suction = 0.0, d_alpha1 = 0.0, d_alpha2 = 0.0;  // d/dh [-], [Pa/m], [rad/m]
+  double d_force_gorge = 0.0, d_force_boundary = 0.0;                     // d/dh [N/m]
+};
+
+/** The line through exact bridges bp at gap hp and b at gap h (hp != h,
+ *  same volume and kind of bridge). */
+inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridge &b) {
+  BridgeLine ln;
+  ln.h0 = h;
+  ln.b0 = b;
+  const double inv = 1.0 / (h - hp);
+  ln.d_neck = (b.neck - bp.neck) * inv;
+  ln.d_suction = (b.suction - bp.suction) * inv;
+  ln.d_alpha1 = (b.alpha1 - bp.alpha1) * inv;
+  ln.d_alpha2 = (b.alpha2 - bp.alpha2) * inv;
+  ln.d_force_gorge = (b.force_gorge - bp.force_gorge) * inv;
+  ln.d_force_boundary = 0.5 * ((b.force_boundary1 + b.force_boundary2) - (bp.force_boundary1 + bp.force_boundary2)) * inv;
+  return ln;
+}
+
+/** The bridge on the line at gap h (same volume and existence as b0). */
+inline Bridge bridge_on_line(const BridgeLine &ln, double h) {
+  Bridge b = ln.b0;
+  const double dh = h - ln.h0;
+  b.neck += dh * ln.d_neck;
+  b.suction += dh * ln.d_suction;
+  b.alpha1 += dh * ln.d_alpha1;
+  b.alpha2 += dh * ln.d_alpha2;
+  b.force_gorge += dh * ln.d_force_gorge;
+  const double fb = 0.5 * (ln.b0.force_boundary1 + ln.b0.force_boundary2) + dh * ln.d_force_boundary;
+  b.force_boundary1 = b.force_boundary2 = fb;
+  return b;
 }
 
 /** Lian et al. (1993) rupture criterion [L93] eq. 24: h = (1 + theta/2) V^(1/3). */

@@ -17,6 +17,7 @@
 
 #include "unsat_bridge.h"
 #include "unsat_exact_sum.h"
+#include "unsat_region_volume.h"
 
 namespace unsat {
 
@@ -37,7 +38,25 @@ enum HistoryIndex : int {
   H_ALPHA_HI = 9,  // half-filling angle on the atom with the larger tag [rad]
   H_FGORGE = 10,   // gorge force [N]
   H_FBOUND = 11,   // boundary-method force, mean of the two contact lines [N]
-  H_COUNT = 12
+  // the line through the last two exact neck solves (unsat::BridgeLine),
+  // used between solves while |h - h0| <= resolve_gap * neck0, and as the
+  // warm start of the next solve (docs/performance.md);
+  // sphere 1 is the larger particle (ties: the smaller tag), as in the kernel
+  H_H0 = 12,       // gap of the last exact solve [m]
+  H_NECK0 = 13,    // neck there [m] (0: no solve recorded yet)
+  H_DNECK = 14,    // d neck / dh [-]
+  H_S0 = 15,       // suction [Pa]
+  H_DS = 16,       // d suction / dh [Pa/m]
+  H_A10 = 17,      // half-filling angle on sphere 1 [rad]
+  H_DA1 = 18,      // its d/dh [rad/m]
+  H_A20 = 19,      // half-filling angle on sphere 2 [rad]
+  H_DA2 = 20,      // its d/dh [rad/m]
+  H_FG0 = 21,      // gorge force [N]
+  H_DFG = 22,      // its d/dh [N/m]
+  H_FB0 = 23,      // boundary-method force (mean) [N]
+  H_DFB = 24,      // its d/dh [N/m]
+  H_LINE = 25,     // 1: the line may stand in for a solve (the two solves within 4 resolve_gap * neck)
+  H_COUNT = 26
 };
 
 /** Water type of a wet bond (history value H_TYPE). */
@@ -62,11 +81,12 @@ struct PassTally {
   double n_bridge = 0, n_saturated = 0, n_pending = 0;
   double n_meniscus = 0, n_bulk = 0;
   double n_solves = 0, n_iterations = 0;
+  double n_line = 0;  // bridges updated on their line, without a neck solve
   double n_ruptured = 0, n_formed = 0;
   void clear() {
     v_bridge.clear(); vs_bridge.clear(); v_meniscus.clear(); v_bulk.clear();
     n_bridge = n_saturated = n_pending = n_meniscus = n_bulk = 0;
-    n_solves = n_iterations = n_ruptured = n_formed = 0;
+    n_solves = n_iterations = n_line = n_ruptured = n_formed = 0;
   }
 };
 
@@ -94,6 +114,9 @@ struct WaterState {
   // by compute_union(samples) for the last pass: per local atom (halves of
   // its bridges) and the sum over the bonds this rank counts
   std::function<void(int)> compute_union;
+  // voxel count of the last pass in a region (unsat_water_voxels.h): fills
+  // counts[3] = {region, solid, wet} voxels owned by this rank, edge h [m]
+  std::function<void(const SrRegion &, double, int64_t *)> compute_voxels;
   std::vector<double> union_share;
   ExactSum union_bridge;
 

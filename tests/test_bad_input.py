@@ -90,6 +90,13 @@ CASES = [
     ("wettable_value", dict(props={"unsatWettable": "2"}), "unsatWettable"),
     ("fix_sr_region_and_void", dict(fix="fix water all unsat/water void_volume 1 sr_region block 0 1 0 1 0 1"),
      "sr_region"),
+    ("fix_sr_voxel_without_region", dict(fix="fix water all unsat/water sr_voxel 1e-5"), "sr_voxel"),
+    ("fix_sr_voxel_zero", dict(fix="fix water all unsat/water sr_region block 0 1 0 1 0 1 sr_voxel 0"), "sr_voxel"),
+    ("resolve_gap_negative", dict(cohesion=" cohesion capillary/unsat resolve_gap -1e-5"), "resolve_gap"),
+    ("resolve_gap_large", dict(cohesion=" cohesion capillary/unsat resolve_gap 0.5"), "resolve_gap"),
+    ("bulk_value", dict(cohesion=" cohesion capillary/unsat bulk maybe"), "bulk"),
+    ("range_factor_too_small", dict(props={"unsatContactRangeFactor": "1.0", "unsatFormationGap": "1e-4"}),
+     "unsatContactRangeFactor"),
 ]
 
 # fix membrane/flexible and fix servo/haversine (issue 4): a good line each,

@@ -264,3 +264,36 @@ def test_wet_mr_deck(specimen, tmp_path):
     assert np.all(h[:, 9] > 0)  # suction
     c = np.loadtxt(tmp_path / "cycles.txt", comments="#", ndmin=2)
     assert c.shape[0] == 1 and c[0, MR] > 0
+
+
+def test_swcc_series_voxel_sr(specimen, tmp_path):
+    """Sr on voxels (fix unsat/water sr_voxel, issue 3 Sec. 3: Sr may never
+    exceed 100 %): on the prepared specimen up to N = 0.98, with voxels of
+    0.1 d_min.  References: the voxel void volume against the exact void
+    volume of the same region (f_ID[20], exact sphere-cylinder integrals;
+    midpoint-rule voxels, 1 %), Sr = wet / void voxels <= 1 at every N,
+    the union count's water where both are exact, and the integer voxel counts
+    identical on 1 and 2 ranks (every voxel owned by one rank)."""
+    from unsatpost.swcc import read_series
+    runs = {}
+    for nr in (1, 2):
+        wd = tmp_path / f"np{nr}"
+        wd.mkdir()
+        run_lmp(INPUTS / "swcc_series.in", wd, np_ranks=nr,
+                variables={"fromspecimen": 1, "specimen": specimen / "specimen.data", "D": D, "overlap": 64,
+                           "voxel": 0.1, "Nlist": "0.1 0.6 0.9 0.98", "out": wd})
+        runs[nr] = read_series(wd / "log.liggghts")
+    s = runs[2]
+    sr = s["Sr"]
+    assert np.all(sr <= 1.0) and np.all(np.diff(sr) > 0) and sr[-1] > 0.5
+    np.testing.assert_allclose(s["voxel_void_m3"], s["void_volume_m3"], rtol=0.01)
+    np.testing.assert_allclose(sr, s["voxel_water_m3"] / s["voxel_void_m3"], rtol=1e-10)
+    # against the union count (independent: Halton points per bond): equal
+    # where the bridges are resolved by the voxels and barely overlap (N 0.6:
+    # 1 %; at N 0.1 the bridges are a few voxels wide), and below it where the
+    # union count misses overlaps without a common particle (N 0.9, 0.98)
+    vw, once = s["voxel_water_m3"], s["water_once_m3"]
+    assert vw[1] == pytest.approx(once[1], rel=0.01)
+    assert np.all(vw[2:] < once[2:])
+    for col in ("Sr", "voxel_water_m3", "voxel_void_m3"):
+        np.testing.assert_array_equal(runs[1][col], runs[2][col])

@@ -1,4 +1,4 @@
-"""Command line: ``unsatpost run|water|swcc|mr|grading|bridge``."""
+"""Command line: ``unsatpost run|report|water|swcc|mr|grading|scale|bridge``."""
 from __future__ import annotations
 
 import argparse
@@ -19,8 +19,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     r.add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
     r.add_argument("--out", type=Path, default=Path("results"), help="output directory")
     r.add_argument("--lmp", type=Path, default=None, help="lmp_unsat executable")
-    r.add_argument("--n", type=int, default=10, help="lattice cells per side (n^3 particles)")
-    r.add_argument("--steps", type=int, default=10000, help="time steps")
+    r.add_argument("--job", type=Path, default=None, help="JSON file of MainJob fields (default: the embedded case)")
+    rep = sub.add_parser("report", help="report.md, summary.json, tables and figures from a run's case directories")
+    rep.add_argument("out", type=Path, help="the run's output directory (holds specimen/, swcc/, mr_Sr*/)")
     w = sub.add_parser("water", help="summarise a water table written by fix unsat/water + fix print")
     w.add_argument("table", type=Path)
     sw = sub.add_parser("swcc", help="wetting series (log of inputs/swcc_series.in) -> table, Eq. (2) fit, plot")
@@ -36,6 +37,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     gr.add_argument("--density", type=float, default=2690.0, help="particle density [kg/m^3]")
     gr.add_argument("--type", type=int, default=1, help="atom type of the specimen particles")
     gr.add_argument("--scale", type=float, default=1.0, help="multiply every size by this factor")
+    sc = sub.add_parser("scale", help="specimen.data (+ specimen.json) of write_data scaled by a length factor")
+    sc.add_argument("data", type=Path)
+    sc.add_argument("--factor", type=float, required=True, help="length scale factor [-]")
+    sc.add_argument("--out", type=Path, required=True, help="data file to write (a .json beside it if one is beside the input)")
     b = sub.add_parser("bridge", help="one bridge through build/unsat-bridge (JSON)")
     b.add_argument("--r1", type=float, required=True)
     b.add_argument("--r2", type=float, required=True)
@@ -52,7 +57,16 @@ def main(argv: Optional[List[str]] = None) -> int:
 
             if a.np < 1:
                 p.error("--np must be >= 1")
-            main_run(a.np, a.out, lmp=a.lmp, n=a.n, nsteps=a.steps)
+            from .run import load_job
+
+            main_run(a.np, a.out, lmp=a.lmp, job=load_job(a.job) if a.job else None)
+        elif a.cmd == "report":
+            from .report import build_report
+
+            mr_cases = sorted(p.name for p in a.out.glob("mr_Sr*") if (p / "cycles.txt").exists())
+            s = build_report(a.out, mr_cases, {"mpi_ranks": None, "wall_seconds": None})
+            print(json.dumps({k: s[k] for k in ("particles", "water_conservation_rel_error",
+                                                "bulk_overtakes_meniscus_Sr", "table2")}, indent=2))
         elif a.cmd == "swcc":
             from .swcc import fit_sr_polynomial, plot_series, read_series, swcc_characteristics
 
@@ -84,6 +98,15 @@ def main(argv: Optional[List[str]] = None) -> int:
                 g = g.scaled(a.scale)
             write_liggghts_include(g, a.out, density=a.density, atom_type=a.type, source=a.csv.name)
             print(json.dumps({"classes": [{"d_m": d, "mass_fraction": f} for d, f in g.classes()]}, indent=2))
+        elif a.cmd == "scale":
+            from .specimen import scale_data, scale_specimen_json
+
+            n = scale_data(a.data, a.out, a.factor)
+            res = {"atoms": n, "factor": a.factor, "data": str(a.out)}
+            js = a.data.with_suffix(".json")
+            if js.exists():
+                res["json"] = scale_specimen_json(js, a.out.with_suffix(".json"), a.factor)
+            print(json.dumps(res, indent=2))
         elif a.cmd == "water":
             print(json.dumps(water_budget(read_table(a.table)), indent=2))
         else:

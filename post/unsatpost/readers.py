@@ -258,3 +258,50 @@ def _read_dump(path: PathLike, item: str) -> List[Tuple[int, Table]]:
     if not out:
         raise MalformedFileError(path, 0, "empty file")
     return out
+
+
+def read_vtk(path: PathLike) -> Table:
+    """Read a particle VTK file (LIGGGHTS ``dump custom/vtk`` or ``dump
+    atom/vtk``, legacy ``.vtk`` or XML ``.vtu``/``.vtp``) through meshio.
+
+    Returns
+    -------
+    Table
+        Columns ``x``, ``y``, ``z`` (the points), then every point-data field:
+        scalars under their name, vectors as ``name_0``, ``name_1``, ...
+        ``meta["cells"]`` holds the cell block count.
+
+    Raises
+    ------
+    MalformedFileError
+        A file meshio cannot read (truncated, not VTK), or point data whose
+        length is not the number of points.
+    """
+    import meshio
+
+    path = Path(path)
+    try:
+        mesh = meshio.read(path)
+    except FileNotFoundError:
+        raise
+    except (Exception, SystemExit) as exc:  # meshio raises many kinds (and calls sys.exit on unknown content)
+        raise MalformedFileError(path, 0, f"not a readable VTK file ({type(exc).__name__}: {exc})") from None
+    pts = np.asarray(mesh.points, float)
+    if pts.ndim != 2 or pts.shape[1] not in (2, 3):
+        raise MalformedFileError(path, 0, f"points of shape {pts.shape}, expected (n, 3)")
+    n = pts.shape[0]
+    cols = ["x", "y", "z"][: pts.shape[1]]
+    data = [pts[:, k] for k in range(pts.shape[1])]
+    for name, arr in mesh.point_data.items():
+        a = np.asarray(arr, float)
+        if a.shape[0] != n:
+            raise MalformedFileError(path, 0, f"point data {name!r} has {a.shape[0]} values for {n} points")
+        if a.ndim == 1:
+            cols.append(name)
+            data.append(a)
+        else:
+            for k in range(a.reshape(n, -1).shape[1]):
+                cols.append(f"{name}_{k}")
+                data.append(a.reshape(n, -1)[:, k])
+    return Table(cols, np.column_stack(data) if data else np.zeros((n, 0)), str(path),
+                 meta={"cells": str(len(mesh.cells))})

@@ -1,97 +1,111 @@
-"""The main job (``make run``): a wet, shaken packing and its water budget.
+"""The main job (``make run``): the paper's study on a small embedded case.
 
-Runs ``inputs/wet_packing.in`` with ``mpirun``, shows progress, and writes
-``water.csv``, ``water.png`` and ``summary.json`` to the output directory.
+Build (by make), then, each case in its own directory under the output
+directory (a finished case is skipped when the job is run again):
+
+1. ``specimen``: a small specimen of the scaled grading
+   (``inputs/prepare_specimen.in``: layers, e_max, seating and 60 Hz
+   vibration);
+2. ``swcc``: the wetting series on it (``inputs/swcc_series.in``, 14 neck
+   ratios from 0.02 to 0.98);
+3. ``mr_SrXX``: the Mr test (``inputs/mr_test.in``) at each saturation,
+   27.6 kPa confining, conditioning and T307 sequences 6, 8 and 10
+   (deviator 13.8, 41.4, 68.9 kPa);
+
+then :func:`unsatpost.report.build_report` writes ``report.md`` with every
+figure, the CSV tables and ``summary.json``.
+
+The default case is sized to finish in well under 20 minutes on 2 cores
+(``docs/main_job.md`` has the measured times); every parameter can be
+changed through :class:`MainJob`.
 """
 from __future__ import annotations
 
 import json
-import os
-import re
-import subprocess
-import sys
 import time
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
-from .readers import read_table
-from .water import plot_water, water_budget
+from .pipeline import Case, mpi_env, mpirun_command, run_cases  # noqa: F401  (re-exported)
 
-_THERMO = re.compile(r"^\s*(\d+)\s+\d+\s")
-
-
-def mpirun_command(np_ranks: int) -> List[str]:
-    """``mpirun`` with the options this project's machines need."""
-    cmd = ["mpirun", "-np", str(np_ranks)]
-    if np_ranks > (os.cpu_count() or 1):
-        cmd.append("--oversubscribe")
-    return cmd
+ROOT = Path(__file__).resolve().parents[2]
 
 
-def mpi_env() -> Dict[str, str]:
-    env = dict(os.environ)
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    return env
+@dataclass
+class MainJob:
+    """Parameters of the main job (SI units; Sr as fractions).
 
-
-def run_deck(lmp: Path, deck: Path, out: Path, np_ranks: int, variables: Dict[str, str],
-             nsteps: int, label: str = "case 1/1") -> float:
-    """Run one LIGGGHTS deck, printing progress from its thermo lines.
-
-    Returns the wall time in seconds.  Raises ``RuntimeError`` with the log
-    tail if LIGGGHTS fails.
+    The defaults are the embedded small case: an 8 mm x 8 mm specimen of the
+    scaled grading (about 600 particles), three saturations, the three
+    deviator stresses of the paper, short pulses (``ts`` = 0.01: t_load 1 ms,
+    so the inertial number is reported, ~1e-2: a demonstration, not a
+    quasi-static measurement -- ``make study`` is the paper-scale one).
     """
+
+    D: float = 8e-3                 # specimen diameter [m]
+    H: float = 8e-3                 # mould fill height [m]
+    grading: str = "scaled.in"      # in inputs/grading/
+    vib_max: int = 3                # vibration cycles at most
+    saturations: Tuple[float, ...] = (0.05, 0.40, 0.90)
+    seqs: str = "6 8 10"            # T307 sequences (13.8, 41.4, 68.9 kPa deviator)
+    cycles: int = 2                 # cycles per sequence
+    cond: int = 1                   # conditioning cycles
+    ts: float = 0.01                # time scale of the T307 pulse (t_load = 0.1 ts) [-]
+    P: float = 27.6e3               # confining pressure [Pa]
+    hist: int = 50                  # history every this many steps
+    extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
+
+    def cases(self) -> List[Case]:
+        inputs = ROOT / "inputs"
+        spec = "specimen"
+        cs = [Case(spec, inputs / "prepare_specimen.in",
+                   {"grading": str(inputs / "grading" / self.grading), "D": f"{self.D:g}", "H": f"{self.H:g}",
+                    "vib_max": str(self.vib_max), "vib_win": str(self.vib_max)}, chunks=0, ranks=1)]
+        cs.append(Case("swcc", inputs / "swcc_series.in",
+                       {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
+                        "overlap": "64"}, chunks=16))
+        nseq = len(self.seqs.split())
+        for sr in self.saturations:
+            cs.append(Case(mr_case_name(sr), inputs / "mr_test.in",
+                           {"specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}", "Sr": f"{sr:g}",
+                            "seqs": self.seqs, "cycles": str(self.cycles), "cond": str(self.cond),
+                            "ts": f"{self.ts:g}", "P": f"{self.P:g}", "hist": str(self.hist),
+                            "t_ramp": f"{0.5 * self.ts:g}"},
+                           chunks=2 + self.cond + nseq * self.cycles, done_text="MR_TEST_"))
+        for c in cs:
+            c.variables.update(self.extra.get(c.name, {}))
+        return cs
+
+
+def mr_case_name(sr: float) -> str:
+    """Directory of the Mr case at saturation sr (fraction): ``mr_Sr05`` etc."""
+    return f"mr_Sr{100 * sr:02.0f}"
+
+
+def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional[MainJob] = None) -> Dict[str, object]:
+    """Run (or resume) the main job in ``out`` and write its report; returns the summary."""
+    from .report import build_report
+
+    lmp = lmp or ROOT / "build" / "lmp_unsat"
+    job = job or MainJob()
     out.mkdir(parents=True, exist_ok=True)
-    cmd = mpirun_command(np_ranks) + [str(lmp), "-in", str(deck.resolve()), "-log", str((out / "log.liggghts").resolve())]
-    for k, v in variables.items():
-        cmd += ["-var", k, v]
-    cmd += ["-var", "out", str(out.resolve())]
+    cases = job.cases()
+    print(f"LIGGGHTS-Unsat main job: {len(cases)} cases, {np_ranks} MPI ranks -> {out}/", flush=True)
     t0 = time.time()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=mpi_env(), cwd=out)
-    tail: List[str] = []
-    assert proc.stdout is not None
-    for line in proc.stdout:
-        tail = (tail + [line])[-30:]
-        m = _THERMO.match(line)
-        if m:
-            step = int(m.group(1))
-            el = time.time() - t0
-            frac = step / nsteps if nsteps else 1.0
-            rem = el / frac - el if frac > 0 else float("nan")
-            print(f"  {label}: step {step}/{nsteps}  elapsed {el:6.1f} s  remaining ~{rem:6.1f} s", flush=True)
-    rc = proc.wait()
-    if rc != 0:
-        raise RuntimeError(f"LIGGGHTS failed (exit {rc}):\n" + "".join(tail))
-    return time.time() - t0
-
-
-def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, inputs: Optional[Path] = None,
-             n: int = 10, nsteps: int = 10000) -> Dict[str, object]:
-    """Run the default case and post-process it; returns the summary."""
-    root = Path(__file__).resolve().parents[2]
-    lmp = lmp or root / "build" / "lmp_unsat"
-    inputs = inputs or root / "inputs"
-    case = out / "wet_packing"
-    print(f"LIGGGHTS-Unsat main job: {n**3} particles, {nsteps} steps, {np_ranks} MPI ranks -> {out}/")
-    wall = run_deck(lmp, inputs / "wet_packing.in", case, np_ranks, {"n": str(n), "nsteps": str(nsteps)}, nsteps)
-    table = read_table(case / "water.txt")
-    table.to_csv(out / "water.csv")
-    plot_water(table, out / "water.png")
-    summary: Dict[str, object] = {
-        "case": "wet_packing",
-        "particles": n**3,
-        "mpi_ranks": np_ranks,
-        "wall_seconds": round(wall, 3),
-    }
-    summary.update(water_budget(table))
-    (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-    print(f"  water: total {summary['total_water_m3']:.6e} m^3, conservation error "
-          f"{summary['water_conservation_rel_error']:.1e}; bridges {summary['bridges_first']} -> "
-          f"{summary['bridges_last']}, ruptured {summary.get('ruptured')}, formed {summary.get('formed')}")
-    print(f"  wrote {out}/water.csv, water.png, summary.json")
+    walls = run_cases(lmp, cases, out, np_ranks)
+    print(f"  cases done in {time.time() - t0:.0f} s; post-processing", flush=True)
+    meta = {"mpi_ranks": np_ranks, "wall_seconds": round(sum(walls.values()), 1), "case_wall_seconds": walls,
+            "job": asdict(job)}
+    summary = build_report(out, [mr_case_name(s) for s in job.saturations], meta, confining_kpa=job.P / 1e3)
+    print(f"  wrote {out}/report.md, summary.json, CSV tables and figures "
+          f"({summary['particles']} particles, water conservation error {summary['water_conservation_rel_error']:.1e})")
     return summary
 
 
-if __name__ == "__main__":  # pragma: no cover
-    main_run(int(sys.argv[1]) if len(sys.argv) > 1 else 2, Path("results"))
+def load_job(path: Path) -> MainJob:
+    """A :class:`MainJob` from a JSON file of its fields (unknown keys are an error)."""
+    d = json.loads(Path(path).read_text())
+    if "saturations" in d:
+        d["saturations"] = tuple(float(s) for s in d["saturations"])
+    return MainJob(**d)

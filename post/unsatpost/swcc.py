@@ -19,7 +19,7 @@ from .readers import MalformedFileError, Table, read_thermo
 # thermo columns of inputs/swcc_series.in, in order (after Step)
 SERIES_COLUMNS = ["N", "Sr", "bridges", "meniscus_bonds", "bulk_bonds", "meniscus_water_m3", "bulk_water_m3",
                   "bridge_water_m3", "suction_Pa", "triangles", "clusters", "largest_cluster", "void_volume_m3",
-                  "water_once_m3", "overlap_m3"]
+                  "water_once_m3", "overlap_m3", "voxel_water_m3", "voxel_void_m3"]
 
 SERIES_FIRST = "f_water[21]"  # the header name of N, the series' first column
 

@@ -347,3 +347,51 @@ TEST(BridgeKernel, InvalidInput) {
   EXPECT_EQ(message([] { check_radii(1.0, 1.0); check_neck_ratio(0.5); check_volume(1.0); make_liquid(0.07, 0.5); }),
             "no exception");
 }
+
+// The first-order line between exact neck solves (unsat::bridge_line, used
+// by the pair style between re-solves): through the exact bridges at
+// hp = h0 - 4 delta and h0, evaluated at h0 + delta and h0 - delta, against
+// the exact constant-volume solve there (the reference).  The error is
+// second order in delta relative to the neck, so the pair style takes
+// delta = resolve_gap * neck (default 2e-5).  Asserted: below 1e-7 at that
+// delta (measured worst 1.8e-8, the smallest bridge), and second order: at
+// delta / 4 at least 8 times smaller (16 in exact arithmetic).
+TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
+  const Liquid L = make_liquid(0.0728, deg2rad(10.0));
+  struct Case { double R1, R2, N, h; };
+  const Case cases[] = {{1e-3, 1e-3, 0.1, 0.0},   {1e-3, 1e-3, 0.5, 2e-5},  {1e-3, 1e-3, 0.9, -1e-6},
+                        {1e-3, 0.3e-3, 0.3, 1e-5}, {1e-3, 0.3e-3, 0.8, 0.0}, {1e-3, 0.2e-3, 0.05, 5e-6}};
+  double worst = 0.0;
+  for (const Case &c : cases) {
+    const Bridge b = bridge_from_neck_ratio(c.R1, c.R2, c.h, c.N, L);
+    ASSERT_TRUE(b.exists());
+    double err[2] = {0, 0};
+    int k = 0;
+    for (double delta : {2e-5 * b.neck, 0.5e-5 * b.neck}) {
+      const double hp = c.h - 4 * delta;
+      const Bridge bp = neck_from_volume(c.R1, c.R2, hp, b.volume, L, b.neck).bridge;
+      ASSERT_TRUE(bp.exists());
+      const BridgeLine ln = bridge_line(hp, bp, c.h, b);
+      for (double sgn : {1.0, -1.0}) {
+        const double h = c.h + sgn * delta;
+        const Bridge ex = neck_from_volume(c.R1, c.R2, h, b.volume, L, b.neck).bridge;
+        ASSERT_TRUE(ex.exists());
+        const Bridge on = bridge_on_line(ln, h);
+        const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
+        const double e = std::max({std::fabs(on.force_gorge / ex.force_gorge - 1.0),
+                                   std::fabs(on.force_boundary1 / fb - 1.0), std::fabs(on.neck / ex.neck - 1.0),
+                                   std::fabs(on.alpha1 / ex.alpha1 - 1.0), std::fabs(on.alpha2 / ex.alpha2 - 1.0)});
+        err[k] = std::max(err[k], e);
+      }
+      ++k;
+    }
+    std::printf("R1 %g R2 %g N %g h %g: line error %.3e at 2e-5 Y, %.3e at 5e-6 Y\n", c.R1, c.R2, c.N, c.h,
+                err[0], err[1]);
+    worst = std::max(worst, err[0]);
+    EXPECT_LT(err[0], 1e-7);
+    if (err[0] > 1e-11) {  // above the solver's round-off
+      EXPECT_GT(err[0] / err[1], 8.0);
+    }
+  }
+  std::printf("worst: %.3e\n", worst);
+}

@@ -1,0 +1,252 @@
+#!/usr/bin/env python3
+"""LIGGGHTS-Unsat benchmark harness (``make bench``; docs/performance.md).
+
+Runs each benchmark ``--repeat`` times and writes ``bench/results/``:
+``bench.csv`` (one row per figure: median, min, max, repeats), ``bench.md``
+(the same as a table, with the machine, commit and rank counts) and
+``bench.png``.  Not part of the test suite: these are measurements.
+
+Benchmarks (packings from bench/packing.in, built once and cached in
+bench/cache/):
+
+1. cost per time step of plain Hertz, LIGGGHTS' easo/capillary/viscous,
+   capillary/unsat with meniscus water only and complete, each as a ratio
+   to plain Hertz measured in the same harness run; in two regimes: free
+   (the wetted packing contracts under its capillary forces) and settled
+   (after damped creep: the quasi-static regime of a loaded specimen), and
+   with the toroidal and Lian rupture rules;
+2. MPI strong scaling of plain and complete: 1, 2 and 4 ranks (4 is
+   oversubscribed on a 2-core machine and marked so);
+3. time per 100,000 steps against particle count (complete model, settled);
+4. memory per particle (LIGGGHTS' "Memory usage per processor").
+
+Usage: ``python bench/run_bench.py [--quick] [--repeat 3] [--np 2]``.
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Dict, List, Optional, Tuple
+
+ROOT = Path(__file__).resolve().parents[1]
+LMP = ROOT / "build" / "lmp_unsat"
+CACHE = ROOT / "bench" / "cache"
+OUT = ROOT / "bench" / "results"
+MODELS = {1: "plain hertz", 2: "easo/capillary/viscous", 3: "unsat meniscus only", 4: "unsat complete"}
+
+_LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
+_MEM = re.compile(r"Memory usage per processor = ([0-9.eE+-]+) Mbytes")
+
+
+def env() -> Dict[str, str]:
+    e = dict(os.environ)
+    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return e
+
+
+def mpirun(np_ranks: int) -> List[str]:
+    cmd = ["mpirun", "-np", str(np_ranks)]
+    if np_ranks > (os.cpu_count() or 1):
+        cmd.append("--oversubscribe")
+    return cmd
+
+
+def lmp(deck: Path, np_ranks: int, variables: Dict[str, str], wd: Path) -> str:
+    """Run one deck; returns its screen output (raises with the tail on failure)."""
+    wd.mkdir(parents=True, exist_ok=True)
+    cmd = mpirun(np_ranks) + [str(LMP), "-in", str(deck), "-log", "none"]
+    for k, v in variables.items():
+        cmd += ["-var", k, str(v)]
+    p = subprocess.run(cmd, cwd=wd, env=env(), capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n" + "\n".join((p.stdout + p.stderr).splitlines()[-20:]))
+    return p.stdout
+
+
+def packing(n: int, np_ranks: int) -> Path:
+    """The cached packing of about n grains (built on first use)."""
+    CACHE.mkdir(parents=True, exist_ok=True)
+    f = CACHE / f"packing_{n}.data"
+    if not f.exists():
+        print(f"  building the {n}-grain packing (cached in {f.relative_to(ROOT)}) ...", flush=True)
+        tmp = f.with_suffix(".tmp")
+        lmp(ROOT / "bench" / "packing.in", np_ranks, {"n": n, "out": tmp}, CACHE)
+        tmp.rename(f)
+    return f
+
+
+def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool) -> Dict[str, float]:
+    """One timed run of bench/cost.in: seconds per step, memory, water figures."""
+    v = {"packing": packing(n, 2), "model": model, "steps": steps, "settle": settle}
+    if lian:
+        v["lian"] = 1
+    out = lmp(ROOT / "bench" / "cost.in", np_ranks, v, OUT / "work")
+    loops = _LOOP.findall(out)
+    if not loops:
+        raise RuntimeError("no 'Loop time' line in the output")
+    t, procs, nsteps, atoms = loops[-1]
+    mem = _MEM.findall(out)
+    res = {"s_per_step": float(t) / int(nsteps), "atoms": int(atoms), "procs": int(procs),
+           "mem_MB_per_proc": float(mem[-1]) if mem else float("nan")}
+    # last thermo row of the unsat models: Sr, bridges, bulk bonds, line fraction
+    rows = [l.split() for l in out.splitlines() if re.match(r"^\s*\d+\s+\d+\s", l)]
+    if model >= 3 and rows and len(rows[-1]) >= 8:
+        r = rows[-1]
+        res.update({"Sr": float(r[3]), "bridges": float(r[4]), "bulk_bonds": float(r[5]),
+                    "line_fraction": float(r[6])})
+    return res
+
+
+def repeat(fn, k: int) -> Tuple[List[float], Dict[str, float]]:
+    vals, last = [], {}
+    for _ in range(k):
+        last = fn()
+        vals.append(last["s_per_step"])
+    return vals, last
+
+
+def git_commit() -> str:
+    try:
+        return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                              text=True).stdout.strip() or "unknown"
+    except OSError:
+        return "unknown"
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--np", type=int, default=2, help="ranks for the cost benchmarks")
+    ap.add_argument("--n", type=int, default=20000, help="grains of the main packing")
+    ap.add_argument("--steps", type=int, default=300, help="timed steps per run")
+    ap.add_argument("--sizes", default="2000,9000,20000,27000", help="particle counts for the size scan")
+    ap.add_argument("--quick", action="store_true", help="4,000 grains, 1 repeat, 100 steps (a smoke run)")
+    a = ap.parse_args(argv)
+    if a.quick:
+        a.n, a.repeat, a.steps, a.sizes = 4000, 1, 100, "2000,4000"
+    if not LMP.exists():
+        print("build/lmp_unsat missing: run make first", file=sys.stderr)
+        return 2
+    OUT.mkdir(parents=True, exist_ok=True)
+    rows: List[Dict[str, object]] = []
+    t0 = time.time()
+
+    def record(bench: str, case: str, vals: List[float], extra: Dict[str, object]) -> None:
+        med = statistics.median(vals)
+        row = {"benchmark": bench, "case": case, "median": med, "min": min(vals), "max": max(vals),
+               "repeats": len(vals)}
+        row.update(extra)
+        rows.append(row)
+        print(f"  [{time.time() - t0:7.1f} s] {bench:12s} {case:48s} {med:.4g}", flush=True)
+
+    # 1. cost per step, ratios to plain in the same harness run
+    print(f"1. cost per step, {a.n} grains, {a.np} ranks, {a.steps} steps, {a.repeat} repeats")
+    for regime, settle in (("free", 0), ("settled", 2000)):
+        base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
+        base_med = statistics.median(base_vals)
+        record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
+               {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
+        for model in (2, 3, 4):
+            for lian in ((False, True) if model >= 3 else (False,)):
+                vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
+                name = MODELS[model] + (" (rupture_lian)" if lian else "")
+                extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
+                for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc"):
+                    if k in last:
+                        extra[k] = last[k]
+                record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
+
+    # 2. strong scaling (settled)
+    print("2. MPI strong scaling (settled regime)")
+    for model in (1, 4):
+        t1 = None
+        for nr in (1, 2, 4):
+            vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 2000, False), a.repeat)
+            med = statistics.median(vals)
+            t1 = med if nr == 1 else t1
+            sp = t1 / med
+            over = nr > (os.cpu_count() or 1)
+            record("scaling", f"{MODELS[model]}, {nr} ranks{' (oversubscribed)' if over else ''} [ms/step]",
+                   [1e3 * v for v in vals], {"speedup": sp, "efficiency": sp / nr, "ranks": nr,
+                                             "oversubscribed": over})
+
+    # 3. time per 100,000 steps against particle count; 4. memory per particle
+    print("3./4. size scan (complete model, settled) and memory per particle")
+    for n in [int(s) for s in a.sizes.split(",") if s]:
+        vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 2000, False), a.repeat)
+        mem_pp = last["mem_MB_per_proc"] * last["procs"] * 1e6 / last["atoms"]
+        record("size", f"{last['atoms']} atoms [s per 100,000 steps]", [1e5 * v for v in vals],
+               {"atoms": last["atoms"], "bytes_per_particle": mem_pp, "ranks": a.np})
+
+    # tables
+    keys: List[str] = []
+    for r in rows:
+        for k in r:
+            if k not in keys:
+                keys.append(k)
+    with open(OUT / "bench.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+    meta = {"machine": platform.node(), "cpu_count": os.cpu_count(), "platform": platform.platform(),
+            "commit": git_commit(), "date": time.strftime("%Y-%m-%d %H:%M:%S"), "repeat": a.repeat,
+            "steps": a.steps, "n": a.n}
+    (OUT / "bench.json").write_text(json.dumps({"meta": meta, "rows": rows}, indent=1) + "\n")
+    md = [f"# Benchmarks ({meta['date']}, commit {meta['commit']})", "",
+          f"Machine: {meta['machine']}, {meta['cpu_count']} cores, {meta['platform']}; "
+          f"{a.repeat} repeats of {a.steps} timed steps; median [min, max].", ""]
+    md.append("| benchmark | case | median | min | max | extra |")
+    md.append("|---|---|---|---|---|---|")
+    for r in rows:
+        extra = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}" for k, v in r.items()
+                          if k not in ("benchmark", "case", "median", "min", "max", "repeats"))
+        md.append(f"| {r['benchmark']} | {r['case']} | {r['median']:.4g} | {r['min']:.4g} | {r['max']:.4g} | {extra} |")
+    (OUT / "bench.md").write_text("\n".join(md) + "\n")
+    plot(rows, OUT / "bench.png")
+    print(f"wrote {OUT.relative_to(ROOT)}/bench.csv, bench.md, bench.json, bench.png ({time.time() - t0:.0f} s)")
+    return 0
+
+
+def plot(rows: List[Dict[str, object]], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
+    cost_rows = [r for r in rows if r["benchmark"] == "cost"]
+    ax[0].barh([str(r["case"]).replace(" [ms/step]", "") for r in cost_rows],
+               [float(r["ratio_to_plain"]) for r in cost_rows], color="tab:blue")
+    ax[0].axvline(1.3, color="tab:red", ls="--", label="target 1.3")
+    ax[0].set_xscale("log")
+    ax[0].set_xlabel("cost per step / plain Hertz")
+    ax[0].legend()
+    ax[0].tick_params(axis="y", labelsize=7)
+    for model in ("plain hertz", "unsat complete"):
+        sc = [r for r in rows if r["benchmark"] == "scaling" and str(r["case"]).startswith(model)]
+        ax[1].plot([r["ranks"] for r in sc], [r["speedup"] for r in sc], "o-", label=model)
+    ax[1].plot([1, 4], [1, 4], "k:", label="ideal")
+    ax[1].set_xlabel("MPI ranks (4: oversubscribed)")
+    ax[1].set_ylabel("speed-up")
+    ax[1].legend()
+    sz = [r for r in rows if r["benchmark"] == "size"]
+    ax[2].plot([r["atoms"] for r in sz], [r["median"] for r in sz], "o-")
+    ax[2].set_xlabel("particles")
+    ax[2].set_ylabel("s per 100,000 steps (complete model)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

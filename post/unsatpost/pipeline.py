@@ -1,0 +1,141 @@
+"""Cases run one after another, each in its own directory, resumable.
+
+A :class:`Case` is one LIGGGHTS deck run (specimen preparation, a wetting
+series, one Mr test).  :func:`run_cases` runs a list of them with progress
+(case k of n, chunk, elapsed and remaining time), skips the cases that have
+finished (their directory holds ``done.json``) and records each finished
+case's wall time there.  ``make run`` and ``make study`` are built on it.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import subprocess
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, List, Optional
+
+_LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
+
+
+@dataclass
+class Case:
+    """One deck run.
+
+    Attributes
+    ----------
+    name : str
+        Directory under the output directory, and the label in progress lines.
+    deck : Path
+        The LIGGGHTS input deck.
+    variables : dict
+        ``-var`` name/value pairs (``out`` is set to the case directory).
+    chunks : int
+        Expected number of ``run`` commands (LIGGGHTS "Loop time" lines), for
+        the progress estimate; 0 if unknown.
+    done_text : str, optional
+        A line the deck prints when it finished normally (else: exit code 0).
+    ranks : int, optional
+        MPI ranks for this case regardless of the job's (specimen insertion
+        in LIGGGHTS depends on the decomposition, so it runs on 1 rank to
+        give the same specimen for every NP).
+    """
+
+    name: str
+    deck: Path
+    variables: Dict[str, str] = field(default_factory=dict)
+    chunks: int = 0
+    done_text: Optional[str] = None
+    ranks: Optional[int] = None
+
+
+def mpirun_command(np_ranks: int) -> List[str]:
+    """``mpirun`` with the options this project's machines need."""
+    cmd = ["mpirun", "-np", str(np_ranks)]
+    if np_ranks > (os.cpu_count() or 1):
+        cmd.append("--oversubscribe")
+    return cmd
+
+
+def mpi_env() -> Dict[str, str]:
+    env = dict(os.environ)
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return env
+
+
+def finished(case_dir: Path) -> bool:
+    """Has the case in this directory finished (``done.json`` present)?"""
+    return (case_dir / "done.json").exists()
+
+
+def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t_start: Optional[float] = None,
+             budget_done: float = 0.0, budget_total: float = 0.0) -> float:
+    """Run one case in ``out/case.name``; returns its wall time [s].
+
+    Progress lines: ``label name: chunk c/C, elapsed, remaining``.  The
+    remaining time of the whole list is estimated from the chunks done so
+    far (``budget_done``/``budget_total`` in chunks over all cases).
+    Raises ``RuntimeError`` with the log tail if LIGGGHTS fails or the
+    deck did not print ``done_text``.
+    """
+    wd = out / case.name
+    wd.mkdir(parents=True, exist_ok=True)
+    np_ranks = case.ranks or np_ranks
+    cmd = mpirun_command(np_ranks) + [str(lmp), "-in", str(Path(case.deck).resolve()), "-log",
+                                      str((wd / "log.liggghts").resolve())]
+    for k, v in case.variables.items():
+        cmd += ["-var", k, str(v)]
+    cmd += ["-var", "out", str(wd.resolve())]
+    t0 = time.time()
+    t_start = t0 if t_start is None else t_start
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=mpi_env(), cwd=wd)
+    tail: List[str] = []
+    chunks = 0
+    seen_done = False
+    assert proc.stdout is not None
+    with open(wd / "screen.txt", "w") as screen:
+        for line in proc.stdout:
+            screen.write(line)
+            tail = (tail + [line])[-40:]
+            if case.done_text and case.done_text in line:
+                seen_done = True
+            if _LOOP.match(line):
+                chunks += 1
+                el_case = time.time() - t0
+                el_all = time.time() - t_start
+                done = budget_done + chunks
+                rem = el_all / done * (budget_total - done) if budget_total > done and done > 0 else 0.0
+                tot = f"/{case.chunks}" if case.chunks else ""
+                print(f"  {label} {case.name}: run {chunks}{tot}, {el_case:6.0f} s in this case, "
+                      f"{el_all:6.0f} s elapsed, ~{rem:5.0f} s remaining", flush=True)
+    rc = proc.wait()
+    wall = time.time() - t0
+    if rc != 0 or (case.done_text and not seen_done):
+        raise RuntimeError(f"case {case.name}: LIGGGHTS failed (exit {rc}) -- {wd}/screen.txt:\n" + "".join(tail))
+    (wd / "done.json").write_text(json.dumps({"case": case.name, "wall_seconds": wall, "ranks": np_ranks,
+                                              "runs": chunks}, indent=1) + "\n")
+    return wall
+
+
+def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[str, float]:
+    """Run the cases in order, skipping finished ones; returns wall time per case
+    (the recorded one for skipped cases)."""
+    walls: Dict[str, float] = {}
+    t_start = time.time()
+    total = sum(max(c.chunks, 1) for c in cases if not finished(out / c.name))
+    done = 0
+    for k, c in enumerate(cases, start=1):
+        label = f"case {k}/{len(cases)}"
+        wd = out / c.name
+        if finished(wd):
+            walls[c.name] = float(json.loads((wd / "done.json").read_text()).get("wall_seconds", 0.0))
+            print(f"  {label} {c.name}: finished before, skipped", flush=True)
+            continue
+        print(f"  {label} {c.name}: {Path(c.deck).name} " + " ".join(f"{k}={v}" for k, v in c.variables.items()),
+              flush=True)
+        walls[c.name] = run_case(lmp, c, out, np_ranks, label, t_start, done, total)
+        done += max(c.chunks, 1)
+    return walls

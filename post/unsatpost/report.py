@@ -1,0 +1,410 @@
+"""The study's report: ``summary.json``, CSV tables, figures and ``report.md``.
+
+Reads the case directories of the main job (``unsatpost.run``) or of the
+study: ``swcc/log.liggghts`` (the wetting series) and, per saturation,
+``mr_SrXX/cycles.txt`` (fix servo/haversine), ``history.txt`` (the Mr deck's
+stress-strain record), ``start.dump`` / ``final.dump`` (particle positions
+at the start and the end of loading).  All physics comes from the LIGGGHTS
+output (Mr per cycle from the servo fix, Sr, suction and water split from
+fix unsat/water); this module only tabulates, fits and plots.
+"""
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from .mr import mepdg_fit, normalised_mr, read_cycles, reported_mr, table2, terminated
+from .readers import MalformedFileError, read_dump_custom
+from .swcc import fit_sr_polynomial, read_series, swcc_characteristics
+
+PathLike = Union[str, Path]
+
+def displacement_by_direction(start: PathLike, final: PathLike, nbins: int = 12,
+                              types: Sequence[int] = (1,)) -> Dict[str, List[float]]:
+    """Particle displacements between two dumps, averaged by direction (Fig. 16).
+
+    The displacement of each particle (ids present in both dumps, of the
+    given atom types) is split into its radial component (from the specimen
+    axis, the mean x, y of the first dump's particles) and its axial one;
+    particles are grouped by the direction of their displacement in the
+    (radial, axial) plane, in ``nbins`` sectors of equal angle from the
+    radial direction (0) counter-clockwise towards +z (90 degrees).
+
+    Returns
+    -------
+    dict
+        ``angle_deg`` (sector centres), ``count``, ``mean_m`` (mean magnitude
+        of the displacements in the sector [m]), ``mean_radial_m``,
+        ``mean_axial_m`` (mean components over all particles [m]).
+
+    Raises
+    ------
+    MalformedFileError
+        A dump without the id, type, x, y, z columns.
+    """
+    snaps = []
+    for p in (start, final):
+        s = read_dump_custom(p)
+        if not s:
+            raise MalformedFileError(p, 0, "no snapshot")
+        t = s[-1][1]
+        for col in ("id", "type", "x", "y", "z"):
+            if col not in t.columns:
+                raise MalformedFileError(p, 0, f"no column {col!r} (columns {t.columns})")
+        snaps.append(t)
+    a, b = snaps
+    keep_a = np.isin(a["type"], types)
+    ida = a["id"][keep_a].astype(int)
+    xa = np.c_[a["x"], a["y"], a["z"]][keep_a]
+    pos_b = {int(i): k for k, i in enumerate(b["id"].astype(int))}
+    xb_all = np.c_[b["x"], b["y"], b["z"]]
+    sel = np.array([i in pos_b for i in ida], bool)
+    xa, ida = xa[sel], ida[sel]
+    xb = xb_all[[pos_b[int(i)] for i in ida]]
+    u = xb - xa
+    c = xa[:, :2].mean(axis=0)
+    rvec = xa[:, :2] - c
+    rn = np.linalg.norm(rvec, axis=1)
+    er = np.divide(rvec, rn[:, None], out=np.zeros_like(rvec), where=rn[:, None] > 0)
+    ur = np.sum(u[:, :2] * er, axis=1)
+    uz = u[:, 2]
+    ang = np.degrees(np.arctan2(uz, ur)) % 360.0
+    mag = np.hypot(ur, uz)
+    edges = np.linspace(0.0, 360.0, nbins + 1)
+    idx = np.minimum(np.digitize(ang, edges) - 1, nbins - 1)
+    count = np.bincount(idx, minlength=nbins)
+    total = np.bincount(idx, weights=mag, minlength=nbins)
+    mean = np.divide(total, count, out=np.zeros(nbins), where=count > 0)
+    return {"angle_deg": list(0.5 * (edges[:-1] + edges[1:])), "count": [int(v) for v in count],
+            "mean_m": [float(v) for v in mean], "mean_radial_m": float(ur.mean()) if ur.size else 0.0,
+            "mean_axial_m": float(uz.mean()) if uz.size else 0.0}
+
+
+def sequence_peak_targets(history: PathLike) -> Dict[int, float]:
+    """Largest target axial (deviator) stress of each sequence [Pa]: the T307
+    maximum axial stress that fix servo/haversine programmed (contact plus
+    cyclic), from the Mr deck's history (``q_target_Pa`` column)."""
+    h = np.loadtxt(history, comments="#", ndmin=2)
+    if h.shape[1] < 5:
+        raise MalformedFileError(history, 0, f"{h.shape[1]} columns, expected 15 (inputs/mr_test.in history)")
+    return {int(sq): float(h[h[:, 1] == sq, 3].max()) for sq in np.unique(h[:, 1]) if sq > 0}
+
+
+def water_drift(history: PathLike) -> float:
+    """Largest relative change of the total water over a Mr history
+    (``water_m3`` column of inputs/mr_test.in's history.txt); 0 when dry."""
+    h = np.loadtxt(history, comments="#", ndmin=2)
+    if h.shape[1] < 12:
+        raise MalformedFileError(history, 0, f"{h.shape[1]} columns, expected 15 (inputs/mr_test.in history)")
+    w = h[:, 11]
+    if not np.any(w > 0):
+        return 0.0
+    return float(np.max(np.abs(w / w[0] - 1.0)))
+
+
+def _write_csv(path: Path, rows: List[Dict[str, object]]) -> None:
+    keys: List[str] = []
+    for r in rows:
+        for k in r:
+            if k not in keys:
+                keys.append(k)
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        w.writerows(rows)
+
+
+def _interp_suction_stress(sr_pct: float, ps: List[Dict[str, float]]) -> float:
+    """Suction stress [kPa] at Sr [%] by linear interpolation in the SWCC's table."""
+    pts = sorted((p["Sr"], p["p_s_kPa"]) for p in ps)
+    if not pts:
+        return float("nan")
+    x, y = zip(*pts)
+    return float(np.interp(sr_pct, x, y))
+
+
+def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confining_kpa: float = 27.6,
+                 swcc_case: str = "swcc", specimen_case: str = "specimen") -> Dict[str, object]:
+    """Tables, figures, ``summary.json`` and ``report.md`` in ``out`` from the case directories.
+
+    Returns the summary (the ``summary.json`` contract: ``swcc``, ``mr``,
+    ``suction_stress``, ``water_conservation_rel_error``, ``particles``,
+    ``mpi_ranks``, ``wall_seconds``, and more).
+    """
+    out = Path(out)
+    figs: List[Tuple[str, str]] = []
+    # -- SWCC ------------------------------------------------------------------
+    series = read_series(out / swcc_case / "log.liggghts")
+    swcc_recs = series.records()
+    fit = fit_sr_polynomial(series["N"], 100 * series["Sr"])
+    ch = swcc_characteristics(series)
+    _write_csv(out / "swcc.csv", swcc_recs)
+    _write_csv(out / "suction_stress.csv", ch["suction_stress"])
+    # -- Mr ----------------------------------------------------------------------
+    mr_recs: List[Dict[str, object]] = []
+    cycle_rows: List[Dict[str, object]] = []
+    drifts: List[float] = []
+    per_sr: List[Dict[str, object]] = []
+    for name in mr_cases:
+        d = out / name
+        wet_sr = _wetted_sr(d / "log.liggghts")
+        cyc = read_cycles(d / "cycles.txt")
+        for r in range(len(cyc)):
+            row = {k: float(cyc[k][r]) for k in cyc.columns}
+            row["case"] = name
+            cycle_rows.append(row)
+        rep = reported_mr(cyc)
+        peak = sequence_peak_targets(d / "history.txt")
+        for rm in rep:
+            mr_recs.append({"Sr": 100 * wet_sr, "sigma_c_kPa": confining_kpa,
+                            "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
+                            "cycle": rm.cycles if rm.rule != "cycle_5" else 5, "rule": rm.rule,
+                            "Mr_MPa": rm.mr_pa / 1e6, "case": name})
+        drifts.append(water_drift(d / "history.txt"))
+        disp = None
+        if (d / "start.dump").exists() and (d / "final.dump").exists():
+            disp = displacement_by_direction(d / "start.dump", d / "final.dump")
+        inertial = float(np.max(cyc["inertial_max"])) if len(cyc) else float("nan")
+        per_sr.append({"case": name, "Sr": 100 * wet_sr, "terminated": terminated(d / "cycles.txt"),
+                       "inertial_number_max": inertial, "displacement": disp, "history": str(d / "history.txt")})
+    _write_csv(out / "mr_cycles.csv", cycle_rows)
+    _write_csv(out / "mr.csv", mr_recs)
+    t2 = table2(mr_recs)
+    _write_csv(out / "table2.csv", t2)
+    # normalised Mr against Sr, per deviator stress, and the suction stress at each Sr
+    for r in mr_recs:
+        r["p_s_kPa"] = _interp_suction_stress(float(r["Sr"]), ch["suction_stress"])
+    for sd in sorted({r["sigma_d_kPa"] for r in mr_recs}):
+        grp = [r for r in mr_recs if r["sigma_d_kPa"] == sd]
+        for r, v in zip(grp, normalised_mr([g["Mr_MPa"] for g in grp])):
+            r["Mr_normalised"] = float(v)
+    mepdg: Dict[str, object] = {}
+    for p in per_sr:
+        grp = [r for r in mr_recs if r["case"] == p["case"]]
+        try:
+            mepdg[p["case"]] = mepdg_fit([r["sigma_c_kPa"] for r in grp], [r["sigma_d_kPa"] for r in grp],
+                                         [1e3 * r["Mr_MPa"] for r in grp])
+        except ValueError as exc:
+            mepdg[p["case"]] = {"error": str(exc)}
+    # -- figures -----------------------------------------------------------------
+    figs += _figures(out, series, fit, ch, mr_recs, per_sr)
+    # -- summary -----------------------------------------------------------------
+    spec = json.loads((out / specimen_case / "specimen.json").read_text()) \
+        if (out / specimen_case / "specimen.json").exists() else {}
+    summary: Dict[str, object] = {
+        "swcc": swcc_recs,
+        "mr": [{k: r[k] for k in ("Sr", "sigma_c_kPa", "sigma_d_kPa", "cycle", "Mr_MPa", "seq", "rule", "p_s_kPa",
+                                  "Mr_normalised") if k in r} for r in mr_recs],
+        "suction_stress": ch["suction_stress"],
+        "water_conservation_rel_error": max(drifts) if drifts else 0.0,
+        "particles": int(spec.get("particles", 0)),
+        "mpi_ranks": meta.get("mpi_ranks"),
+        "wall_seconds": meta.get("wall_seconds"),
+        "specimen": spec,
+        "swcc_fit": {"sr_polynomial_of_N": fit, "van_genuchten": ch.get("van_genuchten"),
+                     "air_entry_and_residual": ch.get("air_entry_and_residual")},
+        "bulk_overtakes_meniscus_Sr": _crossover(swcc_recs),
+        "table2": t2,
+        "mepdg": mepdg,
+        "mr_cases": [{k: v for k, v in p.items() if k != "history"} for p in per_sr],
+        "case_wall_seconds": meta.get("case_wall_seconds"),
+        "job": meta.get("job"),
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n")
+    _write_markdown(out, summary, figs)
+    return summary
+
+
+def _json_default(o: object) -> object:
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, tuple):
+        return list(o)
+    raise TypeError(f"not JSON serialisable: {type(o)}")
+
+
+def _wetted_sr(log: Path) -> float:
+    """The Sr the Mr deck wetted to (its 'wetted to Sr' line); 0 for a dry test."""
+    import re
+
+    try:
+        text = log.read_text()
+    except OSError as exc:
+        raise MalformedFileError(log, 0, f"cannot read: {exc.strerror}") from None
+    m = re.findall(r"wetted to Sr ([0-9.eE+-]+) \(target", text)
+    return float(m[-1]) if m else 0.0
+
+
+def _crossover(recs: List[Dict[str, float]]) -> Optional[float]:
+    """Sr [%] at which the bulk fraction first reaches one half (linear between series points)."""
+    pts = sorted((r["Sr"], r["bulk_fraction"]) for r in recs)
+    for (s0, b0), (s1, b1) in zip(pts, pts[1:]):
+        if b0 < 0.5 <= b1:
+            return float(s0 + (0.5 - b0) * (s1 - s0) / (b1 - b0)) if b1 > b0 else float(s1)
+    return None
+
+
+def _figures(out: Path, series, fit, ch, mr_recs, per_sr) -> List[Tuple[str, str]]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .swcc import van_genuchten
+
+    figs: List[Tuple[str, str]] = []
+    Sr = 100 * series["Sr"]
+    s_kpa = series["suction_Pa"] / 1e3
+    # SWCC with the van Genuchten fit; bulk / meniscus split (Figs. 9-12)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+    nn = np.linspace(series["N"].min(), series["N"].max(), 200)
+    ax[0].plot(series["N"], Sr, "o", label="DEM")
+    ax[0].plot(nn, np.polyval(fit["coefficients"], nn), "-", label="5th-order fit, Eq. (2) form")
+    ax[0].set_xlabel("neck ratio N")
+    ax[0].set_ylabel("Sr (%)")
+    ax[0].legend()
+    pos = s_kpa > 0
+    ax[1].semilogx(s_kpa[pos], Sr[pos], "o", label="DEM (mean suction)")
+    vg = ch.get("van_genuchten")
+    if vg:
+        ss = np.logspace(np.log10(s_kpa[pos].min()), np.log10(s_kpa[pos].max()), 200)
+        ax[1].semilogx(ss, 100 * van_genuchten(ss, vg["alpha_per_kPa"], vg["n"], vg["sr_res"], vg["sr_sat"]), "-",
+                       label=f"van Genuchten (R2 {vg['r2']:.3f})")
+        ae = ch.get("air_entry_and_residual") or {}
+        for key, lab in (("air_entry_kPa", "air entry"), ("residual_suction_kPa", "residual")):
+            if ae.get(key):
+                ax[1].axvline(ae[key], ls=":", color="grey")
+                ax[1].text(ae[key], 50, lab, rotation=90, fontsize=8)
+    ax[1].set_xlabel("suction (kPa)")
+    ax[1].set_ylabel("Sr (%)")
+    ax[1].set_title("SWCC")
+    ax[1].legend(fontsize=8)
+    ax[2].plot(Sr, 100 * series.meniscus_fraction, "o-", label="meniscus water")
+    ax[2].plot(Sr, 100 * series.bulk_fraction, "s-", label="bulk water")
+    ax[2].set_xlabel("Sr (%)")
+    ax[2].set_ylabel("share of the water (%)")
+    ax[2].set_title("bulk / meniscus water (paper Fig. 12)")
+    ax[2].legend()
+    fig.tight_layout()
+    fig.savefig(out / "fig_swcc.png", dpi=110)
+    plt.close(fig)
+    figs.append(("fig_swcc.png", "Wetting series: Sr(N) with the fit of the paper's Eq. (2) form; the SWCC with "
+                                 "its van Genuchten fit; bulk and meniscus water against Sr (paper Figs. 9-12)."))
+    # stress-strain loops per saturation (Fig. 13)
+    n = max(len(per_sr), 1)
+    fig, ax = plt.subplots(1, n, figsize=(5 * n, 4), squeeze=False)
+    for a, p in zip(ax[0], per_sr):
+        h = np.loadtxt(p["history"], comments="#", ndmin=2)
+        for sq in np.unique(h[:, 1]):
+            for c in np.unique(h[(h[:, 1] == sq) & (h[:, 2] > 0), 2]):
+                sel = (h[:, 1] == sq) & (h[:, 2] == c)
+                a.plot(100 * h[sel, 5], h[sel, 4] / 1e3, "-", lw=0.8)
+        a.set_title(f"Sr {p['Sr']:.0f} %")
+        a.set_xlabel("axial strain (%)")
+        a.set_ylabel("deviator stress (kPa)")
+    fig.tight_layout()
+    fig.savefig(out / "fig_loops.png", dpi=110)
+    plt.close(fig)
+    figs.append(("fig_loops.png", "Stress-strain loops of every loading cycle (paper Fig. 13)."))
+    # Mr against Sr per deviator, normalised Mr against Sr and against suction stress (Figs. 14, 15)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+    for sd in sorted({r["sigma_d_kPa"] for r in mr_recs}):
+        grp = sorted((r for r in mr_recs if r["sigma_d_kPa"] == sd), key=lambda r: r["Sr"])
+        lab = f"deviator {sd:g} kPa"
+        ax[0].plot([r["Sr"] for r in grp], [r["Mr_MPa"] for r in grp], "o-", label=lab)
+        ax[1].plot([r["Sr"] for r in grp], [r.get("Mr_normalised", 0) for r in grp], "o-", label=lab)
+        ax[2].plot([r["p_s_kPa"] for r in grp], [r["Mr_MPa"] for r in grp], "o-", label=lab)
+    ax[0].set_xlabel("Sr (%)")
+    ax[0].set_ylabel("Mr (MPa)")
+    ax[1].set_xlabel("Sr (%)")
+    ax[1].set_ylabel("normalised Mr (paper Fig. 14)")
+    ax[2].set_xlabel("suction stress p_s (kPa), Eq. (1)")
+    ax[2].set_ylabel("Mr (MPa) (paper Fig. 15)")
+    for a in ax:
+        a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "fig_mr.png", dpi=110)
+    plt.close(fig)
+    figs.append(("fig_mr.png", "Mr against Sr for each deviator stress; normalised Mr (paper Fig. 14); Mr "
+                               "against the suction stress of Eq. (1) (paper Fig. 15)."))
+    # displacement field by direction (Fig. 16)
+    withd = [p for p in per_sr if p["displacement"]]
+    if withd:
+        fig, ax = plt.subplots(1, len(withd), figsize=(4.5 * len(withd), 4.5), squeeze=False,
+                               subplot_kw={"projection": "polar"})
+        for a, p in zip(ax[0], withd):
+            d = p["displacement"]
+            th = np.radians(d["angle_deg"])
+            a.bar(th, np.asarray(d["mean_m"]) * 1e6, width=2 * np.pi / len(th), alpha=0.7)
+            a.set_title(f"Sr {p['Sr']:.0f} %: mean |u| by direction (um)", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(out / "fig_displacement.png", dpi=110)
+        plt.close(fig)
+        figs.append(("fig_displacement.png", "Particle displacements over the loading, averaged by direction in the "
+                                             "(radial, axial) plane: 0 deg outwards, 90 deg upwards (paper Fig. 16)."))
+    return figs
+
+
+def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]) -> None:
+    L: List[str] = ["# LIGGGHTS-Unsat study report", ""]
+    spec = s.get("specimen") or {}
+    L.append(f"{s['particles']} particles, void ratio {spec.get('e', float('nan')):.3f} "
+             f"(e_max {spec.get('e_max', float('nan')):.3f}), {s['mpi_ranks']} MPI ranks, "
+             f"{s['wall_seconds']} s of LIGGGHTS runs.  Water conservation: largest relative change of the total "
+             f"water over the Mr tests {s['water_conservation_rel_error']:.1e}.")
+    L.append("")
+    co = s.get("bulk_overtakes_meniscus_Sr")
+    L.append("## Soil-water characteristic curve")
+    L.append("")
+    vg = (s.get("swcc_fit") or {}).get("van_genuchten")
+    if vg:
+        L.append(f"van Genuchten fit: alpha {vg['alpha_per_kPa']:.4g} 1/kPa, n {vg['n']:.4g}, "
+                 f"R2 {vg['r2']:.4f} over {vg['points']} points.")
+    ae = (s.get("swcc_fit") or {}).get("air_entry_and_residual") or {}
+    if ae:
+        L.append(f"Air-entry value {ae.get('air_entry_kPa', float('nan')):.4g} kPa, residual suction "
+                 f"{ae.get('residual_suction_kPa', float('nan')):.4g} kPa, Sr0 {ae.get('sr0', float('nan')):.4g}.")
+    L.append(f"Bulk water overtakes meniscus water at Sr = {co:.1f} % (the paper: about 25 %)." if co is not None
+             else "Bulk water does not overtake meniscus water in this series (the paper: at about 25 %).")
+    L.append("")
+    L.append("| N | Sr (%) | suction (kPa) | meniscus | bulk |")
+    L.append("|---|---|---|---|---|")
+    for r in s["swcc"]:
+        L.append(f"| {r['N']:.3g} | {r['Sr']:.3g} | {r['suction_kPa']:.4g} | {r['meniscus_fraction']:.3f} | "
+                 f"{r['bulk_fraction']:.3f} |")
+    L.append("")
+    L.append("## Resilient modulus")
+    L.append("")
+    L.append("| Sr (%) | confining (kPa) | deviator (kPa) | cycle | Mr (MPa) | p_s (kPa) |")
+    L.append("|---|---|---|---|---|---|")
+    for r in s["mr"]:
+        L.append(f"| {r['Sr']:.1f} | {r['sigma_c_kPa']:g} | {r['sigma_d_kPa']:g} | {r['cycle']} | {r['Mr_MPa']:.3f} | "
+                 f"{r.get('p_s_kPa', float('nan')):.3g} |")
+    L.append("")
+    L.append("Table 2 (largest and smallest Mr over the saturations; the paper's Table 2 ranges 3.0-4.1 MPa "
+             "over its conditions):")
+    L.append("")
+    L.append("| deviator (kPa) | Mr max (MPa) | Mr min (MPa) |")
+    L.append("|---|---|---|")
+    for r in s["table2"]:
+        L.append(f"| {r['sigma_d_kPa']:g} | {r['Mr_max_MPa']:.3f} | {r['Mr_min_MPa']:.3f} |")
+    L.append("")
+    for c in s.get("mr_cases", []):
+        L.append(f"- {c['case']}: Sr {c['Sr']:.1f} %, largest inertial number {c['inertial_number_max']:.2g}"
+                 f"{' (quasi-static: below 1e-3)' if c['inertial_number_max'] < 1e-3 else ' (above 1e-3: not quasi-static; longer pulses, ts, are needed for a measurement)'}"
+                 f"{', stopped by the T307 permanent-strain limit' if c['terminated'] else ''}.")
+    L.append("")
+    L.append("## Figures")
+    L.append("")
+    for f, cap in figs:
+        L.append(f"![{cap}]({f})")
+        L.append("")
+        L.append(cap)
+        L.append("")
+    L.append("Tables: `swcc.csv`, `suction_stress.csv`, `mr.csv`, `mr_cycles.csv`, `table2.csv`; all numbers: "
+             "`summary.json`.")
+    (out / "report.md").write_text("\n".join(L) + "\n")

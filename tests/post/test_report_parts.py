@@ -1,0 +1,132 @@
+"""Synthetic checks of the report's parts (issue 5): VTK reader through
+meshio, displacement field by direction (Fig. 16), the sequence peak
+targets and the water drift read from a Mr history, the specimen scaler.
+Every expected value is constructed by hand in the test."""
+from __future__ import annotations
+
+import json
+import math
+
+import meshio
+import numpy as np
+import pytest
+
+from unsatpost.readers import MalformedFileError, read_vtk
+from unsatpost.report import _crossover, displacement_by_direction, sequence_peak_targets, water_drift
+from unsatpost.specimen import DataFileError, scale_data, scale_specimen_json
+
+
+def _dump(path, ids, types, x):
+    lines = ["ITEM: TIMESTEP", "0", "ITEM: NUMBER OF ATOMS", str(len(ids)), "ITEM: BOX BOUNDS ff ff ff",
+             "-1 1", "-1 1", "-1 1", "ITEM: ATOMS id type x y z radius"]
+    for i, t, p in zip(ids, types, x):
+        lines.append(f"{i} {t} {float(p[0])!r} {float(p[1])!r} {float(p[2])!r} 1e-4")
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_vtk_reader_points_and_fields(tmp_path):
+    pts = np.array([[0.0, 0.0, 0.0], [1e-3, 0.0, 0.0], [0.0, 2e-3, 1e-3]])
+    m = meshio.Mesh(pts, [("vertex", np.arange(3).reshape(-1, 1))],
+                    point_data={"radius": np.array([1e-4, 2e-4, 3e-4]), "v": np.arange(9.0).reshape(3, 3)})
+    f = tmp_path / "p.vtk"
+    m.write(f)
+    t = read_vtk(f)
+    assert t.columns == ["x", "y", "z", "radius", "v_0", "v_1", "v_2"]
+    np.testing.assert_array_equal(t["y"], pts[:, 1])
+    np.testing.assert_array_equal(t["radius"], [1e-4, 2e-4, 3e-4])
+    np.testing.assert_array_equal(t["v_2"], [2.0, 5.0, 8.0])
+
+
+@pytest.mark.parametrize("damage", ["truncated", "empty", "garbage"])
+def test_vtk_reader_broken_files(tmp_path, damage):
+    pts = np.random.default_rng(1).random((50, 3))
+    m = meshio.Mesh(pts, [("vertex", np.arange(50).reshape(-1, 1))], point_data={"r": np.ones(50)})
+    good = tmp_path / "good.vtk"
+    m.write(good, binary=False)
+    bad = tmp_path / "bad.vtk"
+    text = good.read_text()
+    bad.write_text({"truncated": text[: len(text) // 3], "empty": "", "garbage": "not a vtk file\n1 2 3\n"}[damage])
+    with pytest.raises(MalformedFileError, match="bad.vtk"):
+        read_vtk(bad)
+
+
+def test_displacement_by_direction_known_field(tmp_path):
+    # 8 grains on a ring of radius 2 mm around (1, 1) mm; the even ones move
+    # radially outwards by 3 um, the odd ones straight down by 5 um; one
+    # platen particle (type 2) moves a lot and must be ignored
+    n = 8
+    ang = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    x0 = np.c_[1e-3 + 2e-3 * np.cos(ang), 1e-3 + 2e-3 * np.sin(ang), np.full(n, 5e-3)]
+    u = np.zeros_like(x0)
+    u[0::2, 0] = 3e-6 * np.cos(ang[0::2])
+    u[0::2, 1] = 3e-6 * np.sin(ang[0::2])
+    u[1::2, 2] = -5e-6
+    ids = list(range(1, n + 1)) + [99]
+    types = [1] * n + [2]
+    _dump(tmp_path / "a.dump", ids, types, np.vstack([x0, [[0, 0, 0]]]))
+    _dump(tmp_path / "b.dump", ids[::-1], types[::-1], np.vstack([x0 + u, [[1, 1, 1]]])[::-1])
+    d = displacement_by_direction(tmp_path / "a.dump", tmp_path / "b.dump", nbins=4)
+    # sectors of 90 degrees centred at 45, 135, 225, 315: outward (0 deg) is in
+    # the first, downward (270 deg) in the fourth
+    assert d["count"] == [4, 0, 0, 4]
+    assert d["mean_m"][0] == pytest.approx(3e-6, rel=1e-9)
+    assert d["mean_m"][3] == pytest.approx(5e-6, rel=1e-9)
+    assert d["mean_radial_m"] == pytest.approx(1.5e-6, rel=1e-9)
+    assert d["mean_axial_m"] == pytest.approx(-2.5e-6, rel=1e-9)
+
+
+def test_displacement_needs_columns(tmp_path):
+    (tmp_path / "a.dump").write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS ff ff ff\n"
+                                     "0 1\n0 1\n0 1\nITEM: ATOMS id x y z\n1 0 0 0\n")
+    with pytest.raises(MalformedFileError, match="type"):
+        displacement_by_direction(tmp_path / "a.dump", tmp_path / "a.dump")
+
+
+def test_history_peak_targets_and_water_drift(tmp_path):
+    # time seq cycle q_target q strain carried eps_v Sr suction inertial water drift ruptures formations
+    rows = []
+    for k in range(40):
+        seq = 6 if k < 20 else 8
+        qt = (1.38e3 + 12.42e3 * math.sin(math.pi * (k % 20) / 19) ** 2) if seq == 6 else \
+            (4.14e3 + 37.26e3 * math.sin(math.pi * (k % 20) / 19) ** 2)
+        w = 1e-9 * (1 + (2e-13 if k == 33 else 0.0))
+        rows.append([k * 1e-4, seq, 1, qt, qt, 0, 0, 0, 0.4, 100, 1e-4, w, 0, 0, 0])
+    f = tmp_path / "history.txt"
+    np.savetxt(f, rows, header="time_s seq cycle ...")
+    pk = sequence_peak_targets(f)
+    assert set(pk) == {6, 8}
+    assert pk[6] == pytest.approx(13.8e3, rel=1e-2) and pk[8] == pytest.approx(41.4e3, rel=1e-2)
+    assert water_drift(f) == pytest.approx(2e-13, rel=1e-3)
+    dry = np.array(rows)
+    dry[:, 11] = 0
+    np.savetxt(f, dry)
+    assert water_drift(f) == 0.0
+
+
+def test_crossover_interpolates():
+    recs = [{"Sr": 10.0, "bulk_fraction": 0.0}, {"Sr": 20.0, "bulk_fraction": 0.25}, {"Sr": 30.0, "bulk_fraction": 0.75}]
+    assert _crossover(recs) == pytest.approx(25.0)
+    assert _crossover(recs[:2]) is None
+
+
+def test_scale_specimen_data(tmp_path):
+    src = tmp_path / "s.data"
+    src.write_text("LAMMPS data file\n\n2 atoms\n1 atom types\n\n-1e-3 1e-3 xlo xhi\n-1e-3 1e-3 ylo yhi\n"
+                   "0 3e-3 zlo zhi\n\nAtoms\n\n1 1 6e-4 2650 1e-4 2e-4 3e-4 0 0 0\n"
+                   "2 1 9e-4 2650 -1e-4 0 1e-3 0 0 0\n\nVelocities\n\n1 1 2 3 4 5 6\n2 0 0 0 0 0 0\n")
+    out = tmp_path / "o.data"
+    assert scale_data(src, out, 0.5) == 2
+    text = out.read_text().split("\n")
+    a1 = next(l for l in text if l.startswith("1 1 ")).split()
+    assert [float(v) for v in a1[2:7]] == pytest.approx([3e-4, 2650, 5e-5, 1e-4, 1.5e-4])
+    assert any(l.split()[-2:] == ["zlo", "zhi"] and float(l.split()[1]) == pytest.approx(1.5e-3) for l in text)
+    v1 = [l for l in text if l.startswith("1 ")][-1].split()
+    assert [float(v) for v in v1[1:]] == pytest.approx([0.5, 1, 1.5, 4, 5, 6])
+    js = tmp_path / "s.json"
+    js.write_text(json.dumps({"e": 0.4, "diameter_m": 0.01, "solid_volume_m3": 8.0, "particles": 2}))
+    d = scale_specimen_json(js, tmp_path / "o.json", 0.5)
+    assert d["e"] == 0.4 and d["diameter_m"] == pytest.approx(0.005) and d["solid_volume_m3"] == pytest.approx(1.0)
+    bad = tmp_path / "bad.data"
+    bad.write_text("2 atoms\n\nAtoms\n\n1 1 6e-4 2650 1e-4\n")
+    with pytest.raises(DataFileError, match="bad.data:5"):
+        scale_data(bad, out, 0.5)

@@ -1,0 +1,134 @@
+"""The main job end to end on a tiny case (issue 5, Sec. 4): ``unsatpost
+run`` through the CLI (specimen, wetting series, Mr tests at two
+saturations, report), the ``summary.json`` contract, the figures and
+tables, the notebook executed on the output, and resume after a kill.
+
+References: the contract's keys (issue 5), the wetting targets (Sr within
+0.5 percentage points, from the deck's own report), water conservation
+(1e-12), and for the resume the uninterrupted run's Mr (1 %; the same
+decomposition gives the same numbers, so in practice they are equal)."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, mpi_env
+
+JOB = {"D": 8e-3, "H": 8e-3, "vib_max": 2, "saturations": [0.05, 0.4], "seqs": "6 8", "cycles": 1, "cond": 0,
+       "ts": 0.005}
+CLI = [sys.executable, "-m", "unsatpost.cli"]
+
+
+def _run(out: Path, job: Path, **kw) -> subprocess.Popen:
+    return subprocess.Popen(CLI + ["run", "--np", "2", "--out", str(out), "--job", str(job)], cwd=ROOT,
+                            env=mpi_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True, **kw)
+
+
+@pytest.fixture(scope="module")
+def job_file(tmp_path_factory):
+    f = tmp_path_factory.mktemp("job") / "tiny.json"
+    f.write_text(json.dumps(JOB))
+    return f
+
+
+@pytest.fixture(scope="module")
+def main_run(tmp_path_factory, built, job_file):
+    out = tmp_path_factory.mktemp("results")
+    p = _run(out, job_file)
+    text, _ = p.communicate(timeout=1500)
+    assert p.returncode == 0, text[-3000:]
+    return out, text
+
+
+def test_summary_contract(main_run):
+    out, text = main_run
+    s = json.loads((out / "summary.json").read_text())
+    for k in ("swcc", "mr", "suction_stress", "water_conservation_rel_error", "particles", "mpi_ranks",
+              "wall_seconds"):
+        assert k in s, k
+    assert s["mpi_ranks"] == 2 and s["particles"] > 300 and s["wall_seconds"] > 0
+    assert len(s["swcc"]) >= 12
+    for r in s["swcc"]:
+        assert set(r) >= {"N", "Sr", "suction_kPa", "meniscus_fraction", "bulk_fraction"}
+        assert r["meniscus_fraction"] + r["bulk_fraction"] == pytest.approx(1.0)
+    # two saturations x two deviator stresses, Sr in per cent within 0.5 points of the targets
+    assert len(s["mr"]) == 4
+    for r in s["mr"]:
+        assert set(r) >= {"Sr", "sigma_c_kPa", "sigma_d_kPa", "cycle", "Mr_MPa"}
+        assert min(abs(r["Sr"] - 5), abs(r["Sr"] - 40)) < 0.5
+        assert r["sigma_c_kPa"] == pytest.approx(27.6) and r["Mr_MPa"] > 0
+    assert sorted({r["sigma_d_kPa"] for r in s["mr"]}) == pytest.approx([13.8, 41.4], rel=0.02)
+    assert all(set(r) >= {"Sr", "p_s_kPa"} for r in s["suction_stress"])
+    assert s["water_conservation_rel_error"] < 1e-12
+    # progress lines: case k of n, elapsed, remaining
+    assert "case 3/4" in text and "remaining" in text
+
+
+def test_report_files(main_run):
+    out, _ = main_run
+    for f in ("report.md", "swcc.csv", "mr.csv", "mr_cycles.csv", "table2.csv", "suction_stress.csv",
+              "fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png"):
+        assert (out / f).stat().st_size > 0, f
+    md = (out / "report.md").read_text()
+    for f in ("fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png"):
+        assert f"]({f})" in md
+    assert (out / "fig_mr.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_notebook_executes(main_run):
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    out, _ = main_run
+    nb = nbformat.read(ROOT / "post" / "notebooks" / "explore_run.ipynb", as_version=4)
+    old = os.environ.get("UNSAT_RESULTS")
+    os.environ["UNSAT_RESULTS"] = str(out)
+    try:
+        nbclient.NotebookClient(nb, timeout=300, kernel_name="python3").execute()
+    finally:
+        if old is None:
+            del os.environ["UNSAT_RESULTS"]
+        else:
+            os.environ["UNSAT_RESULTS"] = old
+    printed = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
+    assert "particles" in printed and "Mr" in printed
+
+
+def test_resume_after_kill(main_run, job_file, tmp_path):
+    """Kill the job while the second Mr case runs, run it again: the
+    finished cases are skipped (their done.json untouched), the killed one
+    is run again, and the summary equals the uninterrupted run's."""
+    import shutil
+
+    ref_out, _ = main_run
+    out = tmp_path / "results"
+    for c in ("specimen", "swcc"):  # finished cases of an earlier start (saves the preparation's time)
+        shutil.copytree(ref_out / c, out / c)
+    p = _run(out, job_file)
+    deadline = time.time() + 1200
+    target = out / "mr_Sr40" / "screen.txt"
+    while time.time() < deadline and not (target.exists() and "Loop time" in target.read_text()):
+        if p.poll() is not None:
+            pytest.fail("the job ended before it could be killed:\n" + p.stdout.read()[-2000:])
+        time.sleep(0.5)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    done = {c: (out / c / "done.json").stat().st_mtime for c in ("specimen", "swcc", "mr_Sr05")}
+    assert not (out / "mr_Sr40" / "done.json").exists()
+    p = _run(out, job_file)
+    text, _ = p.communicate(timeout=1500)
+    assert p.returncode == 0, text[-3000:]
+    assert text.count("finished before, skipped") == 3
+    assert {c: (out / c / "done.json").stat().st_mtime for c in done} == done
+    a = json.loads((ref_out / "summary.json").read_text())
+    b = json.loads((out / "summary.json").read_text())
+    for ra, rb in zip(a["mr"], b["mr"]):
+        assert rb["Mr_MPa"] == pytest.approx(ra["Mr_MPa"], rel=0.01)
+    assert [r["Sr"] for r in b["swcc"]] == [r["Sr"] for r in a["swcc"]]
