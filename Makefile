@@ -29,7 +29,7 @@ LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_
 LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
 KTEST_SRC := $(wildcard tests/kernel/*.cpp)
 
-.PHONY: all deps venv test test-kernel test-python run bench clean distclean
+.PHONY: all deps venv test test-kernel test-python run study bench clean distclean
 
 all: $(BUILD)/lmp_unsat $(BUILD)/unsat-bridge
 
@@ -73,6 +73,11 @@ test: all venv $(BUILD)/test_kernel
 
 run: all venv
 	$(VENV)/bin/unsatpost run --np $(NP) --out results
+
+# the paper-scale study (hours per case: a cluster job); SLURM=1 writes a Slurm job array instead
+SLURM ?= 0
+study: all venv
+	$(VENV)/bin/unsatpost study --np $(NP) --out study $(if $(filter 1,$(SLURM)),--slurm,)
 
 # benchmarks (not tests): bench/results/bench.{csv,md,json,png}; BENCH_ARGS=--quick for a smoke run
 bench: all venv

@@ -125,10 +125,10 @@ def git_commit() -> str:
 
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--np", type=int, default=2, help="ranks for the cost benchmarks")
     ap.add_argument("--n", type=int, default=20000, help="grains of the main packing")
-    ap.add_argument("--steps", type=int, default=300, help="timed steps per run")
+    ap.add_argument("--steps", type=int, default=200, help="timed steps per run")
     ap.add_argument("--sizes", default="2000,9000,20000,27000", help="particle counts for the size scan")
     ap.add_argument("--quick", action="store_true", help="4,000 grains, 1 repeat, 100 steps (a smoke run)")
     a = ap.parse_args(argv)
@@ -151,7 +151,7 @@ def main(argv: Optional[List[str]] = None) -> int:
 
     # 1. cost per step, ratios to plain in the same harness run
     print(f"1. cost per step, {a.n} grains, {a.np} ranks, {a.steps} steps, {a.repeat} repeats")
-    for regime, settle in (("free", 0), ("settled", 2000)):
+    for regime, settle in (("free", 0), ("settled", 1000)):
         base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
         base_med = statistics.median(base_vals)
         record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
@@ -171,7 +171,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     for model in (1, 4):
         t1 = None
         for nr in (1, 2, 4):
-            vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 2000, False), a.repeat)
+            vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 1000, False), a.repeat)
             med = statistics.median(vals)
             t1 = med if nr == 1 else t1
             sp = t1 / med
@@ -183,7 +183,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     # 3. time per 100,000 steps against particle count; 4. memory per particle
     print("3./4. size scan (complete model, settled) and memory per particle")
     for n in [int(s) for s in a.sizes.split(",") if s]:
-        vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 2000, False), a.repeat)
+        vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 1000, False), a.repeat)
         mem_pp = last["mem_MB_per_proc"] * last["procs"] * 1e6 / last["atoms"]
         record("size", f"{last['atoms']} atoms [s per 100,000 steps]", [1e5 * v for v in vals],
                {"atoms": last["atoms"], "bytes_per_particle": mem_pp, "ranks": a.np})

@@ -190,7 +190,7 @@ void FixServoHaversine::init() {
       fprintf(fp_,
               "# fix servo/haversine %s: one line per loading cycle (SI units; strains compression +)\n"
               "# seq cycle time_s q_max_Pa q_min_Pa strain_max strain_perm strain_rec Mr_Pa peak_err rms_err "
-              "inertial_max peak_gain perm_total\n",
+              "inertial_max peak_gain perm_total q_target_max_Pa\n",
               id);
     fflush(fp_);
   }
@@ -317,8 +317,9 @@ void FixServoHaversine::finish_cycle() {
   // is not cyclic loading; strain_offset carries the conditioning's)
   perm_total_ = r.strain_end - strain_cyc0_ + strain_offset_;
   if (fp_)
-    fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g %.6g %.9g\n", s.id, cur_cycle_, t_, r.stress_max,
-            r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5], gain_, perm_total_);
+    fprintf(fp_, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g %.9g %.6g %.6g %.6g %.6g %.9g %.9g\n", s.id, cur_cycle_, t_,
+            r.stress_max, r.stress_min, r.strain_max, r.strain_end, r.recoverable, r.mr, last_[3], last_[4], last_[5], gain_,
+            perm_total_, s.max_axial);
   // peak control: the next cycle's command amplitude (docs/rig.md)
   // (not from a sequence's first cycle: it starts from the hold's state and
   // is not repeated by the cycles after it)

@@ -102,9 +102,11 @@ def test_notebook_executes(main_run):
 
 
 def test_resume_after_kill(main_run, job_file, tmp_path):
-    """Kill the job while the second Mr case runs, run it again: the
-    finished cases are skipped (their done.json untouched), the killed one
-    is run again, and the summary equals the uninterrupted run's."""
+    """Kill the job while the second Mr case runs (once it has written a
+    restart file), run it again: the finished cases are skipped (their
+    done.json untouched), the killed one continues from its newest restart
+    file, and the summary agrees with the uninterrupted run's (Mr to 1 %:
+    trajectories part by round-off after a restart)."""
     import shutil
 
     ref_out, _ = main_run
@@ -113,8 +115,8 @@ def test_resume_after_kill(main_run, job_file, tmp_path):
         shutil.copytree(ref_out / c, out / c)
     p = _run(out, job_file)
     deadline = time.time() + 1200
-    target = out / "mr_Sr40" / "screen.txt"
-    while time.time() < deadline and not (target.exists() and "Loop time" in target.read_text()):
+    rdir = out / "mr_Sr40" / "restart"
+    while time.time() < deadline and not (rdir.exists() and list(rdir.glob("mr.2.*"))):
         if p.poll() is not None:
             pytest.fail("the job ended before it could be killed:\n" + p.stdout.read()[-2000:])
         time.sleep(0.5)
@@ -126,6 +128,7 @@ def test_resume_after_kill(main_run, job_file, tmp_path):
     text, _ = p.communicate(timeout=1500)
     assert p.returncode == 0, text[-3000:]
     assert text.count("finished before, skipped") == 3
+    assert "mr_Sr40: continuing from mr.2." in text
     assert {c: (out / c / "done.json").stat().st_mtime for c in done} == done
     a = json.loads((ref_out / "summary.json").read_text())
     b = json.loads((out / "summary.json").read_text())

@@ -192,7 +192,7 @@ def test_servo_restart_split(servo_runs, tmp_path):
     proc = run_lmp(DECKS / "rig_sc.in", tmp_path, np_ranks=2, variables={"out": tmp_path, "ncyc": 3, "split": 11200})
     assert "AREA" in proc.stdout
     c_whole, c_split = cycles(whole), cycles(tmp_path)
-    assert c_split.shape == c_whole.shape == (3, 14)
+    assert c_split.shape == c_whole.shape == (3, 15)
     np.testing.assert_array_equal(c_split[:, :3], c_whole[:, :3])  # seq, cycle, programme time
     np.testing.assert_allclose(c_split[:, 3:5], c_whole[:, 3:5], rtol=1e-6)  # q max, q min
     np.testing.assert_allclose(c_split[:, 5:8], c_whole[:, 5:8], rtol=0, atol=1e-9)  # strains

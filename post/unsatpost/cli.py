@@ -1,4 +1,4 @@
-"""Command line: ``unsatpost run|report|water|swcc|mr|grading|scale|bridge``."""
+"""Command line: ``unsatpost run|study|case|report|water|swcc|mr|grading|scale|bridge``."""
 from __future__ import annotations
 
 import argparse
@@ -20,6 +20,16 @@ def main(argv: Optional[List[str]] = None) -> int:
     r.add_argument("--out", type=Path, default=Path("results"), help="output directory")
     r.add_argument("--lmp", type=Path, default=None, help="lmp_unsat executable")
     r.add_argument("--job", type=Path, default=None, help="JSON file of MainJob fields (default: the embedded case)")
+    st = sub.add_parser("study", help="the paper-scale study (or, with --slurm, a Slurm job array for it)")
+    st.add_argument("--np", type=int, default=2, help="MPI ranks per case")
+    st.add_argument("--out", type=Path, default=Path("study"), help="output directory")
+    st.add_argument("--job", type=Path, default=None, help="JSON file of MainJob fields (default: the paper-scale case)")
+    st.add_argument("--slurm", action="store_true", help="write study.sbatch and submit.sh instead of running")
+    ca = sub.add_parser("case", help="run one case of a job (by its index; used by the Slurm array)")
+    ca.add_argument("index", type=int)
+    ca.add_argument("--np", type=int, default=2)
+    ca.add_argument("--out", type=Path, required=True)
+    ca.add_argument("--job", type=Path, required=True)
     rep = sub.add_parser("report", help="report.md, summary.json, tables and figures from a run's case directories")
     rep.add_argument("out", type=Path, help="the run's output directory (holds specimen/, swcc/, mr_Sr*/)")
     w = sub.add_parser("water", help="summarise a water table written by fix unsat/water + fix print")
@@ -60,6 +70,30 @@ def main(argv: Optional[List[str]] = None) -> int:
             from .run import load_job
 
             main_run(a.np, a.out, lmp=a.lmp, job=load_job(a.job) if a.job else None)
+        elif a.cmd in ("study", "case"):
+            from .pipeline import run_cases
+            from .run import ROOT, load_job, main_run, slurm_script, study_job
+
+            if a.np < 1:
+                p.error("--np must be >= 1")
+            job = load_job(a.job) if a.job else study_job()
+            if a.cmd == "study" and a.slurm:
+                a.out.mkdir(parents=True, exist_ok=True)
+                jf = a.out / "study_job.json"
+                if not a.job:
+                    import dataclasses
+
+                    jf.write_text(json.dumps(dataclasses.asdict(job), indent=1) + "\n")
+                else:
+                    jf.write_text(a.job.read_text())
+                print(f"wrote {slurm_script(job, a.out, a.np, jf)} and {a.out / 'submit.sh'}")
+            elif a.cmd == "study":
+                main_run(a.np, a.out, job=job)
+            else:
+                cases = job.cases()
+                if not 0 <= a.index < len(cases):
+                    p.error(f"case index {a.index} not in 0..{len(cases) - 1}")
+                run_cases(ROOT / "build" / "lmp_unsat", [cases[a.index]], a.out, a.np)
         elif a.cmd == "report":
             from .report import build_report
 

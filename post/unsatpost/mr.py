@@ -18,7 +18,7 @@ PA_KPA = 101.3  # atmospheric pressure of the MEPDG model [kPa]
 
 # the cycle file of fix servo/haversine (docs/rig.md), in order
 CYCLE_COLUMNS = ["seq", "cycle", "time_s", "q_max_Pa", "q_min_Pa", "strain_max", "strain_perm", "strain_rec",
-                 "Mr_Pa", "peak_err", "rms_err", "inertial_max", "peak_gain", "perm_total"]
+                 "Mr_Pa", "peak_err", "rms_err", "inertial_max", "peak_gain", "perm_total", "q_target_max_Pa"]
 
 
 def read_cycles(path: PathLike) -> Table:
@@ -41,6 +41,8 @@ def read_cycles(path: PathLike) -> Table:
             if not text or text.startswith("#"):
                 continue
             parts = text.split()
+            if len(parts) == len(CYCLE_COLUMNS) - 1:  # files of LIGGGHTS-Unsat before the target column
+                parts.append("nan")
             if len(parts) != len(CYCLE_COLUMNS):
                 raise MalformedFileError(path, k, f"{len(parts)} values, expected {len(CYCLE_COLUMNS)} ({CYCLE_COLUMNS})")
             try:
@@ -50,6 +52,41 @@ def read_cycles(path: PathLike) -> Table:
             rows[(vals[0], vals[1])] = vals
     data = np.array(list(rows.values()), float).reshape(-1, len(CYCLE_COLUMNS))
     return Table(list(CYCLE_COLUMNS), data, str(path))
+
+
+HISTORY_COLUMNS = ["time_s", "seq", "cycle", "q_target_Pa", "q_Pa", "strain", "carried_confining_Pa", "eps_v", "Sr",
+                   "suction_Pa", "inertial", "water_m3", "water_drift", "ruptures", "formations"]
+
+
+def read_history(path: PathLike) -> np.ndarray:
+    """Rows of inputs/mr_test.in's ``history.txt`` (columns HISTORY_COLUMNS).
+
+    A test continued from a restart file appends to the file, starting again
+    at the restart's programme time; the rows the interrupted run wrote after
+    that time are dropped (the continued run's rows replace them).
+
+    Raises
+    ------
+    MalformedFileError
+        A row with the wrong number of values or a non-number (file, line).
+    """
+    rows: List[List[float]] = []
+    with open(path) as fh:
+        for k, line in enumerate(fh, start=1):
+            text = line.strip()
+            if not text or text.startswith("#"):
+                continue
+            parts = text.split()
+            if len(parts) != len(HISTORY_COLUMNS):
+                raise MalformedFileError(path, k, f"{len(parts)} values, expected {len(HISTORY_COLUMNS)}")
+            try:
+                vals = [float(v) for v in parts]
+            except ValueError as exc:
+                raise MalformedFileError(path, k, f"not a number: {exc}") from None
+            while rows and rows[-1][0] >= vals[0]:
+                rows.pop()
+            rows.append(vals)
+    return np.array(rows, float).reshape(-1, len(HISTORY_COLUMNS))
 
 
 def terminated(path: PathLike) -> bool:
@@ -181,7 +218,7 @@ def plot_mr(cycles: Table, path: PathLike, history: Optional[PathLike] = None) -
     ax[0].set_ylabel("Mr (MPa)")
     ax[0].legend()
     if history is not None:
-        h = np.loadtxt(history, comments="#", ndmin=2)
+        h = read_history(history)
         # time seq cycle q_target q strain ...
         for s in np.unique(h[:, 1]):
             for c in np.unique(h[(h[:, 1] == s) & (h[:, 2] > 0), 2]):

@@ -15,7 +15,7 @@ import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
 
@@ -41,6 +41,10 @@ class Case:
         MPI ranks for this case regardless of the job's (specimen insertion
         in LIGGGHTS depends on the decomposition, so it runs on 1 rank to
         give the same specimen for every NP).
+    restarts : bool
+        The deck writes restart files ``restart/mr.PHASE.STEP`` and continues
+        from one with ``-var resume 1 -var restart_file F -var rphase PHASE``
+        (inputs/mr_test.in): an interrupted case continues from its newest.
     """
 
     name: str
@@ -49,6 +53,7 @@ class Case:
     chunks: int = 0
     done_text: Optional[str] = None
     ranks: Optional[int] = None
+    restarts: bool = False
 
 
 def mpirun_command(np_ranks: int) -> List[str]:
@@ -71,8 +76,40 @@ def finished(case_dir: Path) -> bool:
     return (case_dir / "done.json").exists()
 
 
+def restart_files(case_dir: Path) -> List[Tuple[int, int, Path]]:
+    """The restart files of an interrupted case, ``(step, phase, path)``, newest last."""
+    found = []
+    for f in (case_dir / "restart").glob("mr.*.*"):
+        parts = f.name.split(".")
+        if len(parts) == 3 and parts[1].isdigit() and parts[2].isdigit():
+            found.append((int(parts[2]), int(parts[1]), f))
+    return sorted(found)
+
+
 def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t_start: Optional[float] = None,
              budget_done: float = 0.0, budget_total: float = 0.0) -> float:
+    """Run one case (continuing it from its newest restart file if it has
+    any; a restart file that LIGGGHTS cannot read -- the run was killed while
+    writing it -- is removed and the next older one is used)."""
+    wd = out / case.name
+    while True:
+        extra: Dict[str, str] = {}
+        rs = restart_files(wd) if case.restarts else []
+        if rs:
+            step, phase, f = rs[-1]
+            extra = {"resume": "1", "restart_file": str(f.resolve()), "rphase": str(phase)}
+            print(f"  {label} {case.name}: continuing from {f.name} (step {step})", flush=True)
+        try:
+            return _run_once(lmp, case, out, np_ranks, label, t_start, budget_done, budget_total, extra)
+        except RuntimeError as exc:
+            if rs and "restart" in str(exc).lower():
+                rs[-1][2].unlink()
+                continue
+            raise
+
+
+def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_start: Optional[float],
+              budget_done: float, budget_total: float, extra: Dict[str, str]) -> float:
     """Run one case in ``out/case.name``; returns its wall time [s].
 
     Progress lines: ``label name: chunk c/C, elapsed, remaining``.  The
@@ -86,7 +123,7 @@ def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t
     np_ranks = case.ranks or np_ranks
     cmd = mpirun_command(np_ranks) + [str(lmp), "-in", str(Path(case.deck).resolve()), "-log",
                                       str((wd / "log.liggghts").resolve())]
-    for k, v in case.variables.items():
+    for k, v in list(case.variables.items()) + list(extra.items()):
         cmd += ["-var", k, str(v)]
     cmd += ["-var", "out", str(wd.resolve())]
     t0 = time.time()
@@ -109,8 +146,10 @@ def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t
                 done = budget_done + chunks
                 rem = el_all / done * (budget_total - done) if budget_total > done and done > 0 else 0.0
                 tot = f"/{case.chunks}" if case.chunks else ""
+                # the remaining time is estimated only where the run count is known
+                rest = f", ~{rem:5.0f} s remaining" if case.chunks and rem > 0 else ""
                 print(f"  {label} {case.name}: run {chunks}{tot}, {el_case:6.0f} s in this case, "
-                      f"{el_all:6.0f} s elapsed, ~{rem:5.0f} s remaining", flush=True)
+                      f"{el_all:6.0f} s elapsed{rest}", flush=True)
     rc = proc.wait()
     wall = time.time() - t0
     if rc != 0 or (case.done_text and not seen_done):
@@ -125,7 +164,7 @@ def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[st
     (the recorded one for skipped cases)."""
     walls: Dict[str, float] = {}
     t_start = time.time()
-    total = sum(max(c.chunks, 1) for c in cases if not finished(out / c.name))
+    total = sum(c.chunks for c in cases if not finished(out / c.name))
     done = 0
     for k, c in enumerate(cases, start=1):
         label = f"case {k}/{len(cases)}"
@@ -137,5 +176,5 @@ def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[st
         print(f"  {label} {c.name}: {Path(c.deck).name} " + " ".join(f"{k}={v}" for k, v in c.variables.items()),
               flush=True)
         walls[c.name] = run_case(lmp, c, out, np_ranks, label, t_start, done, total)
-        done += max(c.chunks, 1)
+        done += c.chunks
     return walls

@@ -17,7 +17,7 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .mr import mepdg_fit, normalised_mr, read_cycles, reported_mr, table2, terminated
+from .mr import mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
 from .readers import MalformedFileError, read_dump_custom
 from .swcc import fit_sr_polynomial, read_series, swcc_characteristics
 
@@ -88,18 +88,14 @@ def sequence_peak_targets(history: PathLike) -> Dict[int, float]:
     """Largest target axial (deviator) stress of each sequence [Pa]: the T307
     maximum axial stress that fix servo/haversine programmed (contact plus
     cyclic), from the Mr deck's history (``q_target_Pa`` column)."""
-    h = np.loadtxt(history, comments="#", ndmin=2)
-    if h.shape[1] < 5:
-        raise MalformedFileError(history, 0, f"{h.shape[1]} columns, expected 15 (inputs/mr_test.in history)")
+    h = read_history(history)
     return {int(sq): float(h[h[:, 1] == sq, 3].max()) for sq in np.unique(h[:, 1]) if sq > 0}
 
 
 def water_drift(history: PathLike) -> float:
     """Largest relative change of the total water over a Mr history
     (``water_m3`` column of inputs/mr_test.in's history.txt); 0 when dry."""
-    h = np.loadtxt(history, comments="#", ndmin=2)
-    if h.shape[1] < 12:
-        raise MalformedFileError(history, 0, f"{h.shape[1]} columns, expected 15 (inputs/mr_test.in history)")
+    h = read_history(history)
     w = h[:, 11]
     if not np.any(w > 0):
         return 0.0
@@ -158,7 +154,10 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
             row["case"] = name
             cycle_rows.append(row)
         rep = reported_mr(cyc)
-        peak = sequence_peak_targets(d / "history.txt")
+        # the T307 maximum axial stress the servo programmed for each sequence
+        peak = {int(sq): float(np.nanmax(cyc["q_target_max_Pa"][cyc["seq"] == sq])) for sq in np.unique(cyc["seq"])}
+        if any(not np.isfinite(v) for v in peak.values()):  # an older cycle file: from the history's samples
+            peak = sequence_peak_targets(d / "history.txt")
         for rm in rep:
             mr_recs.append({"Sr": 100 * wet_sr, "sigma_c_kPa": confining_kpa,
                             "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
@@ -278,7 +277,7 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr) -> List[Tuple[str, str
         for key, lab in (("air_entry_kPa", "air entry"), ("residual_suction_kPa", "residual")):
             if ae.get(key):
                 ax[1].axvline(ae[key], ls=":", color="grey")
-                ax[1].text(ae[key], 50, lab, rotation=90, fontsize=8)
+                ax[1].text(ae[key], 0.5, lab, rotation=90, fontsize=8, transform=ax[1].get_xaxis_transform())
     ax[1].set_xlabel("suction (kPa)")
     ax[1].set_ylabel("Sr (%)")
     ax[1].set_title("SWCC")
@@ -298,7 +297,7 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr) -> List[Tuple[str, str
     n = max(len(per_sr), 1)
     fig, ax = plt.subplots(1, n, figsize=(5 * n, 4), squeeze=False)
     for a, p in zip(ax[0], per_sr):
-        h = np.loadtxt(p["history"], comments="#", ndmin=2)
+        h = read_history(p["history"])
         for sq in np.unique(h[:, 1]):
             for c in np.unique(h[(h[:, 1] == sq) & (h[:, 2] > 0), 2]):
                 sel = (h[:, 1] == sq) & (h[:, 2] == c)

@@ -47,14 +47,16 @@ class MainJob:
     H: float = 8e-3                 # mould fill height [m]
     grading: str = "scaled.in"      # in inputs/grading/
     vib_max: int = 3                # vibration cycles at most
-    saturations: Tuple[float, ...] = (0.05, 0.40, 0.90)
+    saturations: Tuple[float, ...] = (0.05, 0.40, 0.70)
     seqs: str = "6 8 10"            # T307 sequences (13.8, 41.4, 68.9 kPa deviator)
     cycles: int = 2                 # cycles per sequence
     cond: int = 1                   # conditioning cycles
     ts: float = 0.01                # time scale of the T307 pulse (t_load = 0.1 ts) [-]
     P: float = 27.6e3               # confining pressure [Pa]
-    hist: int = 50                  # history every this many steps
+    hist: int = 10                  # history every this many steps (about 50 points per 1 ms pulse)
+    restart_every: int = 1          # Mr cases: a restart file every this many cycle periods (0: none)
     extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
+    mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case
 
     def cases(self) -> List[Case]:
         inputs = ROOT / "inputs"
@@ -71,9 +73,12 @@ class MainJob:
                            {"specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}", "Sr": f"{sr:g}",
                             "seqs": self.seqs, "cycles": str(self.cycles), "cond": str(self.cond),
                             "ts": f"{self.ts:g}", "P": f"{self.P:g}", "hist": str(self.hist),
-                            "t_ramp": f"{0.5 * self.ts:g}"},
-                           chunks=2 + self.cond + nseq * self.cycles, done_text="MR_TEST_"))
+                            "t_ramp": f"{0.5 * self.ts:g}", "restart_every": str(self.restart_every)},
+                           chunks=4 + (self.cond + 1 if self.cond else 0) + nseq * self.cycles, done_text="MR_TEST_",
+                           restarts=self.restart_every > 0))
         for c in cs:
+            if c.name.startswith("mr_"):
+                c.variables.update(self.mr_extra)
             c.variables.update(self.extra.get(c.name, {}))
         return cs
 
@@ -101,6 +106,51 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
     print(f"  wrote {out}/report.md, summary.json, CSV tables and figures "
           f"({summary['particles']} particles, water conservation error {summary['water_conservation_rel_error']:.1e})")
     return summary
+
+
+def study_job() -> MainJob:
+    """The paper-scale study (``make study``): the paper's grading stand-in
+    (gap-graded, inputs/grading/paper_gap.in) in the paper's 10 mm x 20 mm
+    specimen (about 20,000 grains), the paper's saturations, T307 sequences
+    6, 8, 10 with five cycles each after five conditioning cycles, pulses at
+    ts = 0.1 (quasi-static).  Hours per case on a workstation: meant for a
+    cluster (``make study SLURM=1``)."""
+    return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30,
+                   saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, hist=200,
+                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3"}, "swcc": {"range": "1.3"}},
+                   mr_extra={"range": "1.3", "Nmax": "0.98"})
+
+
+def slurm_script(job: MainJob, out: Path, np_ranks: int, job_file: Path) -> Path:
+    """Write ``out/study.sbatch`` (a job array: task 0 prepares the specimen,
+    tasks 1..n run the other cases, each waiting for task 0) and
+    ``out/submit.sh`` that submits it; returns the script's path.  Each task
+    runs ``unsatpost case K`` with ``np_ranks`` MPI ranks; finished cases are
+    skipped, so resubmitting resumes the study."""
+    out.mkdir(parents=True, exist_ok=True)
+    n = len(job.cases())
+    py = Path(__file__).resolve().parents[2] / ".venv" / "bin" / "unsatpost"
+    sb = out / "study.sbatch"
+    sb.write_text(f"""#!/bin/bash
+#SBATCH --job-name=unsat-study
+#SBATCH --ntasks={np_ranks}
+#SBATCH --time=48:00:00
+#SBATCH --output={out.resolve()}/slurm-%A_%a.out
+# LIGGGHTS-Unsat study: task K runs case K of {n} (0: the specimen; the
+# others read it).  Written by 'make study SLURM=1'; submit with submit.sh.
+set -euo pipefail
+cd {Path(__file__).resolve().parents[2]}
+{py} case $SLURM_ARRAY_TASK_ID --np {np_ranks} --out {out.resolve()} --job {job_file.resolve()}
+""")
+    sub = out / "submit.sh"
+    sub.write_text(f"""#!/bin/bash
+# submit the specimen (task 0), then the other cases once it finished
+set -euo pipefail
+first=$(sbatch --parsable --array=0 {sb.resolve()})
+sbatch --dependency=afterok:${{first}} --array=1-{n - 1} {sb.resolve()}
+""")
+    sub.chmod(0o755)
+    return sb
 
 
 def load_job(path: Path) -> MainJob:

@@ -130,3 +130,20 @@ def test_scale_specimen_data(tmp_path):
     bad.write_text("2 atoms\n\nAtoms\n\n1 1 6e-4 2650 1e-4\n")
     with pytest.raises(DataFileError, match="bad.data:5"):
         scale_data(bad, out, 0.5)
+
+
+def test_history_of_a_continued_test(tmp_path):
+    """A continued test appends from the restart's time on: the interrupted
+    run's rows after that time are replaced by the continued run's."""
+    from unsatpost.mr import read_history
+    row = lambda t, q: " ".join(str(v) for v in [t, 6, 1, q, q, 0, 0, 0, 0, 0, 0, 1e-9, 0, 0, 0])
+    lines = ["# time_s ..."] + [row(t, 1.0) for t in (0.0, 1.0, 2.0, 3.0, 4.0)] + ["# time_s ... (appended)"] + \
+            [row(t, 2.0) for t in (2.0, 3.0, 5.0)]
+    f = tmp_path / "history.txt"
+    f.write_text("\n".join(lines) + "\n")
+    h = read_history(f)
+    assert h[:, 0].tolist() == [0.0, 1.0, 2.0, 3.0, 5.0]
+    assert h[:, 3].tolist() == [1.0, 1.0, 2.0, 2.0, 2.0]
+    f.write_text(row(0, 1) + "\n1 2 3\n")
+    with pytest.raises(MalformedFileError, match="history.txt:2"):
+        read_history(f)
