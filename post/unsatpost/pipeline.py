@@ -128,7 +128,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     cmd += ["-var", "out", str(wd.resolve())]
     t0 = time.time()
     t_start = t0 if t_start is None else t_start
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=mpi_env(), cwd=wd)
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, errors="replace",
+                            env=mpi_env(), cwd=wd)
     tail: List[str] = []
     chunks = 0
     seen_done = False
