@@ -111,7 +111,7 @@ def test_resume_after_kill(main_run, job_file, tmp_path):
 
     ref_out, _ = main_run
     out = tmp_path / "results"
-    for c in ("specimen", "swcc"):  # finished cases of an earlier start (saves the preparation's time)
+    for c in ("specimen", "swcc", "mr_Sr05"):  # finished cases of an earlier start (saves their time)
         shutil.copytree(ref_out / c, out / c)
     p = _run(out, job_file)
     deadline = time.time() + 1200
