@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple, Union
 
@@ -228,8 +229,6 @@ def _json_default(o: object) -> object:
 
 def _wetted_sr(log: Path) -> float:
     """The Sr the Mr deck wetted to (its 'wetted to Sr' line); 0 for a dry test."""
-    import re
-
     try:
         text = log.read_text()
     except OSError as exc:

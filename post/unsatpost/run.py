@@ -27,7 +27,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
-from .pipeline import Case, mpi_env, mpirun_command, run_cases  # noqa: F401  (re-exported)
+from .pipeline import Case, run_cases
 
 ROOT = Path(__file__).resolve().parents[2]
 
