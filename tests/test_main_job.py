@@ -75,11 +75,14 @@ def test_summary_contract(main_run):
 def test_report_files(main_run):
     out, _ = main_run
     for f in ("report.md", "swcc.csv", "mr.csv", "mr_cycles.csv", "table2.csv", "suction_stress.csv",
-              "fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png"):
+              "capillary_stress.csv", "fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png",
+              "fig_suction_stress.png"):
         assert (out / f).stat().st_size > 0, f
     md = (out / "report.md").read_text()
-    for f in ("fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png"):
+    for f in ("fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png", "fig_suction_stress.png"):
         assert f"]({f})" in md
+    s = json.loads((out / "summary.json").read_text())
+    assert len(s["capillary_stress"]) == len(s["swcc"]) and all(r["p_cap_kPa"] > 0 for r in s["capillary_stress"])
     assert (out / "fig_mr.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -72,3 +72,37 @@ def bonds_to_tensor(bond_ids: np.ndarray, force: np.ndarray, atom_ids: np.ndarra
         raise KeyError(f"bond atom {exc.args[0]} is not in the position dump") from None
     s = capillary_stress_tensor(x[ii], x[jj], force, volume, box)
     return {"tensor_Pa": s, "p_cap_Pa": capillary_pressure(s), "bonds": int(len(force))}
+
+
+def bond_dump_pressure(path, volume: float, pos_columns: Sequence[str] = ("c_bl[1]", "c_bl[2]", "c_bl[3]", "c_bl[4]",
+                                                                          "c_bl[5]", "c_bl[6]"),
+                       force_column: str = "c_bl[13]") -> Dict[str, object]:
+    """Capillary stress tensor of one ``dump local`` snapshot of bonds
+    (``compute pair/gran/local pos id history``: both centres, and the
+    applied capillary force, history value 4 -- column 13 of that compute),
+    as ``inputs/swcc_series.in -var bonds 1`` writes it.
+
+    Returns ``tensor_Pa``, ``p_cap_Pa`` and ``bonds`` (bonds with a force).
+
+    Raises
+    ------
+    MalformedFileError
+        The file cannot be read as a dump local, or lacks the columns.
+    """
+    from .readers import MalformedFileError, read_dump_local
+
+    snaps = read_dump_local(path)
+    if not snaps:
+        raise MalformedFileError(path, 0, "no snapshot")
+    t = snaps[-1][1]
+    for c in list(pos_columns) + [force_column]:
+        if c not in t.columns:
+            raise MalformedFileError(path, 0, f"no column {c!r} (columns {t.columns})")
+    f = t[force_column]
+    wet = f != 0
+    xi = np.c_[t[pos_columns[0]], t[pos_columns[1]], t[pos_columns[2]]][wet]
+    xj = np.c_[t[pos_columns[3]], t[pos_columns[4]], t[pos_columns[5]]][wet]
+    if not np.any(wet):
+        return {"tensor_Pa": np.zeros((3, 3)), "p_cap_Pa": 0.0, "bonds": 0}
+    s = capillary_stress_tensor(xi, xj, f[wet], volume)
+    return {"tensor_Pa": s, "p_cap_Pa": capillary_pressure(s), "bonds": int(wet.sum())}

@@ -141,6 +141,11 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
     ch = swcc_characteristics(series)
     _write_csv(out / "swcc.csv", swcc_recs)
     _write_csv(out / "suction_stress.csv", ch["suction_stress"])
+    # the micromechanical capillary stress of each wetting (bonds_N.local),
+    # beside the suction stress of Eq. (1) at the same Sr
+    cap = capillary_series(out / swcc_case, series, ch["suction_stress"])
+    if cap:
+        _write_csv(out / "capillary_stress.csv", cap)
     # -- Mr ----------------------------------------------------------------------
     mr_recs: List[Dict[str, object]] = []
     cycle_rows: List[Dict[str, object]] = []
@@ -156,8 +161,10 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
             cycle_rows.append(row)
         rep = reported_mr(cyc)
         # the T307 maximum axial stress the servo programmed for each sequence
-        peak = {int(sq): float(np.nanmax(cyc["q_target_max_Pa"][cyc["seq"] == sq])) for sq in np.unique(cyc["seq"])}
-        if any(not np.isfinite(v) for v in peak.values()):  # an older cycle file: from the history's samples
+        qt = cyc["q_target_max_Pa"]
+        if np.all(np.isfinite(qt)):
+            peak = {int(sq): float(qt[cyc["seq"] == sq].max()) for sq in np.unique(cyc["seq"])}
+        else:  # a cycle file without the target column: from the history's samples
             peak = sequence_peak_targets(d / "history.txt")
         for rm in rep:
             mr_recs.append({"Sr": 100 * wet_sr, "sigma_c_kPa": confining_kpa,
@@ -191,7 +198,7 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         except ValueError as exc:
             mepdg[p["case"]] = {"error": str(exc)}
     # -- figures -----------------------------------------------------------------
-    figs += _figures(out, series, fit, ch, mr_recs, per_sr)
+    figs += _figures(out, series, fit, ch, mr_recs, per_sr, cap)
     # -- summary -----------------------------------------------------------------
     spec = json.loads((out / specimen_case / "specimen.json").read_text()) \
         if (out / specimen_case / "specimen.json").exists() else {}
@@ -208,6 +215,7 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         "swcc_fit": {"sr_polynomial_of_N": fit, "van_genuchten": ch.get("van_genuchten"),
                      "air_entry_and_residual": ch.get("air_entry_and_residual")},
         "bulk_overtakes_meniscus_Sr": _crossover(swcc_recs),
+        "capillary_stress": cap,
         "table2": t2,
         "mepdg": mepdg,
         "mr_cases": [{k: v for k, v in p.items() if k != "history"} for p in per_sr],
@@ -217,6 +225,30 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n")
     _write_markdown(out, summary, figs)
     return summary
+
+
+def capillary_series(swcc_dir: Path, series, suction_stress: List[Dict[str, float]]) -> List[Dict[str, float]]:
+    """p_cap = tr(sigma_cap)/3 [kPa] of each wetting of the series whose bond
+    dump ``bonds_N.local`` exists (``swcc_series.in -var bonds 1``), averaged
+    over the specimen region (its volume from the deck's SR_REGION_VOLUME
+    line), with the suction stress p_s of Eq. (1) at the same Sr."""
+    from .capillary import bond_dump_pressure
+
+    log = swcc_dir / "log.liggghts"
+    m = re.findall(r"SR_REGION_VOLUME ([0-9.eE+-]+)", log.read_text(errors="replace")) if log.exists() else []
+    if not m:
+        return []
+    vol = float(m[-1])
+    rows = []
+    for k, n in enumerate(series["N"]):
+        f = swcc_dir / f"bonds_{n:g}.local"
+        if not f.exists():
+            continue
+        r = bond_dump_pressure(f, vol)
+        rows.append({"N": float(n), "Sr": float(100 * series["Sr"][k]), "p_cap_kPa": r["p_cap_Pa"] / 1e3,
+                     "bonds": r["bonds"],
+                     "p_s_kPa": suction_stress[k]["p_s_kPa"] if k < len(suction_stress) else float("nan")})
+    return rows
 
 
 def _json_default(o: object) -> object:
@@ -246,7 +278,7 @@ def _crossover(recs: List[Dict[str, float]]) -> Optional[float]:
     return None
 
 
-def _figures(out: Path, series, fit, ch, mr_recs, per_sr) -> List[Tuple[str, str]]:
+def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str, str]]:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -292,6 +324,21 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr) -> List[Tuple[str, str
     plt.close(fig)
     figs.append(("fig_swcc.png", "Wetting series: Sr(N) with the fit of the paper's Eq. (2) form; the SWCC with "
                                  "its van Genuchten fit; bulk and meniscus water against Sr (paper Figs. 9-12)."))
+    # suction stress (Eq. 1) beside the micromechanical capillary stress
+    if cap:
+        fig, ax = plt.subplots(figsize=(6, 4.2))
+        ax.plot([r["Sr"] for r in cap], [r["p_cap_kPa"] for r in cap], "o-", label="p_cap = tr(sigma_cap)/3 (bonds)")
+        ax.plot([r["Sr"] for r in cap], [r["p_s_kPa"] for r in cap], "s--", label="p_s, Eq. (1) from the SWCC")
+        ax.set_xscale("log")
+        ax.set_xlabel("Sr (%)")
+        ax.set_ylabel("stress (kPa), compression +")
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(out / "fig_suction_stress.png", dpi=110)
+        plt.close(fig)
+        figs.append(("fig_suction_stress.png", "Suction stress of the paper's Eq. (1) from the SWCC beside the mean "
+                                               "micromechanical capillary stress of the bridges' forces and branch "
+                                               "vectors, over the specimen volume."))
     # stress-strain loops per saturation (Fig. 13)
     n = max(len(per_sr), 1)
     fig, ax = plt.subplots(1, n, figsize=(5 * n, 4), squeeze=False)
@@ -403,6 +450,17 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         L.append("")
         L.append(cap)
         L.append("")
-    L.append("Tables: `swcc.csv`, `suction_stress.csv`, `mr.csv`, `mr_cycles.csv`, `table2.csv`; all numbers: "
+    if s.get("capillary_stress"):
+        L.insert(L.index("## Resilient modulus"), "")
+        L.insert(L.index("## Resilient modulus"), "Suction stress (Eq. 1) and mean capillary stress of the bonds:")
+        L.insert(L.index("## Resilient modulus"), "")
+        L.insert(L.index("## Resilient modulus"), "| Sr (%) | p_s (kPa) | p_cap (kPa) | bonds |")
+        L.insert(L.index("## Resilient modulus"), "|---|---|---|---|")
+        for r in s["capillary_stress"]:
+            L.insert(L.index("## Resilient modulus"), f"| {r['Sr']:.3g} | {r['p_s_kPa']:.4g} | {r['p_cap_kPa']:.4g} | "
+                                                      f"{r['bonds']} |")
+        L.insert(L.index("## Resilient modulus"), "")
+    L.append("Tables: `swcc.csv`, `suction_stress.csv`, `capillary_stress.csv`, `mr.csv`, `mr_cycles.csv`, "
+             "`table2.csv`; all numbers: "
              "`summary.json`.")
     (out / "report.md").write_text("\n".join(L) + "\n")

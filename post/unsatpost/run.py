@@ -66,7 +66,7 @@ class MainJob:
                     "vib_max": str(self.vib_max), "vib_win": str(self.vib_max)}, chunks=0, ranks=1)]
         cs.append(Case("swcc", inputs / "swcc_series.in",
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
-                        "overlap": "64"}, chunks=16))
+                        "overlap": "64", "bonds": "1"}, chunks=16))
         nseq = len(self.seqs.split())
         for sr in self.saturations:
             cs.append(Case(mr_case_name(sr), inputs / "mr_test.in",
