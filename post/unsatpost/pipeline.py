@@ -132,6 +132,7 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
                             env=mpi_env(), cwd=wd)
     tail: List[str] = []
     chunks = 0
+    last_print = 0.0
     seen_done = False
     assert proc.stdout is not None
     with open(wd / "screen.txt", "w") as screen:
@@ -142,6 +143,10 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
                 seen_done = True
             if _LOOP.match(line):
                 chunks += 1
+                # a deck of many short runs (unknown count) reports every 10 s at most
+                if not case.chunks and time.time() - last_print < 10.0:
+                    continue
+                last_print = time.time()
                 el_case = time.time() - t0
                 el_all = time.time() - t_start
                 done = budget_done + chunks
