@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Iterable, List, Optional, Sequence, Union
+from typing import Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -19,6 +19,33 @@ PA_KPA = 101.3  # atmospheric pressure of the MEPDG model [kPa]
 # the cycle file of fix servo/haversine (docs/rig.md), in order
 CYCLE_COLUMNS = ["seq", "cycle", "time_s", "q_max_Pa", "q_min_Pa", "strain_max", "strain_perm", "strain_rec",
                  "Mr_Pa", "peak_err", "rms_err", "inertial_max", "peak_gain", "perm_total", "q_target_max_Pa"]
+
+
+def _data_rows(path: PathLike, names: Sequence[str], optional_last: bool = False) -> Iterator[List[float]]:
+    """The numeric rows of a whitespace table with ``#`` comment lines, each
+    of len(names) values (with optional_last, a row one short gets NaN for
+    the last column: files written before that column existed).
+
+    Raises
+    ------
+    MalformedFileError
+        A row with the wrong number of values or a non-number (file, line).
+    """
+    with open(path) as fh:
+        for k, line in enumerate(fh, start=1):
+            text = line.strip()
+            if not text or text.startswith("#"):
+                continue
+            parts = text.split()
+            if optional_last and len(parts) == len(names) - 1:
+                parts.append("nan")
+            if len(parts) != len(names):
+                raise MalformedFileError(path, k, f"{len(parts)} values, expected {len(names)} ({list(names)})")
+            try:
+                vals = [float(v) for v in parts]
+            except ValueError as exc:
+                raise MalformedFileError(path, k, f"not a number: {exc}") from None
+            yield vals
 
 
 def read_cycles(path: PathLike) -> Table:
@@ -35,21 +62,8 @@ def read_cycles(path: PathLike) -> Table:
         A row with the wrong number of values or a non-number (file, line).
     """
     rows: Dict[tuple, List[float]] = {}
-    with open(path) as fh:
-        for k, line in enumerate(fh, start=1):
-            text = line.strip()
-            if not text or text.startswith("#"):
-                continue
-            parts = text.split()
-            if len(parts) == len(CYCLE_COLUMNS) - 1:  # files of LIGGGHTS-Unsat before the target column
-                parts.append("nan")
-            if len(parts) != len(CYCLE_COLUMNS):
-                raise MalformedFileError(path, k, f"{len(parts)} values, expected {len(CYCLE_COLUMNS)} ({CYCLE_COLUMNS})")
-            try:
-                vals = [float(v) for v in parts]
-            except ValueError as exc:
-                raise MalformedFileError(path, k, f"not a number: {exc}") from None
-            rows[(vals[0], vals[1])] = vals
+    for vals in _data_rows(path, CYCLE_COLUMNS, optional_last=True):
+        rows[(vals[0], vals[1])] = vals
     data = np.array(list(rows.values()), float).reshape(-1, len(CYCLE_COLUMNS))
     return Table(list(CYCLE_COLUMNS), data, str(path))
 
@@ -71,21 +85,10 @@ def read_history(path: PathLike) -> np.ndarray:
         A row with the wrong number of values or a non-number (file, line).
     """
     rows: List[List[float]] = []
-    with open(path) as fh:
-        for k, line in enumerate(fh, start=1):
-            text = line.strip()
-            if not text or text.startswith("#"):
-                continue
-            parts = text.split()
-            if len(parts) != len(HISTORY_COLUMNS):
-                raise MalformedFileError(path, k, f"{len(parts)} values, expected {len(HISTORY_COLUMNS)}")
-            try:
-                vals = [float(v) for v in parts]
-            except ValueError as exc:
-                raise MalformedFileError(path, k, f"not a number: {exc}") from None
-            while rows and rows[-1][0] >= vals[0]:
-                rows.pop()
-            rows.append(vals)
+    for vals in _data_rows(path, HISTORY_COLUMNS):
+        while rows and rows[-1][0] >= vals[0]:
+            rows.pop()
+        rows.append(vals)
     return np.array(rows, float).reshape(-1, len(HISTORY_COLUMNS))
 
 
