@@ -15,7 +15,7 @@ import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
 
@@ -86,8 +86,47 @@ def restart_files(case_dir: Path) -> List[Tuple[int, int, Path]]:
     return sorted(found)
 
 
+def remaining_seconds(case: Case, chunks_done: int, case_elapsed: float, later: Sequence[Case],
+                      rates: Dict[str, float]) -> Optional[float]:
+    """Estimated wall time [s] left in a list of cases.
+
+    The current case's rest runs at its own rate so far (seconds per chunk);
+    each later case at the rate a finished case of the same deck had
+    (``rates``: deck name -> seconds per chunk), else at the current rate.
+    A case list whose cost differs by deck (a wetting series of 1-second runs
+    before Mr tests of 20-second runs) is thus not estimated from one mean.
+
+    Parameters
+    ----------
+    case : Case
+        The running case; its ``chunks`` is the expected run count.
+    chunks_done : int
+        Runs of it finished so far.
+    case_elapsed : float
+        Wall time spent in it so far [s].
+    later : sequence of Case
+        The cases still to run after it.
+    rates : dict
+        Seconds per chunk of finished cases, by deck file name.
+
+    Returns
+    -------
+    float or None
+        None when no estimate is possible (unknown run count, nothing done yet).
+    """
+    if case.chunks <= 0 or chunks_done <= 0:
+        return None
+    rate = case_elapsed / chunks_done
+    rest = max(case.chunks - chunks_done, 0) * rate
+    for c in later:
+        if c.chunks <= 0:
+            return None
+        rest += c.chunks * rates.get(Path(c.deck).name, rate)
+    return rest
+
+
 def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t_start: Optional[float] = None,
-             budget_done: float = 0.0, budget_total: float = 0.0) -> float:
+             estimate: Optional[Callable[[int, float], Optional[float]]] = None) -> float:
     """Run one case (continuing it from its newest restart file if it has
     any; a restart file that LIGGGHTS cannot read -- the run was killed while
     writing it -- is removed and the next older one is used)."""
@@ -100,7 +139,7 @@ def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t
             extra = {"resume": "1", "restart_file": str(f.resolve()), "rphase": str(phase)}
             print(f"  {label} {case.name}: continuing from {f.name} (step {step})", flush=True)
         try:
-            return _run_once(lmp, case, out, np_ranks, label, t_start, budget_done, budget_total, extra)
+            return _run_once(lmp, case, out, np_ranks, label, t_start, estimate, extra)
         except RuntimeError as exc:
             if rs and "restart" in str(exc).lower():
                 rs[-1][2].unlink()
@@ -109,12 +148,12 @@ def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t
 
 
 def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_start: Optional[float],
-              budget_done: float, budget_total: float, extra: Dict[str, str]) -> float:
+              estimate: Optional[Callable[[int, float], Optional[float]]], extra: Dict[str, str]) -> float:
     """Run one case in ``out/case.name``; returns its wall time [s].
 
-    Progress lines: ``label name: chunk c/C, elapsed, remaining``.  The
-    remaining time of the whole list is estimated from the chunks done so
-    far (``budget_done``/``budget_total`` in chunks over all cases).
+    Progress lines: ``label name: run c/C, elapsed, remaining``; the
+    remaining time of the whole list is ``estimate(runs done, seconds in
+    this case)`` (:func:`remaining_seconds`), shown when it is known.
     Raises ``RuntimeError`` with the log tail if LIGGGHTS fails or the
     deck did not print ``done_text``.
     """
@@ -149,11 +188,9 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
                 last_print = time.time()
                 el_case = time.time() - t0
                 el_all = time.time() - t_start
-                done = budget_done + chunks
-                rem = el_all / done * (budget_total - done) if budget_total > done and done > 0 else 0.0
+                rem = estimate(chunks, el_case) if estimate else None
                 tot = f"/{case.chunks}" if case.chunks else ""
-                # the remaining time is estimated only where the run count is known
-                rest = f", ~{rem:5.0f} s remaining" if case.chunks and rem > 0 else ""
+                rest = f", ~{rem:5.0f} s remaining" if rem is not None else ""
                 print(f"  {label} {case.name}: run {chunks}{tot}, {el_case:6.0f} s in this case, "
                       f"{el_all:6.0f} s elapsed{rest}", flush=True)
     rc = proc.wait()
@@ -170,8 +207,7 @@ def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[st
     (the recorded one for skipped cases)."""
     walls: Dict[str, float] = {}
     t_start = time.time()
-    total = sum(c.chunks for c in cases if not finished(out / c.name))
-    done = 0
+    rates: Dict[str, float] = {}  # seconds per run of the cases finished now, by deck
     for k, c in enumerate(cases, start=1):
         label = f"case {k}/{len(cases)}"
         wd = out / c.name
@@ -181,6 +217,10 @@ def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[st
             continue
         print(f"  {label} {c.name}: {Path(c.deck).name} " + " ".join(f"{k}={v}" for k, v in c.variables.items()),
               flush=True)
-        walls[c.name] = run_case(lmp, c, out, np_ranks, label, t_start, done, total)
-        done += c.chunks
+        later = [d for d in cases[k:] if not finished(out / d.name)]
+        walls[c.name] = run_case(lmp, c, out, np_ranks, label, t_start,
+                                 lambda n, el, c=c, later=later: remaining_seconds(c, n, el, later, rates))
+        runs = json.loads((wd / "done.json").read_text()).get("runs", 0)
+        if runs:
+            rates[Path(c.deck).name] = walls[c.name] / runs
     return walls

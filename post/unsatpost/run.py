@@ -22,6 +22,7 @@ changed through :class:`MainJob`.
 from __future__ import annotations
 
 import json
+import math
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -66,7 +67,7 @@ class MainJob:
                     "vib_max": str(self.vib_max), "vib_win": str(self.vib_max)}, chunks=0, ranks=1)]
         cs.append(Case("swcc", inputs / "swcc_series.in",
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
-                        "overlap": "64", "bonds": "1"}, chunks=16))
+                        "overlap": "64", "bonds": "1"}, chunks=15))  # run 0 + one per N (14)
         nseq = len(self.seqs.split())
         for sr in self.saturations:
             cs.append(Case(mr_case_name(sr), inputs / "mr_test.in",
@@ -74,13 +75,27 @@ class MainJob:
                             "seqs": self.seqs, "cycles": str(self.cycles), "cond": str(self.cond),
                             "ts": f"{self.ts:g}", "P": f"{self.P:g}", "hist": str(self.hist),
                             "t_ramp": f"{0.5 * self.ts:g}", "restart_every": str(self.restart_every)},
-                           chunks=4 + (self.cond + 1 if self.cond else 0) + nseq * self.cycles, done_text="MR_TEST_",
+                           chunks=mr_runs(self.cond, nseq, self.cycles), done_text="MR_TEST_",
                            restarts=self.restart_every > 0))
         for c in cs:
             if c.name.startswith("mr_"):
                 c.variables.update(self.mr_extra)
             c.variables.update(self.extra.get(c.name, {}))
         return cs
+
+
+def mr_runs(cond: int, nseq: int, cycles: int, hold: float = 0.9) -> int:
+    """LIGGGHTS runs of one ``inputs/mr_test.in`` case, for the progress estimate.
+
+    The deck runs its programmes in chunks of one cycle period after a
+    ``run 0``; a programme is, per sequence, a hold of ``hold`` periods
+    (``fix servo/haversine``: hold = t_rest = 0.9 of the T307 period) and
+    its cycles.  Plus the deck's first ``run 0`` (reading the specimen).
+    """
+    runs = 1 + 1 + int(math.ceil(nseq * (hold + cycles) - 1e-9))
+    if cond:
+        runs += 1 + int(math.ceil(hold + cond - 1e-9))
+    return runs
 
 
 def mr_case_name(sr: float) -> str:

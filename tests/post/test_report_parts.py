@@ -5,6 +5,7 @@ Every expected value is constructed by hand in the test."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 import math
 
 import meshio
@@ -168,3 +169,33 @@ def test_capillary_pressure_from_a_bond_dump(tmp_path):
                  "ITEM: ENTRIES c_bl[1] c_bl[2]\n1 2\n")
     with pytest.raises(MalformedFileError, match="c_bl"):
         bond_dump_pressure(f, V)
+
+
+def test_remaining_time_uses_the_rate_of_each_deck():
+    """The progress estimate: the running case at its own rate, later cases at
+    the rate a finished case of their deck had (numbers by hand)."""
+    from unsatpost.pipeline import Case, remaining_seconds
+    swcc = Case("swcc", Path("inputs/swcc_series.in"), chunks=15)
+    mr1 = Case("mr_Sr05", Path("inputs/mr_test.in"), chunks=14)
+    mr2 = Case("mr_Sr40", Path("inputs/mr_test.in"), chunks=14)
+    # swcc half done (7 runs in 0.7 s) before any Mr case ran: Mr at the swcc rate
+    assert remaining_seconds(swcc, 7, 0.7, [mr1, mr2], {}) == pytest.approx(8 * 0.1 + 28 * 0.1)
+    # first Mr case 4 runs in 80 s, a finished wetting series known at 0.1 s/run
+    rates = {"swcc_series.in": 0.1}
+    assert remaining_seconds(mr1, 4, 80.0, [mr2], rates) == pytest.approx(10 * 20.0 + 14 * 20.0)
+    # a finished Mr case at 25 s/run sets the rate of the next one
+    rates["mr_test.in"] = 25.0
+    assert remaining_seconds(mr1, 4, 80.0, [mr2], rates) == pytest.approx(10 * 20.0 + 14 * 25.0)
+    # unknown run counts or nothing done yet: no estimate
+    assert remaining_seconds(Case("specimen", Path("p.in")), 3, 5.0, [], {}) is None
+    assert remaining_seconds(mr1, 0, 0.0, [mr2], rates) is None
+    assert remaining_seconds(mr1, 2, 10.0, [Case("x", Path("p.in"))], rates) is None
+
+
+def test_mr_run_count_matches_the_deck():
+    """mr_runs against the run counts the Mr deck made in make run (measured:
+    14 runs for cond 1, sequences 6 8 10, 2 cycles; results/mr_*/done.json)."""
+    from unsatpost.run import MainJob, mr_runs
+    assert mr_runs(1, 3, 2) == 14
+    assert mr_runs(0, 3, 5) == 1 + 1 + 18       # 3 x (0.9 + 5) = 17.7 -> 18 chunks
+    assert [c.chunks for c in MainJob().cases()][1:] == [15, 14, 14, 14]
