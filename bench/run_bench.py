@@ -18,7 +18,12 @@ bench/cache/):
 2. MPI strong scaling of plain and complete: 1, 2 and 4 ranks (4 is
    oversubscribed on a 2-core machine and marked so);
 3. time per 100,000 steps against particle count (complete model, settled);
-4. memory per particle (LIGGGHTS' "Memory usage per processor").
+4. memory per particle (LIGGGHTS' "Memory usage per processor"), and the
+   time per haversine loading cycle of the paper-scale specimen
+   (``--cycle-specimen``, default bench/cache/paper_specimen.data: the Mr
+   deck on it, wet, one T307 sequence-8 cycle at a short time scale; the
+   cost per step of the loading chunks times the steps of one cycle at
+   time scales 0.1 and 1 gives the time per cycle and per 100 cycles).
 
 Usage: ``python bench/run_bench.py [--quick] [--repeat 3] [--np 2]``.
 """
@@ -45,6 +50,8 @@ MODELS = {1: "plain hertz", 2: "easo/capillary/viscous", 3: "unsat meniscus only
 
 _LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 _MEM = re.compile(r"Memory usage per processor = ([0-9.eE+-]+) Mbytes")
+_NEIGH = re.compile(r"Ave neighs/atom = ([0-9.eE+-]+)")
+_FACTOR = re.compile(r"contact distance factor ([0-9.eE+-]+)")
 
 
 def env() -> Dict[str, str]:
@@ -85,11 +92,15 @@ def packing(n: int, np_ranks: int) -> Path:
     return f
 
 
-def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool) -> Dict[str, float]:
-    """One timed run of bench/cost.in: seconds per step, memory, water figures."""
+def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool,
+         skin: Optional[float] = None) -> Dict[str, float]:
+    """One timed run of bench/cost.in: seconds per step, memory, neighbours
+    per atom, the contact distance factor (unsat models), water figures."""
     v = {"packing": packing(n, 2), "model": model, "steps": steps, "settle": settle}
     if lian:
         v["lian"] = 1
+    if skin is not None:
+        v["skin"] = skin
     out = lmp(ROOT / "bench" / "cost.in", np_ranks, v, OUT / "work")
     loops = _LOOP.findall(out)
     if not loops:
@@ -98,6 +109,12 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool)
     mem = _MEM.findall(out)
     res = {"s_per_step": float(t) / int(nsteps), "atoms": int(atoms), "procs": int(procs),
            "mem_MB_per_proc": float(mem[-1]) if mem else float("nan")}
+    nb = _NEIGH.findall(out)
+    if nb:
+        res["neighbours_per_atom"] = float(nb[-1])
+    fac = _FACTOR.findall(out)
+    if fac:
+        res["contact_distance_factor"] = float(fac[-1])
     # last thermo row of the unsat models: Sr, bridges, bulk bonds, line fraction
     rows = [l.split() for l in out.splitlines() if re.match(r"^\s*\d+\s+\d+\s", l)]
     if model >= 3 and rows and len(rows[-1]) >= 8:
@@ -105,6 +122,44 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool)
         res.update({"Sr": float(r[3]), "bridges": float(r[4]), "bulk_bonds": float(r[5]),
                     "line_fraction": float(r[6])})
     return res
+
+
+def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str, float]:
+    """The Mr deck (inputs/mr_test.in) on a specimen: wetted to ``sr``, one
+    T307 sequence-8 cycle after its hold, no conditioning, at time scale
+    ``ts``.  Returns the seconds per step of the loading chunks (each one
+    cycle period long: its step count is the steps per cycle), the steps per
+    cycle, atoms and memory per particle."""
+    wd = OUT / "work" / "cycle"
+    v = {"specimen": specimen.resolve(), "Sr": sr, "seqs": "8", "cycles": 1, "cond": 0, "ts": ts,
+         "t_ramp": 0.5 * ts, "hist": 1000, "range": 1.3, "Nmax": 0.98, "out": wd.resolve()}
+    out = lmp(ROOT / "inputs" / "mr_test.in", np_ranks, v, wd)
+    loops = [(float(t), int(p), int(n), int(na)) for t, p, n, na in _LOOP.findall(out)]
+    if not loops:
+        raise RuntimeError("no 'Loop time' line in the Mr deck's output")
+    period = max(n for _, _, n, _ in loops)
+    chunks = [(t, n, na) for t, _, n, na in loops if n == period]
+    mem = _MEM.findall(out)
+    atoms = chunks[-1][2]
+    return {"s_per_step": sum(t for t, _, _ in chunks) / sum(n for _, n, _ in chunks), "steps_per_cycle": period,
+            "atoms": atoms, "bytes_per_particle": (float(mem[-1]) * np_ranks * 1e6 / atoms) if mem else float("nan")}
+
+
+def packing_dmax(n: int) -> float:
+    """The largest grain diameter of a cached packing [m] (its Atoms section)."""
+    dmax = 0.0
+    in_atoms = False
+    with open(packing(n, 2)) as fh:
+        for line in fh:
+            t = line.split()
+            if not t:
+                continue
+            if t[0] in ("Atoms", "Velocities"):
+                in_atoms = t[0] == "Atoms"
+                continue
+            if in_atoms and len(t) >= 7:
+                dmax = max(dmax, float(t[2]))  # atom_style granular: id type diameter density x y z
+    return dmax
 
 
 def repeat(fn, k: int) -> Tuple[List[float], Dict[str, float]]:
@@ -131,6 +186,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--steps", type=int, default=200, help="timed steps per run")
     ap.add_argument("--sizes", default="2000,9000,20000,27000", help="particle counts for the size scan")
     ap.add_argument("--quick", action="store_true", help="4,000 grains, 1 repeat, 100 steps (a smoke run)")
+    ap.add_argument("--cycle-specimen", type=Path, default=CACHE / "paper_specimen.data",
+                    help="specimen data file for the time per loading cycle (skipped if missing)")
+    ap.add_argument("--cycle-ts", type=float, default=0.01, help="time scale of the timed cycle")
+    ap.add_argument("--cycle-sr", type=float, default=0.4, help="degree of saturation of the timed cycle")
+    ap.add_argument("--only", default="", help="comma list of benchmarks to run: cost,scaling,size,cycle")
     a = ap.parse_args(argv)
     if a.quick:
         a.n, a.repeat, a.steps, a.sizes = 4000, 1, 100, "2000,4000"
@@ -149,9 +209,15 @@ def main(argv: Optional[List[str]] = None) -> int:
         rows.append(row)
         print(f"  [{time.time() - t0:7.1f} s] {bench:12s} {case:48s} {med:.4g}", flush=True)
 
+    only = set(x for x in a.only.split(",") if x)
+
+    def want(b: str) -> bool:
+        return not only or b in only
+
     # 1. cost per step, ratios to plain in the same harness run
-    print(f"1. cost per step, {a.n} grains, {a.np} ranks, {a.steps} steps, {a.repeat} repeats")
-    for regime, settle in (("free", 0), ("settled", 1000)):
+    if want("cost"):
+        print(f"1. cost per step, {a.n} grains, {a.np} ranks, {a.steps} steps, {a.repeat} repeats")
+    for regime, settle in ((("free", 0), ("settled", 1000)) if want("cost") else ()):
         base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
         base_med = statistics.median(base_vals)
         record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
@@ -161,14 +227,27 @@ def main(argv: Optional[List[str]] = None) -> int:
                 vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
                 name = MODELS[model] + (" (rupture_lian)" if lian else "")
                 extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
-                for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc"):
+                for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
+                          "contact_distance_factor"):
                     if k in last:
                         extra[k] = last[k]
                 record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
+                if model == 4 and not lian and "contact_distance_factor" in last:
+                    # the floor of any model that keeps its bridges in the
+                    # neighbour lists: plain Hertz whose lists reach as far
+                    # (skin = (factor - 1) d_max + the default skin)
+                    skin = (last["contact_distance_factor"] - 1.0) * packing_dmax(a.n) + 1e-4
+                    vals, wide = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False, skin), a.repeat)
+                    record("cost", f"{regime}: {MODELS[1]}, neighbour range of {name} [ms/step]",
+                           [1e3 * v for v in vals],
+                           {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np,
+                            "atoms": wide["atoms"], "skin_m": skin,
+                            "neighbours_per_atom": wide.get("neighbours_per_atom", float("nan"))})
 
     # 2. strong scaling (settled)
-    print("2. MPI strong scaling (settled regime)")
-    for model in (1, 4):
+    if want("scaling"):
+        print("2. MPI strong scaling (settled regime)")
+    for model in ((1, 4) if want("scaling") else ()):
         t1 = None
         for nr in (1, 2, 4):
             vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 1000, False), a.repeat)
@@ -181,12 +260,29 @@ def main(argv: Optional[List[str]] = None) -> int:
                                              "oversubscribed": over})
 
     # 3. time per 100,000 steps against particle count; 4. memory per particle
-    print("3./4. size scan (complete model, settled) and memory per particle")
-    for n in [int(s) for s in a.sizes.split(",") if s]:
+    if want("size"):
+        print("3./4. size scan (complete model, settled) and memory per particle")
+    for n in ([int(s) for s in a.sizes.split(",") if s] if want("size") else []):
         vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 1000, False), a.repeat)
         mem_pp = last["mem_MB_per_proc"] * last["procs"] * 1e6 / last["atoms"]
         record("size", f"{last['atoms']} atoms [s per 100,000 steps]", [1e5 * v for v in vals],
                {"atoms": last["atoms"], "bytes_per_particle": mem_pp, "ranks": a.np})
+
+    # 4. time per loading cycle of the paper-scale specimen
+    if want("cycle"):
+        if a.cycle_specimen.exists():
+            print(f"4. time per loading cycle: {a.cycle_specimen}, Sr {a.cycle_sr:g}, ts {a.cycle_ts:g}, {a.np} ranks")
+            c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, a.cycle_sr)
+            base = {"ranks": a.np, "atoms": c["atoms"], "steps_per_cycle_at_ts": c["steps_per_cycle"],
+                    "time_scale": a.cycle_ts, "Sr": a.cycle_sr, "bytes_per_particle": c["bytes_per_particle"]}
+            record("cycle", "loading cost [ms/step]", [1e3 * c["s_per_step"]], base)
+            for ts in (0.1, 1.0):
+                per = c["s_per_step"] * c["steps_per_cycle"] * ts / a.cycle_ts
+                record("cycle", f"one T307 cycle at time scale {ts:g} [h]", [per / 3600.0], base)
+                record("cycle", f"100 cycles at time scale {ts:g} [h]", [100 * per / 3600.0], base)
+        else:
+            print(f"4. time per loading cycle: skipped ({a.cycle_specimen} missing; docs/performance.md says how to "
+                  "make the paper-scale specimen)")
 
     # tables
     keys: List[str] = []

@@ -176,7 +176,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const double rf = scalar_property("unsatContactRangeFactor", false, has_rf);
     range_capped_ = false;
     if (has_rf) {
-      const double rf_min = 1.0 + kRangeMargin * state_.formation_gap / (2.0 * min_radius()) + 1e-3;
+      double rmin, rmax;
+      radius_range(rmin, rmax);
+      const double rf_min = 1.0 + kRangeMargin * state_.formation_gap / (2.0 * (rmax > 0.0 ? rmin : 1.0)) + 1e-3;
       if (!(rf >= rf_min)) {
         char msg[256];
         snprintf(msg, sizeof msg, "a contact distance factor >= %.6g (1 + the formation gap over the smallest "
@@ -754,20 +756,12 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     return fp;
   }
 
-  /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over
-   * the bridges that wetting can create in this packing, with a margin. */
-  double min_radius() {
-    double rmin = 1e300;
-    for (int i = 0; i < atom->nlocal; ++i) rmin = std::min(rmin, atom->radius[i]);
-    double g = -rmin, gg;
-    MPI_Allreduce(&g, &gg, 1, MPI_DOUBLE, MPI_MAX, world);
-    return -gg < 1e300 ? -gg : 1.0;
-  }
-
-  double required_range_factor() {
-    double rmin = 1e300, rmax = 0.0;
-    const int nlocal = atom->nlocal;
-    for (int i = 0; i < nlocal; ++i) {
+  /* The smallest and largest particle radius over all ranks [m] (one
+   * allreduce); rmax = 0 when there are no particles yet. */
+  void radius_range(double &rmin, double &rmax) {
+    rmin = 1e300;
+    rmax = 0.0;
+    for (int i = 0; i < atom->nlocal; ++i) {
       rmin = std::min(rmin, atom->radius[i]);
       rmax = std::max(rmax, atom->radius[i]);
     }
@@ -775,6 +769,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     MPI_Allreduce(g, gg, 2, MPI_DOUBLE, MPI_MAX, world);
     rmin = -gg[0];
     rmax = gg[1];
+  }
+
+  /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over
+   * the bridges that wetting can create in this packing, with a margin. */
+  double required_range_factor() {
+    double rmin, rmax;
+    radius_range(rmin, rmax);
     if (!(rmax > 0.0)) {
       // no particles yet: assume equal spheres of unit size for the ratio
       rmin = rmax = 1.0;
