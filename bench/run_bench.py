@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import json
 import os
 import platform
@@ -145,8 +146,10 @@ def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str,
             "atoms": atoms, "bytes_per_particle": (float(mem[-1]) * np_ranks * 1e6 / atoms) if mem else float("nan")}
 
 
+@functools.lru_cache(maxsize=None)
 def packing_dmax(n: int) -> float:
-    """The largest grain diameter of a cached packing [m] (its Atoms section)."""
+    """The largest grain diameter of a cached packing [m] (its Atoms section;
+    read once per packing)."""
     dmax = 0.0
     in_atoms = False
     with open(packing(n, 2)) as fh:
@@ -217,56 +220,56 @@ def main(argv: Optional[List[str]] = None) -> int:
     # 1. cost per step, ratios to plain in the same harness run
     if want("cost"):
         print(f"1. cost per step, {a.n} grains, {a.np} ranks, {a.steps} steps, {a.repeat} repeats")
-    for regime, settle in ((("free", 0), ("settled", 1000)) if want("cost") else ()):
-        base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
-        base_med = statistics.median(base_vals)
-        record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
-               {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
-        for model in (2, 3, 4):
-            for lian in ((False, True) if model >= 3 else (False,)):
-                vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
-                name = MODELS[model] + (" (rupture_lian)" if lian else "")
-                extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
-                for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
-                          "contact_distance_factor"):
-                    if k in last:
-                        extra[k] = last[k]
-                record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
-                if model == 4 and not lian and "contact_distance_factor" in last:
-                    # the floor of any model that keeps its bridges in the
-                    # neighbour lists: plain Hertz whose lists reach as far
-                    # (skin = (factor - 1) d_max + the default skin)
-                    skin = (last["contact_distance_factor"] - 1.0) * packing_dmax(a.n) + 1e-4
-                    vals, wide = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False, skin), a.repeat)
-                    record("cost", f"{regime}: {MODELS[1]}, neighbour range of {name} [ms/step]",
-                           [1e3 * v for v in vals],
-                           {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np,
-                            "atoms": wide["atoms"], "skin_m": skin,
-                            "neighbours_per_atom": wide.get("neighbours_per_atom", float("nan"))})
+        for regime, settle in (("free", 0), ("settled", 1000)):
+            base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
+            base_med = statistics.median(base_vals)
+            record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
+                   {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
+            for model in (2, 3, 4):
+                for lian in ((False, True) if model >= 3 else (False,)):
+                    vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
+                    name = MODELS[model] + (" (rupture_lian)" if lian else "")
+                    extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
+                    for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
+                              "contact_distance_factor"):
+                        if k in last:
+                            extra[k] = last[k]
+                    record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
+                    if model == 4 and not lian and "contact_distance_factor" in last:
+                        # the floor of any model that keeps its bridges in the
+                        # neighbour lists: plain Hertz whose lists reach as far
+                        # (skin = (factor - 1) d_max + the default skin)
+                        skin = (last["contact_distance_factor"] - 1.0) * packing_dmax(a.n) + 1e-4
+                        vals, wide = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False, skin), a.repeat)
+                        record("cost", f"{regime}: {MODELS[1]}, neighbour range of {name} [ms/step]",
+                               [1e3 * v for v in vals],
+                               {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np,
+                                "atoms": wide["atoms"], "skin_m": skin,
+                                "neighbours_per_atom": wide.get("neighbours_per_atom", float("nan"))})
 
     # 2. strong scaling (settled)
     if want("scaling"):
         print("2. MPI strong scaling (settled regime)")
-    for model in ((1, 4) if want("scaling") else ()):
-        t1 = None
-        for nr in (1, 2, 4):
-            vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 1000, False), a.repeat)
-            med = statistics.median(vals)
-            t1 = med if nr == 1 else t1
-            sp = t1 / med
-            over = nr > (os.cpu_count() or 1)
-            record("scaling", f"{MODELS[model]}, {nr} ranks{' (oversubscribed)' if over else ''} [ms/step]",
-                   [1e3 * v for v in vals], {"speedup": sp, "efficiency": sp / nr, "ranks": nr,
-                                             "oversubscribed": over})
+        for model in (1, 4):
+            t1 = None
+            for nr in (1, 2, 4):
+                vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 1000, False), a.repeat)
+                med = statistics.median(vals)
+                t1 = med if nr == 1 else t1
+                sp = t1 / med
+                over = nr > (os.cpu_count() or 1)
+                record("scaling", f"{MODELS[model]}, {nr} ranks{' (oversubscribed)' if over else ''} [ms/step]",
+                       [1e3 * v for v in vals], {"speedup": sp, "efficiency": sp / nr, "ranks": nr,
+                                                 "oversubscribed": over})
 
     # 3. time per 100,000 steps against particle count; 4. memory per particle
     if want("size"):
         print("3./4. size scan (complete model, settled) and memory per particle")
-    for n in ([int(s) for s in a.sizes.split(",") if s] if want("size") else []):
-        vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 1000, False), a.repeat)
-        mem_pp = last["mem_MB_per_proc"] * last["procs"] * 1e6 / last["atoms"]
-        record("size", f"{last['atoms']} atoms [s per 100,000 steps]", [1e5 * v for v in vals],
-               {"atoms": last["atoms"], "bytes_per_particle": mem_pp, "ranks": a.np})
+        for n in [int(s) for s in a.sizes.split(",") if s]:
+            vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 1000, False), a.repeat)
+            mem_pp = last["mem_MB_per_proc"] * last["procs"] * 1e6 / last["atoms"]
+            record("size", f"{last['atoms']} atoms [s per 100,000 steps]", [1e5 * v for v in vals],
+                   {"atoms": last["atoms"], "bytes_per_particle": mem_pp, "ranks": a.np})
 
     # 4. time per loading cycle of the paper-scale specimen
     if want("cycle"):

@@ -167,7 +167,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
     // contact range: every bridge must rupture inside the neighbor range,
     // or its water would be dropped with the contact history.
-    state_.range_factor = required_range_factor();
+    double rmin, rmax;
+    radius_range(rmin, rmax);
+    state_.range_factor = required_range_factor(rmin, rmax);
     // optional cap (unsatContactRangeFactor): a smaller factor keeps the
     // neighbour lists of a wide grading at a high N affordable; bridges then
     // rupture at the cap if their own rupture gap lies beyond it (bond()),
@@ -176,9 +178,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const double rf = scalar_property("unsatContactRangeFactor", false, has_rf);
     range_capped_ = false;
     if (has_rf) {
-      double rmin, rmax;
-      radius_range(rmin, rmax);
-      const double rf_min = 1.0 + kRangeMargin * state_.formation_gap / (2.0 * (rmax > 0.0 ? rmin : 1.0)) + 1e-3;
+      const double rf_min = 1.0 + kRangeMargin * state_.formation_gap / (2.0 * rmin) + 1e-3;
       if (!(rf >= rf_min)) {
         char msg[256];
         snprintf(msg, sizeof msg, "a contact distance factor >= %.6g (1 + the formation gap over the smallest "
@@ -757,7 +757,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   }
 
   /* The smallest and largest particle radius over all ranks [m] (one
-   * allreduce); rmax = 0 when there are no particles yet. */
+   * allreduce); with no particles yet, equal spheres of unit size (with a
+   * warning where the contact range depends on the sizes). */
   void radius_range(double &rmin, double &rmax) {
     rmin = 1e300;
     rmax = 0.0;
@@ -769,19 +770,17 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     MPI_Allreduce(g, gg, 2, MPI_DOUBLE, MPI_MAX, world);
     rmin = -gg[0];
     rmax = gg[1];
-  }
-
-  /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over
-   * the bridges that wetting can create in this packing, with a margin. */
-  double required_range_factor() {
-    double rmin, rmax;
-    radius_range(rmin, rmax);
     if (!(rmax > 0.0)) {
-      // no particles yet: assume equal spheres of unit size for the ratio
       rmin = rmax = 1.0;
       if (state_.bridge_volume > 0.0 || state_.formation_gap > 0.0)
         error->warning(FLERR, "cohesion model capillary/unsat: no particles at init; contact range estimated for unit spheres");
     }
+  }
+
+  /* Contact distance factor: 1 + the largest rupture gap / (R1 + R2) over
+   * the bridges that wetting can create in this packing (radii rmin..rmax
+   * [m], radius_range), with a margin. */
+  double required_range_factor(double rmin, double rmax) {
     double ratio = 0.0;
     const int nq = 6;
     for (int a = 0; a < nq; ++a) {

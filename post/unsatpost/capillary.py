@@ -100,9 +100,9 @@ def bond_dump_pressure(path, volume: float, pos_columns: Sequence[str] = ("c_bl[
             raise MalformedFileError(path, 0, f"no column {c!r} (columns {t.columns})")
     f = t[force_column]
     wet = f != 0
-    xi = np.c_[t[pos_columns[0]], t[pos_columns[1]], t[pos_columns[2]]][wet]
-    xj = np.c_[t[pos_columns[3]], t[pos_columns[4]], t[pos_columns[5]]][wet]
     if not np.any(wet):
         return {"tensor_Pa": np.zeros((3, 3)), "p_cap_Pa": 0.0, "bonds": 0}
+    xi = np.c_[t[pos_columns[0]], t[pos_columns[1]], t[pos_columns[2]]][wet]
+    xj = np.c_[t[pos_columns[3]], t[pos_columns[4]], t[pos_columns[5]]][wet]
     s = capillary_stress_tensor(xi, xj, f[wet], volume)
     return {"tensor_Pa": s, "p_cap_Pa": capillary_pressure(s), "bonds": int(wet.sum())}

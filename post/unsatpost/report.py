@@ -451,15 +451,12 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         L.append(cap)
         L.append("")
     if s.get("capillary_stress"):
-        L.insert(L.index("## Resilient modulus"), "")
-        L.insert(L.index("## Resilient modulus"), "Suction stress (Eq. 1) and mean capillary stress of the bonds:")
-        L.insert(L.index("## Resilient modulus"), "")
-        L.insert(L.index("## Resilient modulus"), "| Sr (%) | p_s (kPa) | p_cap (kPa) | bonds |")
-        L.insert(L.index("## Resilient modulus"), "|---|---|---|---|")
-        for r in s["capillary_stress"]:
-            L.insert(L.index("## Resilient modulus"), f"| {r['Sr']:.3g} | {r['p_s_kPa']:.4g} | {r['p_cap_kPa']:.4g} | "
-                                                      f"{r['bonds']} |")
-        L.insert(L.index("## Resilient modulus"), "")
+        table = ["", "Suction stress (Eq. 1) and mean capillary stress of the bonds:", "",
+                 "| Sr (%) | p_s (kPa) | p_cap (kPa) | bonds |", "|---|---|---|---|"]
+        table += [f"| {r['Sr']:.3g} | {r['p_s_kPa']:.4g} | {r['p_cap_kPa']:.4g} | {r['bonds']} |"
+                  for r in s["capillary_stress"]]
+        i = L.index("## Resilient modulus")
+        L[i:i] = table + [""]
     L.append("Tables: `swcc.csv`, `suction_stress.csv`, `capillary_stress.csv`, `mr.csv`, `mr_cycles.csv`, "
              "`table2.csv`; all numbers: "
              "`summary.json`.")
