@@ -510,7 +510,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         ++q;
       }
       const double V = hist[unsat::H_VOLUME];
-      const double F = bulk ? hist[unsat::H_FBOUND] : hist[unsat::H_FGORGE];
+      // [P] Sec. 2.2 step 3: gorge force for meniscus water, boundary method
+      // (floored at zero, unsat::bulk_water_force) for bulk water
+      const double F = bulk ? unsat::bulk_water_force(hist[unsat::H_FBOUND]) : hist[unsat::H_FGORGE];
       state_.bridge_share[i] += 0.5 * V;
       if (j < nlocal) state_.bridge_share[j] += 0.5 * V;
       hist[unsat::H_TYPE] = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;

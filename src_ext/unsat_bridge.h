@@ -502,6 +502,19 @@ inline Bridge bridge_on_line(const BridgeLine &ln, double h) {
   return b;
 }
 
+/** Capillary force a bond of bulk water applies [N], attractive positive:
+ *  the boundary-method force (5) of docs/model.md (the mean of the two
+ *  contact lines' values, f_boundary) [H74], [P] Sec. 2.2 step 3, floored at
+ *  zero.  The exact (Young-Laplace) bridge between wetting spheres
+ *  (theta < 90 deg, which the model requires) attracts them over its whole
+ *  range [L93], [W00] eq. 12; the toroidal boundary force instead turns
+ *  repulsive near Lian's rupture gap (equal spheres, V = 0.01 R^3: +0.041 at
+ *  h = 0.2 R, -0.94 at 0.3 R) and diverges as the neck pinches off (the
+ *  pressure term pi r_c^2 s with s -> -gamma/Y_b), where the gorge force (4)
+ *  goes to zero.  Without the floor a stretched bulk bond pushes its grains
+ *  apart ever harder (docs/model.md Sec. 5, "Bulk force floor"). */
+inline double bulk_water_force(double f_boundary) { return f_boundary > 0.0 ? f_boundary : 0.0; }
+
 /** Lian et al. (1993) rupture criterion [L93] eq. 24: h = (1 + theta/2) V^(1/3). */
 inline double rupture_gap_lian(double V, const Liquid &L) { return (1.0 + 0.5 * L.theta) * std::cbrt(V); }
 

@@ -29,7 +29,7 @@ enum HistoryIndex : int {
   H_VOLUME = 0,    // bridge water volume [m^3], constant between formation and rupture
   H_NECK = 1,      // neck radius Y_b [m] (secant warm start)
   H_SUCTION = 2,   // suction s [Pa]
-  H_FORCE = 3,     // capillary force applied, attractive [N]: gorge (meniscus) or boundary (bulk)
+  H_FORCE = 3,     // capillary force applied, attractive [N]: gorge (meniscus) or boundary >= 0 (bulk)
   H_STATE = 4,     // BondState
   H_PSTEP = 5,     // timestep at which a pending bond was marked
   H_TYPE = 6,      // WaterType of the last pass

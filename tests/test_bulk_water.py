@@ -89,6 +89,39 @@ def test_triangle_opens_to_meniscus(tmp_path, built):
     np.testing.assert_array_equal(water["total_water"], water["total_water"][0])
 
 
+def test_stretched_bulk_bond_never_pushes(tmp_path, built):
+    """Sphere 3 is pulled straight away from the held pair 1-2 (0.1 m/s along
+    +y) until its two bridges are stretched to 2.06 mm, near the toroidal
+    rupture gap (2.23 mm).  The caps still overlap (filling angles stay
+    35-48 deg), so the triangle stays bulk.  The toroidal boundary force of
+    bonds 1-3 and 2-3 turns repulsive near Lian's gap (0.67 mm) and grows
+    without bound toward the pinch-off; the applied force is the boundary
+    force floored at zero (unsat::bulk_water_force): equal to the kernel's
+    value while positive, zero after, never repulsive.  Water is conserved.
+    Reference: the kernel through build/unsat-bridge at each dumped gap, with
+    the wetting volume (N = 0.62 at 2 um); tolerance 1e-6 relative (the line
+    between solves is within 2e-8), 1e-12 N absolute at the zero crossing."""
+    water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=22000, dumpevery=2000, vy=0.1)
+    assert np.all(water["bridges"] == 3) and np.all(water["bulk"] == 3)
+    np.testing.assert_array_equal(water["total_water"], water["total_water"][0])
+    v0 = KERNEL["volume"]
+    floored = 0
+    for step, b in snaps:
+        for other in (1, 2):
+            k = bond(b, other, 3)
+            gap = math.hypot(col(b, "x1")[k] - col(b, "x2")[k], col(b, "y1")[k] - col(b, "y2")[k]) - 2 * R
+            ref = bridge(R, R, gap, volume=v0)
+            fb = 0.5 * (ref["force_boundary_1"] + ref["force_boundary_2"])
+            assert col(b, "f_boundary")[k] == pytest.approx(fb, rel=1e-6, abs=1e-12)
+            assert col(b, "force")[k] == pytest.approx(max(fb, 0.0), rel=1e-6, abs=1e-12)
+            assert col(b, "force")[k] >= 0.0 and ref["force_gorge"] > 0.0
+            floored += fb < 0.0
+    assert floored >= 8  # the last dumps lie beyond the zero crossing (raw force < 0)
+    _, last = snaps[-1]
+    k = bond(last, 1, 3)
+    assert col(last, "f_boundary")[k] < -1e-3  # toroidal boundary force at 2.06 mm: -1.6e-3 N
+
+
 @pytest.mark.parametrize("shape", ["chain", "square"])
 def test_no_triangle_no_bulk(tmp_path, built, shape):
     """Four spheres in a chain or a square (diagonals too far apart to be

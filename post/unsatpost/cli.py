@@ -95,10 +95,11 @@ def main(argv: Optional[List[str]] = None) -> int:
                     p.error(f"case index {a.index} not in 0..{len(cases) - 1}")
                 run_cases(ROOT / "build" / "lmp_unsat", [cases[a.index]], a.out, a.np)
         elif a.cmd == "report":
+            from .pipeline import recorded_runs
             from .report import build_report
 
             mr_cases = sorted(p.name for p in a.out.glob("mr_Sr*") if (p / "cycles.txt").exists())
-            s = build_report(a.out, mr_cases, {"mpi_ranks": None, "wall_seconds": None})
+            s = build_report(a.out, mr_cases, recorded_runs(a.out))
             print(json.dumps({k: s[k] for k in ("particles", "water_conservation_rel_error",
                                                 "bulk_overtakes_meniscus_Sr", "table2")}, indent=2))
         elif a.cmd == "swcc":

@@ -202,6 +202,45 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     return wall
 
 
+def recorded_runs(out: Path) -> Dict[str, object]:
+    """The run facts that the finished cases in ``out`` recorded (``*/done.json``).
+
+    Parameters
+    ----------
+    out : Path
+        A main-job or study directory.
+
+    Returns
+    -------
+    dict
+        ``mpi_ranks``: the ranks of the cases (an int when all agree, a
+        string such as ``"1, 2"`` when they differ, None when no case
+        finished); ``wall_seconds``: their summed wall time [s], rounded to
+        0.1 s (None when no case finished); ``case_wall_seconds``: per case.
+
+    Raises
+    ------
+    MalformedFileError
+        If a ``done.json`` is not a JSON object with numeric ``wall_seconds``
+        and ``ranks``.
+    """
+    from .readers import MalformedFileError
+
+    walls: Dict[str, float] = {}
+    ranks = set()
+    for f in sorted(out.glob("*/done.json")):
+        try:
+            d = json.loads(f.read_text())
+            walls[f.parent.name] = float(d["wall_seconds"])
+            ranks.add(int(d["ranks"]))
+        except (ValueError, KeyError, TypeError) as e:
+            raise MalformedFileError(f, 0, f"not a finished-case record with wall_seconds and ranks ({e})") from None
+    if not walls:
+        return {"mpi_ranks": None, "wall_seconds": None, "case_wall_seconds": {}}
+    r: object = ranks.pop() if len(ranks) == 1 else ", ".join(map(str, sorted(ranks)))
+    return {"mpi_ranks": r, "wall_seconds": round(sum(walls.values()), 1), "case_wall_seconds": walls}
+
+
 def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[str, float]:
     """Run the cases in order, skipping finished ones; returns wall time per case
     (the recorded one for skipped cases)."""

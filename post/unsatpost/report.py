@@ -397,10 +397,11 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
 def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]) -> None:
     L: List[str] = ["# LIGGGHTS-Unsat study report", ""]
     spec = s.get("specimen") or {}
+    runs = (f"{s['mpi_ranks']} MPI ranks, {s['wall_seconds']} s of LIGGGHTS runs" if s.get("mpi_ranks") is not None
+            else "no record of the runs (done.json)")
     L.append(f"{s['particles']} particles, void ratio {spec.get('e', float('nan')):.3f} "
-             f"(e_max {spec.get('e_max', float('nan')):.3f}), {s['mpi_ranks']} MPI ranks, "
-             f"{s['wall_seconds']} s of LIGGGHTS runs.  Water conservation: largest relative change of the total "
-             f"water over the Mr tests {s['water_conservation_rel_error']:.1e}.")
+             f"(e_max {spec.get('e_max', float('nan')):.3f}), {runs}.  Water conservation: largest relative change "
+             f"of the total water over the Mr tests {s['water_conservation_rel_error']:.1e}.")
     L.append("")
     co = s.get("bulk_overtakes_meniscus_Sr")
     L.append("## Soil-water characteristic curve")

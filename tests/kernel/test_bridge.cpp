@@ -302,6 +302,41 @@ TEST(BridgeKernel, ClosedFormCriteria) {
   EXPECT_LT(b.force_gorge, willett_contact);
 }
 
+// The force of a bulk bond (unsat::bulk_water_force): the boundary-method
+// force, floored at zero (docs/model.md Sec. 5, "Bulk force floor").
+// Equal spheres R = 1, gamma = 1, V = 0.01, theta = 0.  Reference numbers:
+// physics.md's table at h = 0.1 (F_boundary 1.2761); at h = 0.3 R (beyond
+// Lian's 0.2154) the boundary force from the independent geometry above
+// (Newton solve for the meridian, circle intersections) with eq. (5):
+// repulsive, so the applied force is zero, while the gorge force stays
+// positive; near the toroidal pinch-off the raw boundary force diverges.
+TEST(BridgeKernel, BulkForceFloor) {
+  const Liquid L = make_liquid(1.0, 0.0);
+  const Bridge a = neck_from_volume(1.0, 1.0, 0.1, 0.01, L).bridge;
+  ASSERT_TRUE(a.exists());
+  EXPECT_TRUE(Printed(a.force_boundary1, "1.2761"));
+  EXPECT_EQ(bulk_water_force(a.force_boundary1), a.force_boundary1);
+
+  const Bridge b = neck_from_volume(1.0, 1.0, 0.3, 0.01, L).bridge;
+  ASSERT_TRUE(b.exists());
+  const Independent ind = independent_bridge(1.0, 1.0, 0.3, b.neck, 0.0);
+  ASSERT_TRUE(ind.ok);
+  const double rc = std::sin(ind.alpha1);  // contact-line radius R sin(alpha)
+  const double fb_ind = 2 * kPi * rc * std::sin(ind.alpha1) + kPi * rc * rc * (1.0 / ind.Ra - 1.0 / b.neck);
+  EXPECT_NEAR(b.force_boundary1, fb_ind, 1e-9 * std::fabs(fb_ind));
+  EXPECT_LT(fb_ind, -0.9);  // -0.9365: repulsive
+  EXPECT_EQ(bulk_water_force(b.force_boundary1), 0.0);
+  EXPECT_GT(b.force_gorge, 0.0);
+
+  const double hr = rupture_gap(1.0, 1.0, 0.01, L);
+  const Bridge c = neck_from_volume(1.0, 1.0, hr * (1.0 - 1e-4), 0.01, L).bridge;
+  ASSERT_TRUE(c.exists());
+  EXPECT_LT(c.force_boundary1, -10.0);
+  EXPECT_GT(c.force_gorge, 0.0);
+  EXPECT_LT(c.force_gorge, 0.01);
+  EXPECT_EQ(bulk_water_force(c.force_boundary1), 0.0);
+}
+
 // Suction and forces follow their defining equations (physics.md Sec. 1) and
 // scale with gamma: s, F linear in gamma; geometry independent of gamma.
 TEST(BridgeKernel, GammaScaling) {

@@ -199,3 +199,23 @@ def test_mr_run_count_matches_the_deck():
     assert mr_runs(1, 3, 2) == 14
     assert mr_runs(0, 3, 5) == 1 + 1 + 18       # 3 x (0.9 + 5) = 17.7 -> 18 chunks
     assert [c.chunks for c in MainJob().cases()][1:] == [15, 14, 14, 14]
+
+
+def test_recorded_runs_from_done_json(tmp_path):
+    """``unsatpost report DIR`` takes ranks and wall time from the cases'
+    done.json (written by pipeline.run_case): hand-made records."""
+    from unsatpost.pipeline import recorded_runs
+
+    assert recorded_runs(tmp_path) == {"mpi_ranks": None, "wall_seconds": None, "case_wall_seconds": {}}
+    for name, wall, ranks in (("specimen", 75.25, 2), ("mr_Sr40", 290.0, 2)):
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "done.json").write_text(json.dumps({"case": name, "wall_seconds": wall, "ranks": ranks}))
+    r = recorded_runs(tmp_path)
+    assert r["mpi_ranks"] == 2 and r["wall_seconds"] == 365.2  # 365.25 rounded to 0.1 s
+    assert r["case_wall_seconds"] == {"specimen": 75.25, "mr_Sr40": 290.0}
+    (tmp_path / "swcc").mkdir()
+    (tmp_path / "swcc" / "done.json").write_text(json.dumps({"wall_seconds": 1.0, "ranks": 4}))
+    assert recorded_runs(tmp_path)["mpi_ranks"] == "2, 4"
+    (tmp_path / "swcc" / "done.json").write_text('{"wall_seconds": "soon"')
+    with pytest.raises(MalformedFileError, match="swcc/done.json"):
+        recorded_runs(tmp_path)
