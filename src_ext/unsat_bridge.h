@@ -273,15 +273,22 @@ inline Bridge bridge_from_neck(double R1, double R2, double h, double Y, const L
   br.alpha2 = std::atan2(m.sa2, m.ca2);
   // Laplace equation with the two principal radii: s = gamma (1/Ra - 1/Y_b)   [PH] Sec. 1
   br.suction = L.gamma * (1.0 / m.Ra - 1.0 / Y);
-  // Gorge (neck) force: F = 2 pi gamma Y_b + pi Y_b^2 s                        [PH] Sec. 1, [P] Fig. 2
-  br.force_gorge = 2.0 * kPi * L.gamma * Y + kPi * Y * Y * br.suction;
+  // Overlapping spheres ([P] Fig. 1(b)): the contact disc inside the common
+  // chord (radius R0) is solid on solid and carries the contact force of the
+  // normal model, not the liquid's pressure; the pressure deficit acts on the
+  // liquid's part of each section, the annulus R0 < r (docs/model.md Sec. 1,
+  // "Forces of overlapping spheres").  R0^2 = R1^2 - A^2 with
+  // R1 - A = -h (R2 + d - R1) / (2 d) (no cancellation at small overlaps).
+  const double R0sq = h < 0.0 ? (-h) * (R2 + m.d - R1) / (2.0 * m.d) * (R1 + m.A) : 0.0;
+  // Gorge (neck) force: F = 2 pi gamma Y_b + pi (Y_b^2 - R0^2) s               [PH] Sec. 1, [P] Fig. 2
+  br.force_gorge = 2.0 * kPi * L.gamma * Y + kPi * (Y * Y - R0sq) * br.suction;
   // Boundary method at the contact line of sphere i                           [H74], [PH] Sec. 1
-  //   F = 2 pi gamma R_i sin(a_i) sin(a_i + theta) + pi (R_i sin(a_i))^2 s
+  //   F = 2 pi gamma R_i sin(a_i) sin(a_i + theta) + pi ((R_i sin(a_i))^2 - R0^2) s
   const double sat1 = m.sa1 * L.cos_t + m.ca1 * L.sin_t;
   const double sat2 = m.sa2 * L.cos_t + m.ca2 * L.sin_t;
   const double r1 = R1 * m.sa1, r2 = R2 * m.sa2;
-  br.force_boundary1 = 2.0 * kPi * L.gamma * r1 * sat1 + kPi * r1 * r1 * br.suction;
-  br.force_boundary2 = 2.0 * kPi * L.gamma * r2 * sat2 + kPi * r2 * r2 * br.suction;
+  br.force_boundary1 = 2.0 * kPi * L.gamma * r1 * sat1 + kPi * (r1 * r1 - R0sq) * br.suction;
+  br.force_boundary2 = 2.0 * kPi * L.gamma * r2 * sat2 + kPi * (r2 * r2 - R0sq) * br.suction;
   return br;
 }
 
@@ -460,10 +467,13 @@ inline double rupture_gap(double R1, double R2, double V, const Liquid &L, doubl
  *  the exact bridges at the last two solves,
  *      Q(h) = Q0 + (h - h0) (Q0 - Qp) / (h0 - hp),
  *  for the neck, suction, half-filling angles and forces.  At constant V the
- *  bridge is a smooth function of the gap alone (the radii are fixed), so
- *  the error at h is Q''/2 |(h - h0)(h - hp)|: with |h - h0| <= delta and
- *  |h0 - hp| <= 4 delta (the pair style keeps no line otherwise) it is at
- *  most 2.5 delta^2 max|Q''| (measured in tests/kernel/test_bridge.cpp).
+ *  bridge is a smooth function of the gap alone (the radii are fixed) on
+ *  either side of contact, so the error at h is Q''/2 |(h - h0)(h - hp)|:
+ *  with |h - h0| <= delta and |h0 - hp| <= 4 delta (the pair style keeps no
+ *  line otherwise) it is at most 2.5 delta^2 max|Q''| (measured in
+ *  tests/kernel/test_bridge.cpp).  At contact (h = 0) the forces have a
+ *  kink (the contact disc's area, pi R0^2, grows linearly with the overlap),
+ *  so a line never spans it (same_side_of_contact).
  *  The boundary force is the mean of the two contact lines' forces. */
 struct BridgeLine {
   double h0 = 0.0;               // gap of the last exact solve [m]
@@ -471,6 +481,10 @@ struct BridgeLine {
   double d_neck = 0.0, d_suction = 0.0, d_alpha1 = 0.0, d_alpha2 = 0.0;  // d/dh [-], [Pa/m], [rad/m]
   double d_force_gorge = 0.0, d_force_boundary = 0.0;                     // d/dh [N/m]
 };
+
+/** Gaps a and b [m] on the same side of contact (both separated, h >= 0,
+ *  or both overlapping): the condition for a line between them. */
+inline bool same_side_of_contact(double a, double b) { return (a < 0.0) == (b < 0.0); }
 
 /** The line through exact bridges bp at gap hp and b at gap h (hp != h,
  *  same volume and kind of bridge). */

@@ -337,6 +337,44 @@ TEST(BridgeKernel, BulkForceFloor) {
   EXPECT_EQ(bulk_water_force(c.force_boundary1), 0.0);
 }
 
+// Overlapping spheres (docs/model.md Sec. 1, "Forces of overlapping
+// spheres"): the liquid pressure acts outside the contact disc (radius R0 of
+// the common chord).  As the volume vanishes (Y_b -> R0) the suction
+// diverges, but the force tends to the closed-form contact value
+// 2 pi gamma R cos(theta), R = 2 R1 R2 / (R1 + R2) ([W00] eq. 12 at S = 0;
+// physics.md Sec. 1 quotes it, 6.2832 for R = 1, theta = 0), and never
+// exceeds it.  R0 by hand from the chord plane; at Y_b = R0 (1 + 1e-5),
+// tolerance |h| / R2 + 1e-5 relative (the finite overlap and neck offsets).
+// (With the pressure on the whole neck disc the force was 1190 at
+// Y_b = 1.0026 R0 for equal unit spheres at h = -0.001.)
+TEST(BridgeKernel, OverlapForceTendsToContactValue) {
+  for (double q : {1.0, 0.5})
+    for (double th : {0.0, 20.0, 40.0}) {
+      const Liquid L = make_liquid(1.0, deg2rad(th));
+      for (double h : {-1e-3, -1e-5}) {
+      const double R1 = 1.0, R2 = q, d = R1 + R2 + h;
+      const double A = (d * d + R1 * R1 - R2 * R2) / (2 * d), R0 = std::sqrt(R1 * R1 - A * A);
+      const double Fc = 2 * kPi * (2 * R1 * R2 / (R1 + R2)) * std::cos(deg2rad(th));
+      EXPECT_FALSE(bridge_from_neck(R1, R2, h, R0 * (1 - 1e-9), L).exists());  // case (c)
+      const Bridge b = bridge_from_neck(R1, R2, h, R0 * (1 + 1e-5), L);
+      ASSERT_TRUE(b.exists()) << q << " " << th << " " << h;
+      EXPECT_GT(b.suction, 1e3);
+      // the limit at a finite overlap differs from the h -> 0 value by O(|h|/R)
+      // (1.7e-4 for R2 = 0.5 at h = -1e-3; 1e-6 for equal spheres)
+      const double tol = std::fabs(h) / R2 + 1e-5;
+      EXPECT_NEAR(b.force_gorge / Fc, 1.0, tol) << q << " " << th << " " << h;
+      EXPECT_NEAR(b.force_boundary1 / Fc, 1.0, tol);
+      EXPECT_NEAR(b.force_boundary2 / Fc, 1.0, tol);
+      for (double Y = R0 * 1.0001; Y < 0.6 * R2; Y *= 1.3) {
+        const Bridge c = bridge_from_neck(R1, R2, h, Y, L);
+        if (!c.exists()) continue;
+        EXPECT_LT(c.force_gorge, Fc * (1 + 1e-9)) << q << " " << th << " " << Y;
+        EXPECT_GT(c.force_gorge, 0.0);
+      }
+      }
+    }
+}
+
 // Suction and forces follow their defining equations (physics.md Sec. 1) and
 // scale with gamma: s, F linear in gamma; geometry independent of gamma.
 TEST(BridgeKernel, GammaScaling) {
@@ -394,8 +432,9 @@ TEST(BridgeKernel, InvalidInput) {
 TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
   const Liquid L = make_liquid(0.0728, deg2rad(10.0));
   struct Case { double R1, R2, N, h; };
-  const Case cases[] = {{1e-3, 1e-3, 0.1, 0.0},   {1e-3, 1e-3, 0.5, 2e-5},  {1e-3, 1e-3, 0.9, -1e-6},
-                        {1e-3, 0.3e-3, 0.3, 1e-5}, {1e-3, 0.3e-3, 0.8, 0.0}, {1e-3, 0.2e-3, 0.05, 5e-6}};
+  // gaps on one side of contact (the line never spans h = 0: below)
+  const Case cases[] = {{1e-3, 1e-3, 0.1, 1e-7},   {1e-3, 1e-3, 0.5, 2e-5},  {1e-3, 1e-3, 0.9, -1e-6},
+                        {1e-3, 0.3e-3, 0.3, 1e-5}, {1e-3, 0.3e-3, 0.8, 1e-7}, {1e-3, 0.2e-3, 0.05, 5e-6}};
   double worst = 0.0;
   for (const Case &c : cases) {
     const Bridge b = bridge_from_neck_ratio(c.R1, c.R2, c.h, c.N, L);
@@ -429,4 +468,11 @@ TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
     }
   }
   std::printf("worst: %.3e\n", worst);
+  // At contact the forces have a kink (the contact disc of an overlap): a
+  // line spanning h = 0 is first-order wrong (1.8e-4 for N = 0.1 above), so
+  // the pair style does not use one there.
+  EXPECT_TRUE(same_side_of_contact(0.0, 1e-9));
+  EXPECT_TRUE(same_side_of_contact(-2e-9, -1e-9));
+  EXPECT_FALSE(same_side_of_contact(-1e-12, 0.0));
+  EXPECT_FALSE(same_side_of_contact(1e-9, -1e-9));
 }
