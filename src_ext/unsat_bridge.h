@@ -130,6 +130,7 @@ namespace detail {
 /** Meridian circle and contact lines for a neck radius Y: [PH] Sec. 1, [L93] eqs. 3-5. */
 struct Meridian {
   double d, A, Ra, zm;
+  double R0sq;                // squared common-chord radius [m^2] (0 unless the spheres overlap)
   double ca1, sa1, ca2, sa2;  // cos/sin of the half-filling angles
   NoBridge reason;
 };
@@ -155,11 +156,11 @@ inline Meridian meridian(double R1, double R2, double h, double Y, const Liquid 
   // theta=0 equal spheres) from sphere 1's centre.
   const double A = (d * d + R1 * R1 - R2 * R2) / (2.0 * d);
   m.A = A;
-  if (h < 0.0) {
-    // [P] Fig. 1(b): common-chord radius R0; case (c) R0 >= Y_b holds no water.
-    const double R0sq = R1 * R1 - A * A;
-    if (R0sq >= Y * Y) { m.reason = NoBridge::NeckInsideChord; return m; }
-  }
+  // [P] Fig. 1(b): common-chord radius R0 of overlapping spheres,
+  // R0^2 = R1^2 - A^2 with R1 - A = -h (R2 + d - R1) / (2 d) (no cancellation
+  // at small overlaps); case (c) R0 >= Y_b holds no water.
+  m.R0sq = h < 0.0 ? (-h) * (R2 + d - R1) / (2.0 * d) * (R1 + A) : 0.0;
+  if (h < 0.0 && m.R0sq >= Y * Y) { m.reason = NoBridge::NeckInsideChord; return m; }
   // Circle centre (zm, Y + Ra) meets sphere i at angle theta:
   //   |C - c_i|^2 = R_i^2 + Ra^2 + 2 R_i Ra cos(theta)      [PH] Sec. 1
   // Subtracting the two conditions gives zm = A + B Ra; substituting gives
@@ -277,9 +278,8 @@ inline Bridge bridge_from_neck(double R1, double R2, double h, double Y, const L
   // chord (radius R0) is solid on solid and carries the contact force of the
   // normal model, not the liquid's pressure; the pressure deficit acts on the
   // liquid's part of each section, the annulus R0 < r (docs/model.md Sec. 1,
-  // "Forces of overlapping spheres").  R0^2 = R1^2 - A^2 with
-  // R1 - A = -h (R2 + d - R1) / (2 d) (no cancellation at small overlaps).
-  const double R0sq = h < 0.0 ? (-h) * (R2 + m.d - R1) / (2.0 * m.d) * (R1 + m.A) : 0.0;
+  // "Forces of overlapping spheres"); R0 from the meridian.
+  const double R0sq = m.R0sq;
   // Gorge (neck) force: F = 2 pi gamma Y_b + pi (Y_b^2 - R0^2) s               [PH] Sec. 1, [P] Fig. 2
   br.force_gorge = 2.0 * kPi * L.gamma * Y + kPi * (Y * Y - R0sq) * br.suction;
   // Boundary method at the contact line of sphere i                           [H74], [PH] Sec. 1
