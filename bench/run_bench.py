@@ -15,6 +15,13 @@ bench/cache/):
    (the wetted packing contracts under its capillary forces) and settled
    (after damped creep: the quasi-static regime of a loaded specimen), and
    with the toroidal and Lian rupture rules;
+   1b. the complete model against ``resolve_gap`` (the line between neck
+   solves): cost and the share of the bridges on the line;
+   1c. the floor of the physics: the kernel's own work per bridge
+   (``build/kernel_floor``, no LIGGGHTS: a bridge on its line, a warm neck
+   solve, a bulk-triangle test), and with the settled complete model's
+   bridge count and line share, plain Hertz plus that work alone -- what
+   any implementation of this physics costs at least;
 2. MPI strong scaling of plain and complete: 1, 2 and 4 ranks (4 is
    oversubscribed on a 2-core machine and marked so);
 3. time per 100,000 steps against particle count (complete model, settled);
@@ -94,7 +101,7 @@ def packing(n: int, np_ranks: int) -> Path:
 
 
 def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool,
-         skin: Optional[float] = None) -> Dict[str, float]:
+         skin: Optional[float] = None, resolve_gap: Optional[float] = None) -> Dict[str, float]:
     """One timed run of bench/cost.in: seconds per step, memory, neighbours
     per atom, the contact distance factor (unsat models), water figures."""
     v = {"packing": packing(n, 2), "model": model, "steps": steps, "settle": settle}
@@ -102,6 +109,8 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool,
         v["lian"] = 1
     if skin is not None:
         v["skin"] = skin
+    if resolve_gap is not None:
+        v["rg"] = resolve_gap
     out = lmp(ROOT / "bench" / "cost.in", np_ranks, v, OUT / "work")
     loops = _LOOP.findall(out)
     if not loops:
@@ -118,10 +127,11 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool,
         res["contact_distance_factor"] = float(fac[-1])
     # last thermo row of the unsat models: Sr, bridges, bulk bonds, line fraction
     rows = [l.split() for l in out.splitlines() if re.match(r"^\s*\d+\s+\d+\s", l)]
-    if model >= 3 and rows and len(rows[-1]) >= 8:
+    if model >= 3 and rows and len(rows[-1]) >= 9:
         r = rows[-1]
         res.update({"Sr": float(r[3]), "bridges": float(r[4]), "bulk_bonds": float(r[5]),
-                    "line_fraction": float(r[6])})
+                    "line_fraction": float(r[6]), "evaluations_per_solve": float(r[7]),
+                    "bulk_triangles": float(r[8])})
     return res
 
 
@@ -193,7 +203,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="specimen data file for the time per loading cycle (skipped if missing)")
     ap.add_argument("--cycle-ts", type=float, default=0.01, help="time scale of the timed cycle")
     ap.add_argument("--cycle-sr", type=float, default=0.4, help="degree of saturation of the timed cycle")
-    ap.add_argument("--only", default="", help="comma list of benchmarks to run: cost,scaling,size,cycle")
+    ap.add_argument("--only", default="", help="comma list of benchmarks to run: cost,resolve,floor,scaling,size,cycle")
     a = ap.parse_args(argv)
     if a.quick:
         a.n, a.repeat, a.steps, a.sizes = 4000, 1, 100, "2000,4000"
@@ -213,6 +223,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"  [{time.time() - t0:7.1f} s] {bench:12s} {case:48s} {med:.4g}", flush=True)
 
     only = set(x for x in a.only.split(",") if x)
+    settled: Dict[str, Dict[str, float]] = {}  # the settled regime's rows, for the floor
 
     def want(b: str) -> bool:
         return not only or b in only
@@ -223,6 +234,8 @@ def main(argv: Optional[List[str]] = None) -> int:
         for regime, settle in (("free", 0), ("settled", 1000)):
             base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
             base_med = statistics.median(base_vals)
+            if regime == "settled":
+                settled["plain"] = {"s_per_step": base_med}
             record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
                    {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
             for model in (2, 3, 4):
@@ -235,6 +248,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                         if k in last:
                             extra[k] = last[k]
                     record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
+                    if regime == "settled" and model == 4 and not lian:
+                        settled["complete"] = dict(last, s_per_step=statistics.median(vals))
                     if model == 4 and not lian and "contact_distance_factor" in last:
                         # the floor of any model that keeps its bridges in the
                         # neighbour lists: plain Hertz whose lists reach as far
@@ -246,6 +261,53 @@ def main(argv: Optional[List[str]] = None) -> int:
                                {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np,
                                 "atoms": wide["atoms"], "skin_m": skin,
                                 "neighbours_per_atom": wide.get("neighbours_per_atom", float("nan"))})
+
+    # 1b. the line between solves: cost and share of the bridges on it against resolve_gap
+    if want("resolve"):
+        print("1b. complete model (settled) against resolve_gap")
+        for rg in (2e-5, 2e-4, 1e-3):
+            vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, False, resolve_gap=rg), a.repeat)
+            settled[f"resolve_gap {rg:g}"] = dict(last, s_per_step=statistics.median(vals))
+            record("resolve", f"resolve_gap {rg:g} [ms/step]", [1e3 * v for v in vals],
+                   {"ranks": a.np, "atoms": last["atoms"], "resolve_gap": rg,
+                    "line_fraction": last.get("line_fraction", float("nan")),
+                    "evaluations_per_solve": last.get("evaluations_per_solve", float("nan"))})
+
+    # 1c. the floor of the physics: the kernel's own work per bridge and step
+    if want("floor"):
+        print("1c. the kernel's cost per bridge (build/kernel_floor, no LIGGGHTS)")
+        exe = ROOT / "build" / "kernel_floor"
+        if not exe.exists():
+            raise RuntimeError(f"{exe} missing: run 'make {exe.relative_to(ROOT)}'")
+        runs = [json.loads(subprocess.run([str(exe), "50000", "5"], capture_output=True, text=True,
+                                          check=True).stdout) for _ in range(a.repeat)]
+        for key, label in (("ns_line", "bridge on its line"), ("ns_solve", "warm neck solve"),
+                           ("ns_eval", "one bridge evaluation"), ("ns_triangle", "one bulk-triangle test")):
+            record("floor", f"{label} [ns]", [r[key] for r in runs],
+                   {"evaluations_per_solve": runs[-1]["evaluations_per_solve"]})
+        for key, label in (("line_error_2e-5", "line's force error at resolve_gap 2e-5 [-]"),
+                           ("line_error_2e-4", "line's force error at resolve_gap 2e-4 [-]"),
+                           ("line_error_1e-3", "line's force error at resolve_gap 1e-3 [-]")):
+            record("floor", label, [r[key] for r in runs], {"relative_to": "the gorge force"})
+        t_line = statistics.median(r["ns_line"] for r in runs) * 1e-9
+        t_solve = statistics.median(r["ns_solve"] for r in runs) * 1e-9
+        t_tri = statistics.median(r["ns_triangle"] for r in runs) * 1e-9
+        # with the bridge counts and line shares of the settled complete-model
+        # runs (cost: the default resolve_gap; resolve: the others)
+        for name, c in settled.items():
+            if name == "plain" or "plain" not in settled or "bridges" not in c:
+                continue
+            per_rank = c["bridges"] / a.np
+            f_line = c["line_fraction"]
+            kernel = (per_rank * (f_line * t_line + (1.0 - f_line) * t_solve)
+                      + c.get("bulk_triangles", 0.0) / a.np * t_tri)
+            plain = settled["plain"]["s_per_step"]
+            record("floor", f"settled, {name}: plain Hertz + the kernel's work alone [ms/step]",
+                   [1e3 * (plain + kernel)],
+                   {"ratio_to_plain": 1.0 + kernel / plain, "ranks": a.np, "bridges": c["bridges"],
+                    "line_fraction": f_line, "bulk_triangles": c.get("bulk_triangles", float("nan")),
+                    "measured_ratio_to_plain": c["s_per_step"] / plain,
+                    "solve_share_for_1.3x": max(0.0, (0.3 * plain / per_rank - t_line) / (t_solve - t_line))})
 
     # 2. strong scaling (settled)
     if want("scaling"):
