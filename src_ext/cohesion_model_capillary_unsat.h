@@ -320,8 +320,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       // bridge at the contact range's end (br stays "no bridge")
       if (!(rupture_lian_ && h > unsat::rupture_gap_lian(V, L)) && !(h > range_limit_ * (R1 + R2) / kRangeMargin)) {
         const double y0 = hist[unsat::H_NECK0], h0 = hist[unsat::H_H0];
-        if (hist[unsat::H_LINE] > 0.0 && std::fabs(h - h0) <= resolve_gap_ * y0 &&
-            unsat::same_side_of_contact(h, h0)) {
+        if (hist[unsat::H_LINE] > 0.0 && unsat::line_reaches(h, h0, resolve_gap_ * y0)) {
           br = unsat::bridge_on_line(load_line(hist, V, state), h);
           state_.pass.n_line += weight;
         } else {
@@ -401,7 +400,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       if (y0 > 0.0 && state == entry_state && h != h0) {
         const unsat::BridgeLine prev = load_line(hist, hist[unsat::H_VOLUME], state);
         store_line(hist, unsat::bridge_line(h0, prev.b0, h, br));
-        hist[unsat::H_LINE] = std::fabs(h - h0) <= 4.0 * resolve_gap_ * y0 && unsat::same_side_of_contact(h, h0) ? 1.0 : 0.0;
+        hist[unsat::H_LINE] = unsat::line_reaches(h, h0, 4.0 * resolve_gap_ * y0) ? 1.0 : 0.0;
       } else {
         unsat::BridgeLine flat;  // first solve: no slope yet
         flat.h0 = h;

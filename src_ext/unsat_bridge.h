@@ -486,6 +486,13 @@ struct BridgeLine {
  *  or both overlapping): the condition for a line between them. */
 inline bool same_side_of_contact(double a, double b) { return (a < 0.0) == (b < 0.0); }
 
+/** May a line through an exact solve at gap h0 [m] stand in at gap h [m]
+ *  (or, with reach 4 resolve_gap neck, may two solves at h0 and h make a
+ *  line)?  |h - h0| <= reach [m], and h, h0 on the same side of contact. */
+inline bool line_reaches(double h, double h0, double reach) {
+  return std::fabs(h - h0) <= reach && same_side_of_contact(h, h0);
+}
+
 /** The line through exact bridges bp at gap hp and b at gap h (hp != h,
  *  same volume and kind of bridge). */
 inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridge &b) {

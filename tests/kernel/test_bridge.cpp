@@ -475,4 +475,9 @@ TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
   EXPECT_TRUE(same_side_of_contact(-2e-9, -1e-9));
   EXPECT_FALSE(same_side_of_contact(-1e-12, 0.0));
   EXPECT_FALSE(same_side_of_contact(1e-9, -1e-9));
+  // the pair style's two uses: within the reach and on one side only
+  EXPECT_TRUE(line_reaches(1.0e-6, 1.1e-6, 1.0e-7 + 1e-20));
+  EXPECT_FALSE(line_reaches(1.0e-6, 1.2e-6, 1.0e-7));
+  EXPECT_FALSE(line_reaches(2e-9, -2e-9, 1.0e-7));  // within reach, across contact
+  EXPECT_TRUE(line_reaches(-2e-9, -4e-9, 1.0e-8));
 }
