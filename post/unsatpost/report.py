@@ -19,6 +19,7 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from .mr import mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
+from .paper import compare_with_paper, markdown_table
 from .readers import MalformedFileError, read_dump_custom
 from .swcc import fit_sr_polynomial, read_series, swcc_characteristics
 
@@ -222,6 +223,8 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         "case_wall_seconds": meta.get("case_wall_seconds"),
         "job": meta.get("job"),
     }
+    summary["paper_comparison"] = compare_with_paper(summary)
+    _write_csv(out / "paper_comparison.csv", summary["paper_comparison"])
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n")
     _write_markdown(out, summary, figs)
     return summary
@@ -403,6 +406,15 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
              f"(e_max {spec.get('e_max', float('nan')):.3f}), {runs}.  Water conservation: largest relative change "
              f"of the total water over the Mr tests {s['water_conservation_rel_error']:.1e}.")
     L.append("")
+    if s.get("paper_comparison"):
+        L.append("## Against the paper")
+        L.append("")
+        L.append("This run beside the seed paper's PFC3D study (its Table 2 and the shapes it describes; "
+                 "`paper_comparison.csv`).  The default case of `make run` is small and fast (see "
+                 "`docs/main_job.md`), so expect the trends, not the numbers; `make study` is the paper's case.")
+        L.append("")
+        L += markdown_table(s["paper_comparison"])  # type: ignore[arg-type]
+        L.append("")
     co = s.get("bulk_overtakes_meniscus_Sr")
     L.append("## Soil-water characteristic curve")
     L.append("")
@@ -459,6 +471,6 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         i = L.index("## Resilient modulus")
         L[i:i] = table + [""]
     L.append("Tables: `swcc.csv`, `suction_stress.csv`, `capillary_stress.csv`, `mr.csv`, `mr_cycles.csv`, "
-             "`table2.csv`; all numbers: "
+             "`table2.csv`, `paper_comparison.csv`; all numbers: "
              "`summary.json`.")
     (out / "report.md").write_text("\n".join(L) + "\n")

@@ -219,3 +219,48 @@ def test_recorded_runs_from_done_json(tmp_path):
     (tmp_path / "swcc" / "done.json").write_text('{"wall_seconds": "soon"')
     with pytest.raises(MalformedFileError, match="swcc/done.json"):
         recorded_runs(tmp_path)
+
+
+def test_paper_comparison_side_by_side():
+    """A hand-made summary against the paper's Table 2 and Sec. 4 numbers:
+    every row's values as constructed, the trends decided by hand."""
+    from unsatpost.paper import TABLE2_MPA, compare_with_paper, markdown_table
+
+    # Mr [MPa] at Sr 5 / 40 / 70 %: falls with Sr at 13.8 and 41.4 kPa, rises at 68.9
+    mr = []
+    for sd, vals in ((13.8, (3.6, 3.5, 3.4)), (41.4, (4.8, 4.7, 4.6)), (68.9, (7.8, 9.0, 10.0))):
+        for sr, v in zip((5.0, 40.0, 70.0), vals):
+            mr.append({"Sr": sr, "sigma_c_kPa": 27.6, "sigma_d_kPa": sd, "cycle": 2, "Mr_MPa": v})
+    summary = {
+        "table2": [{"sigma_d_kPa": 13.8, "Mr_max_MPa": 3.6, "Mr_min_MPa": 3.4},
+                   {"sigma_d_kPa": 41.4, "Mr_max_MPa": 4.8, "Mr_min_MPa": 4.6},
+                   {"sigma_d_kPa": 68.9, "Mr_max_MPa": 10.0, "Mr_min_MPa": 7.8}],
+        "mr": mr,
+        "swcc_fit": {"air_entry_and_residual": {"air_entry_kPa": 0.35, "residual_suction_kPa": 12.0}},
+        "bulk_overtakes_meniscus_Sr": 31.5,
+        "particles": 583,
+    }
+    rows = {r["quantity"]: r for r in compare_with_paper(summary)}
+    r = rows["Mr max / min over Sr at 13.8 kPa deviator (MPa)"]
+    assert (r["this_run"], r["paper"], r["this_run_value"], r["paper_value"]) == ("3.60 / 3.40", "4.09 / 4.08", 3.6, 4.09)
+    assert rows["Mr max / min over Sr at 68.9 kPa deviator (MPa)"]["paper"] == "3.04 / 2.99"
+    assert TABLE2_MPA[41.4] == (3.99, 3.98)  # the paper's Table 2, as printed
+    # max Mr 3.6 < 4.8 < 10.0 rises with the deviator: "no"; the paper's falls
+    assert rows["Mr falls as the deviator stress rises (max Mr)"]["this_run"].startswith("no (3.60, 4.80, 10.00")
+    assert rows["Mr rises as Sr falls (least-squares slope of Mr on Sr < 0)"]["this_run"] == "at 2 of 3 deviator stresses"
+    assert rows["Sr of the largest Mr at 13.8 kPa (%)"]["this_run_value"] == 5.0
+    assert rows["SWCC: air-entry suction, Sr begins to fall (kPa)"]["this_run"] == "0.35"
+    assert rows["SWCC: residual suction, Sr near zero (kPa)"]["paper_value"] == 10.0
+    assert rows["Bulk water overtakes meniscus water at Sr (%)"]["this_run"] == "31.5"
+    assert rows["particles"]["this_run"] == "583"
+    assert rows["cycle Mr is reported from"]["this_run"] == "2"
+    # a run whose Mr falls with the deviator and has no crossover
+    summary["table2"] = [{"sigma_d_kPa": 13.8, "Mr_max_MPa": 4.0, "Mr_min_MPa": 3.9},
+                         {"sigma_d_kPa": 41.4, "Mr_max_MPa": 3.9, "Mr_min_MPa": 3.8}]
+    summary["bulk_overtakes_meniscus_Sr"] = None
+    rows = {r["quantity"]: r for r in compare_with_paper(summary)}
+    assert rows["Mr falls as the deviator stress rises (max Mr)"]["this_run"] == "yes"
+    assert rows["Mr max / min over Sr at 68.9 kPa deviator (MPa)"]["this_run"] == "not run"
+    assert rows["Bulk water overtakes meniscus water at Sr (%)"]["this_run"] == "does not in this series"
+    md = markdown_table(compare_with_paper(summary))
+    assert md[0].startswith("| quantity | this run | the paper |") and len(md) == 2 + len(rows)
