@@ -19,7 +19,7 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from .mr import mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
-from .paper import compare_with_paper, markdown_table
+from .paper import CROSSOVER_SR_PCT, TABLE2_MPA, compare_with_paper, markdown_table
 from .readers import MalformedFileError, read_dump_custom
 from .swcc import fit_sr_polynomial, read_series, swcc_characteristics
 
@@ -426,8 +426,9 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
     if ae:
         L.append(f"Air-entry value {ae.get('air_entry_kPa', float('nan')):.4g} kPa, residual suction "
                  f"{ae.get('residual_suction_kPa', float('nan')):.4g} kPa, Sr0 {ae.get('sr0', float('nan')):.4g}.")
-    L.append(f"Bulk water overtakes meniscus water at Sr = {co:.1f} % (the paper: about 25 %)." if co is not None
-             else "Bulk water does not overtake meniscus water in this series (the paper: at about 25 %).")
+    L.append(f"Bulk water overtakes meniscus water at Sr = {co:.1f} % (the paper: about {CROSSOVER_SR_PCT:g} %)."
+             if co is not None else
+             f"Bulk water does not overtake meniscus water in this series (the paper: at about {CROSSOVER_SR_PCT:g} %).")
     L.append("")
     L.append("| N | Sr (%) | suction (kPa) | meniscus | bulk |")
     L.append("|---|---|---|---|---|")
@@ -443,8 +444,10 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         L.append(f"| {r['Sr']:.1f} | {r['sigma_c_kPa']:g} | {r['sigma_d_kPa']:g} | {r['cycle']} | {r['Mr_MPa']:.3f} | "
                  f"{r.get('p_s_kPa', float('nan')):.3g} |")
     L.append("")
-    L.append("Table 2 (largest and smallest Mr over the saturations; the paper's Table 2 ranges 3.0-4.1 MPa "
-             "over its conditions):")
+    lo = min(v for mm in TABLE2_MPA.values() for v in mm)
+    hi = max(v for mm in TABLE2_MPA.values() for v in mm)
+    L.append(f"Table 2 (largest and smallest Mr over the saturations; the paper's Table 2 ranges {lo:.2f}-{hi:.2f} "
+             "MPa over its conditions):")
     L.append("")
     L.append("| deviator (kPa) | Mr max (MPa) | Mr min (MPa) |")
     L.append("|---|---|---|")
