@@ -90,11 +90,15 @@ def remaining_seconds(case: Case, chunks_done: int, case_elapsed: float, later: 
                       rates: Dict[str, float]) -> Optional[float]:
     """Estimated wall time [s] left in a list of cases.
 
-    The current case's rest runs at its own rate so far (seconds per chunk);
-    each later case at the rate a finished case of the same deck had
-    (``rates``: deck name -> seconds per chunk), else at the current rate.
-    A case list whose cost differs by deck (a wetting series of 1-second runs
-    before Mr tests of 20-second runs) is thus not estimated from one mean.
+    The current case's rest runs at its own rate so far (seconds per chunk),
+    or, when a finished case of the same deck took longer in all, at least
+    until that case's total (the runs of one deck are unequal: the Mr deck's
+    first runs read the specimen in a second, its cycles take minutes, so
+    its own rate after two runs predicts almost nothing); each later case at
+    the rate a finished case of the same deck had (``rates``: deck name ->
+    seconds per chunk), else at the current rate.  A case list whose cost
+    differs by deck (a wetting series of 1-second runs before Mr tests of
+    20-second runs) is thus not estimated from one mean.
 
     Parameters
     ----------
@@ -112,12 +116,16 @@ def remaining_seconds(case: Case, chunks_done: int, case_elapsed: float, later: 
     Returns
     -------
     float or None
-        None when no estimate is possible (unknown run count, nothing done yet).
+        None when no estimate is possible (unknown run count; nothing done
+        yet and no finished case of the same deck).
     """
-    if case.chunks <= 0 or chunks_done <= 0:
+    same = rates.get(Path(case.deck).name)
+    if case.chunks <= 0 or (chunks_done <= 0 and same is None):
         return None
-    rate = case_elapsed / chunks_done
+    rate = case_elapsed / chunks_done if chunks_done > 0 else same
     rest = max(case.chunks - chunks_done, 0) * rate
+    if same is not None:
+        rest = max(rest, case.chunks * same - case_elapsed)
     for c in later:
         if c.chunks <= 0:
             return None

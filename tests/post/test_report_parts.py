@@ -172,8 +172,9 @@ def test_capillary_pressure_from_a_bond_dump(tmp_path):
 
 
 def test_remaining_time_uses_the_rate_of_each_deck():
-    """The progress estimate: the running case at its own rate, later cases at
-    the rate a finished case of their deck had (numbers by hand)."""
+    """The progress estimate: the running case at its own rate (at least what a
+    finished case of its deck took), later cases at the rate a finished case
+    of their deck had (numbers by hand)."""
     from unsatpost.pipeline import Case, remaining_seconds
     swcc = Case("swcc", Path("inputs/swcc_series.in"), chunks=15)
     mr1 = Case("mr_Sr05", Path("inputs/mr_test.in"), chunks=14)
@@ -183,12 +184,21 @@ def test_remaining_time_uses_the_rate_of_each_deck():
     # first Mr case 4 runs in 80 s, a finished wetting series known at 0.1 s/run
     rates = {"swcc_series.in": 0.1}
     assert remaining_seconds(mr1, 4, 80.0, [mr2], rates) == pytest.approx(10 * 20.0 + 14 * 20.0)
-    # a finished Mr case at 25 s/run sets the rate of the next one
+    # a finished Mr case at 25 s/run (350 s in all) sets the rate of the next one,
+    # and bounds this one's rest from below by what it took: 350 - 80 > 10 * 20
     rates["mr_test.in"] = 25.0
-    assert remaining_seconds(mr1, 4, 80.0, [mr2], rates) == pytest.approx(10 * 20.0 + 14 * 25.0)
-    # unknown run counts or nothing done yet: no estimate
+    assert remaining_seconds(mr1, 4, 80.0, [mr2], rates) == pytest.approx((350.0 - 80.0) + 14 * 25.0)
+    # slower than the finished one (50 s/run): its own rate, 500 s > 350 - 200
+    assert remaining_seconds(mr1, 4, 200.0, [], rates) == pytest.approx(10 * 50.0)
+    # faster so far (12 s/run: 48 s left): the finished case's total bounds it, 350 - 120
+    assert remaining_seconds(mr1, 10, 120.0, [], rates) == pytest.approx(230.0)
+    # the Mr deck's first runs take a second (reading the specimen): 2 runs in 1 s
+    # must not predict 6 s for the case when the last Mr case took 350 s
+    assert remaining_seconds(mr2, 2, 1.0, [], rates) == pytest.approx(349.0)
+    assert remaining_seconds(mr2, 0, 0.0, [], rates) == pytest.approx(350.0)
+    # unknown run counts or nothing done yet (and no case of the deck finished): no estimate
     assert remaining_seconds(Case("specimen", Path("p.in")), 3, 5.0, [], {}) is None
-    assert remaining_seconds(mr1, 0, 0.0, [mr2], rates) is None
+    assert remaining_seconds(mr1, 0, 0.0, [mr2], {"swcc_series.in": 0.1}) is None
     assert remaining_seconds(mr1, 2, 10.0, [Case("x", Path("p.in"))], rates) is None
 
 
