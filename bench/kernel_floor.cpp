@@ -39,8 +39,8 @@
 namespace {
 
 struct Sample {
-  double R1, R2, V, h, hp, y_guess;
-  unsat::BridgeLine line;
+  double R1, R2, V, h;     // radii [m], volume [m^3], gap of the last solve [m]
+  unsat::BridgeLine line;  // through the solves at h - 4 resolve_gap neck and h (line.b0: the bridge at h)
 };
 
 template <class F>
@@ -88,14 +88,11 @@ int main(int argc, char **argv) {
     const unsat::NeckSolve at = unsat::neck_from_volume(a.R1, a.R2, a.h, a.V, L);
     if (!at.bridge.exists()) continue;
     // the previous solve, 4 resolve_gap necks closer, on the same side of contact
-    a.hp = a.h - 4.0 * resolve_gap * at.bridge.neck;
-    if (!unsat::same_side_of_contact(a.hp, a.h)) continue;
-    const unsat::NeckSolve prev = unsat::neck_from_volume(a.R1, a.R2, a.hp, a.V, L);
+    const double hp = a.h - 4.0 * resolve_gap * at.bridge.neck;
+    if (!unsat::same_side_of_contact(hp, a.h)) continue;
+    const unsat::NeckSolve prev = unsat::neck_from_volume(a.R1, a.R2, hp, a.V, L);
     if (!prev.bridge.exists()) continue;
-    a.line = unsat::bridge_line(a.hp, prev.bridge, a.h, at.bridge);
-    // the warm start the pair style uses: the line's neck at the next gap
-    a.y_guess = at.bridge.neck;
-    a.line.h0 = a.h;
+    a.line = unsat::bridge_line(hp, prev.bridge, a.h, at.bridge);
     s.push_back(a);
   }
 
@@ -118,7 +115,8 @@ int main(int argc, char **argv) {
   const double t_solve = median_ns_per_item(repeats, n, [&] {
     iterations = 0;
     for (int k = 0; k < n; ++k) {
-      const double yl = s[k].y_guess + (hnext[k] - s[k].h) * s[k].line.d_neck;
+      // the warm start the pair style uses: the line's neck at the next gap
+      const double yl = s[k].line.b0.neck + (hnext[k] - s[k].h) * s[k].line.d_neck;
       const unsat::NeckSolve ns = unsat::neck_from_volume(s[k].R1, s[k].R2, hnext[k], s[k].V, L, yl);
       iterations += ns.iterations;
       sink += ns.bridge.force_gorge;
@@ -126,7 +124,7 @@ int main(int argc, char **argv) {
   });
   const double t_eval = median_ns_per_item(repeats, n, [&] {
     for (int k = 0; k < n; ++k) {
-      const unsat::Bridge b = unsat::bridge_from_neck(s[k].R1, s[k].R2, hnext[k], s[k].y_guess, L);
+      const unsat::Bridge b = unsat::bridge_from_neck(s[k].R1, s[k].R2, hnext[k], s[k].line.b0.neck, L);
       sink += b.force_gorge;
     }
   });

@@ -223,7 +223,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"  [{time.time() - t0:7.1f} s] {bench:12s} {case:48s} {med:.4g}", flush=True)
 
     only = set(x for x in a.only.split(",") if x)
-    settled: Dict[str, Dict[str, float]] = {}  # the settled regime's rows, for the floor
+    # the settled regime's plain-Hertz cost and complete-model runs (by resolve_gap), for the floor
+    settled_plain: Optional[float] = None
+    settled_complete: Dict[str, Dict[str, float]] = {}
 
     def want(b: str) -> bool:
         return not only or b in only
@@ -235,7 +237,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             base_vals, base = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False), a.repeat)
             base_med = statistics.median(base_vals)
             if regime == "settled":
-                settled["plain"] = {"s_per_step": base_med}
+                settled_plain = base_med
             record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
                    {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
             for model in (2, 3, 4):
@@ -249,7 +251,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                             extra[k] = last[k]
                     record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
                     if regime == "settled" and model == 4 and not lian:
-                        settled["complete"] = dict(last, s_per_step=statistics.median(vals))
+                        settled_complete["2e-05 (default)"] = dict(last, s_per_step=statistics.median(vals))
                     if model == 4 and not lian and "contact_distance_factor" in last:
                         # the floor of any model that keeps its bridges in the
                         # neighbour lists: plain Hertz whose lists reach as far
@@ -267,7 +269,9 @@ def main(argv: Optional[List[str]] = None) -> int:
         print("1b. complete model (settled) against resolve_gap")
         for rg in (2e-5, 2e-4, 1e-3):
             vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, False, resolve_gap=rg), a.repeat)
-            settled[f"resolve_gap {rg:g}"] = dict(last, s_per_step=statistics.median(vals))
+            if rg == 2e-5:  # the cost benchmark's run at the default: one floor row per resolve_gap
+                settled_complete.pop("2e-05 (default)", None)
+            settled_complete[f"{rg:g}"] = dict(last, s_per_step=statistics.median(vals))
             record("resolve", f"resolve_gap {rg:g} [ms/step]", [1e3 * v for v in vals],
                    {"ranks": a.np, "atoms": last["atoms"], "resolve_gap": rg,
                     "line_fraction": last.get("line_fraction", float("nan")),
@@ -285,24 +289,23 @@ def main(argv: Optional[List[str]] = None) -> int:
                            ("ns_eval", "one bridge evaluation"), ("ns_triangle", "one bulk-triangle test")):
             record("floor", f"{label} [ns]", [r[key] for r in runs],
                    {"evaluations_per_solve": runs[-1]["evaluations_per_solve"]})
-        for key, label in (("line_error_2e-5", "line's force error at resolve_gap 2e-5 [-]"),
-                           ("line_error_2e-4", "line's force error at resolve_gap 2e-4 [-]"),
-                           ("line_error_1e-3", "line's force error at resolve_gap 1e-3 [-]")):
-            record("floor", label, [r[key] for r in runs], {"relative_to": "the gorge force"})
+        for g in ("2e-5", "2e-4", "1e-3"):
+            record("floor", f"line's force error at resolve_gap {g} [-]", [r[f"line_error_{g}"] for r in runs],
+                   {"relative_to": "the gorge force"})
         t_line = statistics.median(r["ns_line"] for r in runs) * 1e-9
         t_solve = statistics.median(r["ns_solve"] for r in runs) * 1e-9
         t_tri = statistics.median(r["ns_triangle"] for r in runs) * 1e-9
         # with the bridge counts and line shares of the settled complete-model
-        # runs (cost: the default resolve_gap; resolve: the others)
-        for name, c in settled.items():
-            if name == "plain" or "plain" not in settled or "bridges" not in c:
+        # runs of this harness run (cost and resolve benchmarks)
+        for rg_name, c in settled_complete.items():
+            if settled_plain is None or "bridges" not in c:
                 continue
             per_rank = c["bridges"] / a.np
             f_line = c["line_fraction"]
             kernel = (per_rank * (f_line * t_line + (1.0 - f_line) * t_solve)
                       + c.get("bulk_triangles", 0.0) / a.np * t_tri)
-            plain = settled["plain"]["s_per_step"]
-            record("floor", f"settled, {name}: plain Hertz + the kernel's work alone [ms/step]",
+            plain = settled_plain
+            record("floor", f"settled, resolve_gap {rg_name}: plain Hertz + the kernel's work alone [ms/step]",
                    [1e3 * (plain + kernel)],
                    {"ratio_to_plain": 1.0 + kernel / plain, "ranks": a.np, "bridges": c["bridges"],
                     "line_fraction": f_line, "bulk_triangles": c.get("bulk_triangles", float("nan")),

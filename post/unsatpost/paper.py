@@ -81,17 +81,16 @@ def compare_with_paper(summary: Mapping[str, object]) -> List[Dict[str, object]]
             "no (" + ", ".join(f"{v:.2f}" for v in mx) + " MPa)", "yes", "Table 2, Sec. 4")
     # Mr against Sr, per deviator stress: the sign of the slope
     mr = list(summary.get("mr", []))  # type: ignore[arg-type]
-    signs = []
-    for sd in sorted({round(float(r["sigma_d_kPa"]), 1) for r in mr}):
-        grp = [r for r in mr if round(float(r["sigma_d_kPa"]), 1) == sd]
-        s = _slope_sign([float(r["Sr"]) for r in grp], [float(r["Mr_MPa"]) for r in grp])
-        if s is not None:
-            signs.append(s)
+    by_sd: Dict[float, List[Mapping[str, object]]] = {}
+    for r in mr:
+        by_sd.setdefault(round(float(r["sigma_d_kPa"]), 1), []).append(r)
+    signs = [s for s in (_slope_sign([float(r["Sr"]) for r in grp], [float(r["Mr_MPa"]) for r in grp])
+                         for grp in by_sd.values()) if s is not None]
     if signs:
         n_up = sum(1 for s in signs if s < 0)
         add("Mr rises as Sr falls (least-squares slope of Mr on Sr < 0)",
             f"at {n_up} of {len(signs)} deviator stresses", "broadly yes", "Fig. 14, Sec. 4")
-    g13 = [r for r in mr if round(float(r["sigma_d_kPa"]), 1) == 13.8]
+    g13 = by_sd.get(13.8, [])
     if len(g13) >= 2:
         best = max(g13, key=lambda r: float(r["Mr_MPa"]))
         add("Sr of the largest Mr at 13.8 kPa (%)", _fmt(float(best["Sr"])), f"about {PEAK_MR_SR_PCT_13_8:g}",
@@ -108,8 +107,8 @@ def compare_with_paper(summary: Mapping[str, object]) -> List[Dict[str, object]]
         _fmt(float(co)) if co is not None else "does not in this series", f"about {CROSSOVER_SR_PCT:g}",
         "Sec. 4, Fig. 12, conclusion (1)", float(co) if co is not None else float("nan"), CROSSOVER_SR_PCT)
     n = summary.get("particles")
-    add("particles", f"{int(n):,}" if n else "n/a", f"about {PARTICLES:,}", "Sec. 3", float(n or "nan"),
-        float(PARTICLES))
+    add("particles", f"{int(n):,}" if n else "n/a", f"about {PARTICLES:,}", "Sec. 3",
+        float(n) if n else float("nan"), float(PARTICLES))
     cyc = sorted({int(r["cycle"]) for r in mr})
     add("cycle Mr is reported from", ", ".join(str(c) for c in cyc) if cyc else "n/a", f"{CYCLES} (the fifth)",
         "Sec. 4, Table 2")
