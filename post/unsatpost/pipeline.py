@@ -45,6 +45,11 @@ class Case:
         The deck writes restart files ``restart/mr.PHASE.STEP`` and continues
         from one with ``-var resume 1 -var restart_file F -var rphase PHASE``
         (inputs/mr_test.in): an interrupted case continues from its newest.
+    before, after : callable, optional
+        Called with the case directory before the deck runs (to write an
+        include it reads) and after it finished normally, before the case is
+        recorded as finished (to turn its output into what later cases read);
+        an exception from either fails the case.
     """
 
     name: str
@@ -54,6 +59,8 @@ class Case:
     done_text: Optional[str] = None
     ranks: Optional[int] = None
     restarts: bool = False
+    before: Optional[Callable[[Path], None]] = None
+    after: Optional[Callable[[Path], None]] = None
 
 
 def mpirun_command(np_ranks: int) -> List[str]:
@@ -167,6 +174,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     """
     wd = out / case.name
     wd.mkdir(parents=True, exist_ok=True)
+    if case.before:
+        case.before(wd)
     np_ranks = case.ranks or np_ranks
     cmd = mpirun_command(np_ranks) + [str(lmp), "-in", str(Path(case.deck).resolve()), "-log",
                                       str((wd / "log.liggghts").resolve())]
@@ -205,6 +214,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     wall = time.time() - t0
     if rc != 0 or (case.done_text and not seen_done):
         raise RuntimeError(f"case {case.name}: LIGGGHTS failed (exit {rc}) -- {wd}/screen.txt:\n" + "".join(tail))
+    if case.after:
+        case.after(wd)
     (wd / "done.json").write_text(json.dumps({"case": case.name, "wall_seconds": wall, "ranks": np_ranks,
                                               "runs": chunks}, indent=1) + "\n")
     return wall

@@ -25,6 +25,7 @@ import json
 import math
 import time
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
@@ -58,13 +59,34 @@ class MainJob:
     restart_every: int = 1          # Mr cases: a restart file every this many cycle periods (0: none)
     extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case
+    prep_scale: float = 1.0         # specimen prepared at this length scale, then scaled back [-] (below)
 
     def cases(self) -> List[Case]:
+        """The cases of the job, in order: specimen, swcc, one Mr case per saturation.
+
+        With ``prep_scale`` s != 1 the specimen is compacted at s times its
+        size -- grading (from the CSV beside ``grading``), D and H times s;
+        the ``extra["specimen"]`` values go to the deck as given, i.e. at
+        that scale -- and the packing is then scaled by 1/s
+        (:func:`prepare_scaled_back`): the same packing at the job's size,
+        compacted with an s times longer time step (docs/rig.md Sec. 8).
+        """
+        if not self.prep_scale > 0:
+            raise ValueError(f"prep_scale must be > 0, got {self.prep_scale}")
         inputs = ROOT / "inputs"
         spec = "specimen"
+        s = self.prep_scale
+        grading = str(inputs / "grading" / self.grading)
+        before = after = None
+        if s != 1.0:
+            csv = (inputs / "grading" / self.grading).with_suffix(".csv")
+            grading = PREP_GRADING
+            before = partial(write_prep_grading, csv, s)
+            after = partial(prepare_scaled_back, factor=1.0 / s)
         cs = [Case(spec, inputs / "prepare_specimen.in",
-                   {"grading": str(inputs / "grading" / self.grading), "D": f"{self.D:g}", "H": f"{self.H:g}",
-                    "vib_max": str(self.vib_max), "vib_win": str(self.vib_max)}, chunks=0, ranks=1)]
+                   {"grading": grading, "D": f"{self.D * s:g}", "H": f"{self.H * s:g}",
+                    "vib_max": str(self.vib_max), "vib_win": str(self.vib_max)}, chunks=0, ranks=1,
+                   before=before, after=after)]
         cs.append(Case("swcc", inputs / "swcc_series.in",
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
                         "overlap": "64", "bonds": "1"}, chunks=15))  # run 0 + one per N (14)
@@ -82,6 +104,41 @@ class MainJob:
                 c.variables.update(self.mr_extra)
             c.variables.update(self.extra.get(c.name, {}))
         return cs
+
+
+PREP_GRADING = "grading_prep.in"  # the specimen case's grading include at the preparation scale
+
+
+def write_prep_grading(csv: Path, scale: float, case_dir: Path) -> None:
+    """Write the grading include of ``csv`` scaled by ``scale`` to ``case_dir/PREP_GRADING``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the grading CSV (beside the job's grading include) is missing.
+    """
+    from .grading import read_grading, write_liggghts_include
+
+    write_liggghts_include(read_grading(csv).scaled(scale), case_dir / PREP_GRADING, source=csv.name)
+
+
+def prepare_scaled_back(case_dir: Path, factor: float) -> None:
+    """Turn a specimen compacted at a larger scale into the job's specimen.
+
+    The deck's ``specimen.data`` / ``.json`` / ``.restart`` are renamed
+    ``specimen_prep.*`` (kept: the packing at the preparation scale), and
+    ``specimen.data`` / ``.json`` are written scaled by ``factor``
+    (:func:`unsatpost.specimen.scale_data`, :func:`~unsatpost.specimen.scale_specimen_json`):
+    what the later cases read.  ``compaction.txt`` (void ratios) holds for both.
+    """
+    from .specimen import scale_data, scale_specimen_json
+
+    for ext in (".data", ".json", ".restart"):
+        f = case_dir / f"specimen{ext}"
+        if f.exists():
+            f.replace(case_dir / f"specimen_prep{ext}")
+    scale_data(case_dir / "specimen_prep.data", case_dir / "specimen.data", factor)
+    scale_specimen_json(case_dir / "specimen_prep.json", case_dir / "specimen.json", factor)
 
 
 def mr_runs(cond: int, nseq: int, cycles: int, hold: float = 0.9) -> int:
@@ -128,11 +185,15 @@ def study_job() -> MainJob:
     (gap-graded, inputs/grading/paper_gap.in) in the paper's 10 mm x 20 mm
     specimen (about 20,000 grains), the paper's saturations, T307 sequences
     6, 8, 10 with five cycles each after five conditioning cycles, pulses at
-    ts = 0.1 (quasi-static).  Hours per case on a workstation: meant for a
+    ts = 0.1 (quasi-static).  The specimen is compacted at three times its
+    size and scaled back (``prep_scale`` 3: a 30 mm x 60 mm mould, 0.97 and
+    5.6 mm grains, friction 0 and 0.5 mm amplitude during the vibration --
+    0.167 mm, ASTM D4253's, at the paper's size), the recipe measured in
+    docs/rig.md Sec. 8.  Hours per case on a workstation: meant for a
     cluster (``make study SLURM=1``)."""
-    return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30,
+    return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30, prep_scale=3.0,
                    saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, hist=200,
-                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3"}, "swcc": {"range": "1.3"}},
+                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5"}, "swcc": {"range": "1.3"}},
                    mr_extra={"range": "1.3", "Nmax": "0.98"})
 
 
