@@ -297,14 +297,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         t_tri = statistics.median(r["ns_triangle"] for r in runs) * 1e-9
         # with the bridge counts and line shares of the settled complete-model
         # runs of this harness run (cost and resolve benchmarks)
-        for rg_name, c in settled_complete.items():
-            if settled_plain is None or "bridges" not in c:
+        plain = settled_plain
+        for rg_name, c in (settled_complete.items() if plain is not None else ()):
+            if "bridges" not in c:
                 continue
             per_rank = c["bridges"] / a.np
             f_line = c["line_fraction"]
             kernel = (per_rank * (f_line * t_line + (1.0 - f_line) * t_solve)
                       + c.get("bulk_triangles", 0.0) / a.np * t_tri)
-            plain = settled_plain
             record("floor", f"settled, resolve_gap {rg_name}: plain Hertz + the kernel's work alone [ms/step]",
                    [1e3 * (plain + kernel)],
                    {"ratio_to_plain": 1.0 + kernel / plain, "ranks": a.np, "bridges": c["bridges"],

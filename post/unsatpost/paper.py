@@ -34,6 +34,11 @@ def _fmt(v: Optional[float], digits: int = 3) -> str:
     return "n/a" if v is None or not np.isfinite(v) else f"{v:.{digits}g}"
 
 
+def _num(v: Optional[object]) -> float:
+    """A summary value as a float, NaN where the summary has none."""
+    return float(v) if v is not None else float("nan")  # type: ignore[arg-type]
+
+
 def _slope_sign(x: Sequence[float], y: Sequence[float]) -> Optional[float]:
     """Sign of the least-squares slope of y on x (None with fewer than two distinct x)."""
     x = np.asarray(x, float)
@@ -98,14 +103,14 @@ def compare_with_paper(summary: Mapping[str, object]) -> List[Dict[str, object]]
     ae = ((summary.get("swcc_fit") or {}).get("air_entry_and_residual") or {})  # type: ignore[union-attr]
     a = ae.get("air_entry_kPa")
     add("SWCC: air-entry suction, Sr begins to fall (kPa)", _fmt(a), f"about {AIR_ENTRY_KPA:g}", "Sec. 4, Fig. 9",
-        float(a) if a is not None else float("nan"), AIR_ENTRY_KPA)
+        _num(a), AIR_ENTRY_KPA)
     rs = ae.get("residual_suction_kPa")
     add("SWCC: residual suction, Sr near zero (kPa)", _fmt(rs), f"about {RESIDUAL_KPA:g}", "Sec. 4, Fig. 9",
-        float(rs) if rs is not None else float("nan"), RESIDUAL_KPA)
+        _num(rs), RESIDUAL_KPA)
     co = summary.get("bulk_overtakes_meniscus_Sr")
     add("Bulk water overtakes meniscus water at Sr (%)",
-        _fmt(float(co)) if co is not None else "does not in this series", f"about {CROSSOVER_SR_PCT:g}",
-        "Sec. 4, Fig. 12, conclusion (1)", float(co) if co is not None else float("nan"), CROSSOVER_SR_PCT)
+        _fmt(_num(co)) if co is not None else "does not in this series", f"about {CROSSOVER_SR_PCT:g}",
+        "Sec. 4, Fig. 12, conclusion (1)", _num(co), CROSSOVER_SR_PCT)
     n = summary.get("particles")
     add("particles", f"{int(n):,}" if n else "n/a", f"about {PARTICLES:,}", "Sec. 3",
         float(n) if n else float("nan"), float(PARTICLES))

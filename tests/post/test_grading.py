@@ -3,15 +3,14 @@ include file, and the shipped include files are current."""
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from conftest import ROOT
 from unsatpost.grading import Grading, read_grading, representative_diameter, write_liggghts_include
 from unsatpost.readers import MalformedFileError
 
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_representative_diameter_keeps_mass_and_count():

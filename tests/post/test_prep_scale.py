@@ -19,10 +19,9 @@ from pathlib import Path
 
 import pytest
 
+from conftest import ROOT
 from unsatpost.pipeline import run_case
 from unsatpost.run import PREP_GRADING, MainJob, study_job
-
-ROOT = Path(__file__).resolve().parents[2]
 
 # Stand-in for lmp_unsat: the -var values to vars.json; a write_data file of
 # two grains of the include's smallest size at x = D/4 and z = H/2; json and
