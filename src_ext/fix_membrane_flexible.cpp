@@ -33,7 +33,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
       pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
-      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), cached_step_(-1) {
+      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool have_cyl = false, have_p = false, have_k = false;
@@ -87,6 +87,9 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(key, "envelope") == 0) {
       envelope_ = a.yesno(iarg);
       iarg += 2;
+    } else if (strcmp(key, "end_walls") == 0) {
+      end_walls_ = a.yesno(iarg);
+      iarg += 2;
     } else if (strcmp(key, "link_compression") == 0) {
       compression_ = a.yesno(iarg);
       iarg += 2;
@@ -98,7 +101,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     } else {
       a.fail(std::string("unknown keyword '") + key +
              "' (expected cylinder, type, pressure, link_stiffness, ball_diameter, specimen, density, damping, "
-             "link_compression, link_slack, link_stop, stop_stiffness, envelope, attach_bottom or attach_top)");
+             "link_compression, link_slack, link_stop, stop_stiffness, envelope, end_walls, attach_bottom or attach_top)");
     }
   }
   if (!have_cyl) a.fail("keyword 'cylinder xc yc R zlo zhi' is required");
@@ -328,17 +331,36 @@ void FixMembraneFlexible::initial_integrate(int) {
 }
 
 /* End rings are clamped to the platens (as a membrane is to the platens'
- * sides): x, y stay on the cylinder R + d/2, z moves with the platen. */
+ * sides): x, y stay on the cylinder R + d/2, z moves with the platen.
+ * End walls: the platens' faces (the end rings' planes) are frictionless
+ * rigid planes for the free balls, whose centres stay at least d/2 inside
+ * them (docs/rig.md Sec. 3, end walls): without them a free ball, which does not
+ * touch the platen balls (membrane-platen pairs are excluded so that the
+ * clamped rings do not fight the platens), can pass over a platen and fold
+ * the membrane over it. */
 void FixMembraneFlexible::post_integrate() {
   double dzb = 0.0, dzt = 0.0;
   step_collective(dzb, dzt);
   const double rm = R_ + 0.5 * d_;
   const double step = 2.0 * unsat::rig::kPiRig / grid_.nt;
+  wall_lo_ = zlo_ + dzb + 0.5 * d_;
+  wall_hi_ = zhi_ + dzt - 0.5 * d_;
   for (int i = 0; i < atom->nlocal; ++i) {
     const int k = ball_index(i);
     if (k < 0) continue;
     const int j = k / grid_.nt, ii = k % grid_.nt;
-    if (j != 0 && j != grid_.nz - 1) continue;
+    if (j != 0 && j != grid_.nz - 1) {
+      if (!end_walls_) continue;
+      double &z = atom->x[i][2], &vz = atom->v[i][2];
+      if (z > wall_hi_) {
+        z = wall_hi_;
+        if (vz > 0.0) vz = 0.0;
+      } else if (z < wall_lo_) {
+        z = wall_lo_;
+        if (vz < 0.0) vz = 0.0;
+      }
+      continue;
+    }
     const double ang = grid_.phase(ii, j) * step;
     const double znew = (j == 0 ? zlo_ + dzb : zhi_ + dzt);
     atom->v[i][0] = atom->v[i][1] = 0.0;
@@ -354,6 +376,7 @@ void FixMembraneFlexible::post_force(int) {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   carried_fn_.clear();
   carried_area_.clear();
+  on_wall_ = 0;
   const double c = envelope_factor_;  // from this step's post_integrate (or setup)
   for (int i = 0; i < atom->nlocal; ++i) {
     const int k = ball_index(i);
@@ -401,6 +424,13 @@ void FixMembraneFlexible::post_force(int) {
       const double L0 = Lnom * (1.0 + slack_), Lstop = Lnom * stop_ratio_;
       const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_, Lstop, k_stop_);
       for (int c = 0; c < 3; ++c) F[c] += fl[c];
+    }
+    if (end_walls_) {  // an end wall takes the force into it (frictionless: the normal part only)
+      const double ftot = f[i][2] + F[2];
+      if ((x[i][2] >= wall_hi_ && ftot > 0.0) || (x[i][2] <= wall_lo_ && ftot < 0.0)) {
+        F[2] = -f[i][2];
+        ++on_wall_;
+      }
     }
     for (int c = 0; c < 3; ++c) {
       double fc = f[i][c] + F[c];
@@ -480,6 +510,8 @@ double FixMembraneFlexible::compute_vector(int index) {
       }
     unsat::ExactSum fn = carried_fn_, ar = carried_area_;
     unsat::sum_exact({&fn, &ar}, world);
+    int walls = on_wall_;
+    MPI_Allreduce(MPI_IN_PLACE, &walls, 1, MPI_INT, MPI_SUM, world);
     out_[0] = p_now_;
     out_[1] = ar.value() > 0.0 ? fn.value() / ar.value() : 0.0;
     out_[2] = V;
@@ -488,6 +520,7 @@ double FixMembraneFlexible::compute_vector(int index) {
     out_[5] = nfree ? rsum / nfree : 0.0;
     out_[6] = n;
     out_[7] = lateral > 0.0 ? std::sqrt(net[0] * net[0] + net[1] * net[1] + net[2] * net[2]) / lateral : 0.0;
+    out_[8] = walls;
   }
   return (index >= 0 && index < NOUT) ? out_[index] : 0.0;
 }

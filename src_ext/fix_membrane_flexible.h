@@ -5,7 +5,7 @@
  *   fix ID group membrane/flexible cylinder xc yc R zlo zhi type T
  *        pressure P|v_name link_stiffness k
  *        [ball_diameter d] [specimen GROUP] [density rho] [damping alpha]
- *        [link_compression yes|no] [link_slack s] [envelope yes|no]
+ *        [link_compression yes|no] [link_slack s] [envelope yes|no] [end_walls yes|no]
  *        [attach_bottom GROUP] [attach_top GROUP]
  *
  * Creates (once; kept in restart files) nz rings of nt balls of type T and
@@ -24,7 +24,9 @@
  *     compression unless link_compression.
  * The end rings are clamped to the platens: they stay on the cylinder
  * R + d/2 and their z moves with the mean z of GROUP (attach_bottom /
- * attach_top; fixed if none).
+ * attach_top; fixed if none).  End walls (end_walls yes, the default): the
+ * free balls' centres stay at least d/2 inside the end rings' planes (the
+ * platens' faces as frictionless rigid planes; docs/rig.md Sec. 3, end walls).
  * Defaults: d = smallest diameter in the specimen group; rho = 2690 kg/m^3.
  * Global vector (thermo, fix ave/time), all from the current positions:
  *   f_ID[1] applied pressure P [Pa]
@@ -37,6 +39,7 @@
  *   f_ID[6] mean radius of the balls' centres [m]
  *   f_ID[7] number of membrane balls [-]
  *   f_ID[8] |net pressure force on the closed surface| / (P x area) [-] (0)
+ *   f_ID[9] number of free balls pressed on an end wall [-]
  * Documentation: docs/rig.md.  GPL-2.0-or-later.
  */
 #ifdef FIX_CLASS
@@ -70,7 +73,7 @@ class FixMembraneFlexible : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 8 };
+  enum { NOUT = 9 };
 
  private:
   void build();
@@ -106,6 +109,9 @@ class FixMembraneFlexible : public Fix {
   bool k_stop_set_;
   bool envelope_;                  // pressure on the inner envelope (default) or the centre surface
   double envelope_factor_;        // c of this step (step_collective)
+  bool end_walls_;                 // platen faces are walls for the free balls
+  double wall_lo_, wall_hi_;       // this step's limits of the free balls' centres [m]
+  int on_wall_;                    // free balls pressed on an end wall this step (rank-local)
   unsat::ExactSum carried_fn_, carried_area_;  // this step, rank-local; summed at output
   bigint cached_step_;
   double out_[NOUT];

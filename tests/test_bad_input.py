@@ -124,6 +124,7 @@ CASES += [
     ("membrane_link_stop_slack", dict(fix=MEM + " link_slack 0.5 link_stop 1.2"), "link_stop"),
     ("membrane_stop_stiffness", dict(fix=MEM + " stop_stiffness -1"), "stop_stiffness"),
     ("membrane_stop_unstable", dict(fix=MEM + " stop_stiffness 1e12"), "stop_stiffness"),
+    ("membrane_end_walls", dict(fix=MEM + " end_walls maybe"), "end_walls"),
     ("servo_no_area", dict(fix=SERVO.replace("area 3e-6 ", "")), "area"),
     ("servo_height", dict(fix=SERVO.replace("height 2e-3", "height -1")), "height"),
     ("servo_sequence", dict(fix=SERVO + " sequence 16"), "sequence"),

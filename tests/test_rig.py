@@ -58,6 +58,7 @@ def membrane_runs(tmp_path_factory, built):
         proc = run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks,
                        variables={"out": wd, "data": made / "settled.data"})
         out[np_ranks] = (wd, proc.stdout)
+    out["specimen"] = made / "settled.data"
     return out
 
 
@@ -116,6 +117,65 @@ def test_membrane_same_on_1_2_and_4_ranks(membrane_runs, np_ranks):
     # the state they reach agrees
     assert hn[-1, 4] == pytest.approx(h1[-1, 4], rel=5e-3)  # enclosed volume
     assert hn[-1, 2] == pytest.approx(h1[-1, 2], rel=5e-3)  # carried stress
+
+
+@pytest.fixture(scope="module")
+def shortened_runs(tmp_path_factory, membrane_runs):
+    """The isotropic test's specimen with the servo holding a deviator
+    q = P / 2 on top of P: the specimen shortens by about 15 % (mostly the
+    loose packing's collapse under the membrane), the membrane between the
+    clamped end rings is compressed axially and its rings next to the ends
+    are pushed against the platens' faces."""
+    made = membrane_runs["specimen"]
+    out = {}
+    for np_ranks in (1, 2):
+        wd = tmp_path_factory.mktemp(f"membrane_q_np{np_ranks}")
+        run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks,
+                variables={"out": wd, "data": made, "q": 0.5 * P_CONF})
+        out[np_ranks] = wd
+    return out
+
+
+@pytest.mark.parametrize("np_ranks", [1, 2])
+def test_membrane_stays_between_platens(shortened_runs, np_ranks):
+    """The platens' faces are walls for the membrane's free balls (fix
+    membrane/flexible end_walls, docs/rig.md Sec. 3, end walls).  Without them
+    (end_walls no) this same run ends with 55 balls lying over the top
+    platen's face and 5 below the bottom one's (measured 2026-12-16), and on
+    the 20,000-grain specimen the membrane folded over the platen and the
+    carried stress rose 13 % (docs/rig.md Sec. 8)."""
+    wd = shortened_runs[np_ranks]
+    h = history(wd / "history.txt")  # step applied carried axial volume eps_v mean_radius net_rel ke on_walls
+    steady = h[h[:, 0] >= 18000]  # the servo has settled (20,000 steps; at 16,000 still 2 % above on 2 ranks)
+    assert len(steady) >= 5
+    assert steady[:, 9].min() > 0  # the walls are in action
+    assert np.all(np.abs(steady[:, 3] / (1.5 * P_CONF) - 1) < 0.02)  # axial stress P + q held
+    assert np.all(np.abs(steady[:, 2] / P_CONF - 1) < 0.02), steady[:, 2]  # confining stress carried
+    a = last_dump(wd / "final.dump")  # id type x y z radius
+    tag, typ, z = a[:, 0], a[:, 1], a[:, 4]
+    dm = 0.4e-3
+    z_bot = z[typ == 2].mean() + 0.5 * dm  # platen faces from the platen balls
+    z_top = z[typ == 3].mean() - 0.5 * dm
+    mem = typ == 4
+    nt = round(2 * math.pi * 2.7e-3 / dm)
+    ring = (tag[mem] - tag[~mem].max() - 1) // nt  # ball k = tag - tag0 - 1 sits in ring k // nt
+    free = (ring > 0) & (ring < ring.max())  # all but the two clamped end rings
+    zf = z[mem][free]
+    tol = 1e-8  # the dump's 6 significant digits
+    assert np.all(zf >= z_bot + 0.5 * dm - tol) and np.all(zf <= z_top - 0.5 * dm + tol)
+    assert np.all(np.abs(z[mem][ring == 0] - z_bot) < tol) and np.all(np.abs(z[mem][ring == ring.max()] - z_top) < tol)
+    assert z_top < 0.9 * 5.6e-3  # it did shorten (the platen started at 5.6 mm)
+
+
+@pytest.mark.parametrize("np_ranks", [2])
+def test_membrane_shortened_same_on_1_and_2_ranks(shortened_runs, np_ranks):
+    # a 15 % shortening of a loose packing: the trajectories part by
+    # round-off sooner than in the isotropic run (measured: 0.6 % apart in
+    # the carried stress), while each holds P within 2 % (test above)
+    h1 = history(shortened_runs[1] / "history.txt")
+    hn = history(shortened_runs[np_ranks] / "history.txt")
+    assert hn[-1, 4] == pytest.approx(h1[-1, 4], rel=1e-2)  # enclosed volume
+    assert hn[-1, 2] == pytest.approx(h1[-1, 2], rel=1e-2)  # carried stress
 
 
 @pytest.fixture(scope="module")
