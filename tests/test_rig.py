@@ -62,6 +62,14 @@ def membrane_runs(tmp_path_factory, built):
     return out
 
 
+def membrane_rows(tag: np.ndarray, mem: np.ndarray) -> np.ndarray:
+    """Ring of each membrane ball of the test deck (0.4 mm balls on the
+    2.7 mm cylinder): ball k = tag - tag0 - 1 sits in ring k // nt
+    (docs/rig.md), tag0 the largest tag of the other atoms."""
+    nt = round(2 * math.pi * 2.7e-3 / 0.4e-3)
+    return ((tag[mem] - tag[~mem].max() - 1) // nt).astype(int)
+
+
 def printed(stdout: str, key: str) -> float:
     return float(next(line.split()[1] for line in stdout.splitlines() if line.startswith(key + " ")))
 
@@ -95,9 +103,8 @@ def test_membrane_holds_isotropic_pressure(membrane_runs, np_ranks):
     tag, typ, x, y, z = a[:, 0], a[:, 1], a[:, 2], a[:, 3], a[:, 4]
     spec, mem = typ == 1, typ == 4
     r = np.hypot(x, y)
-    # membrane ball k = tag - tag0 - 1 sits in ring k // nt (docs/rig.md)
     nt = round(2 * math.pi * 2.7e-3 / 0.4e-3)
-    row_of = ((tag[mem] - tag[~mem].max() - 1) // nt).astype(int)
+    row_of = membrane_rows(tag, mem)
     nrow = row_of.max() + 1
     assert mem.sum() == nt * nrow
     # inside: each particle is nearer the axis than the membrane ball nearest to it
@@ -140,8 +147,9 @@ def shortened_runs(tmp_path_factory, membrane_runs):
 def test_membrane_stays_between_platens(shortened_runs, np_ranks):
     """The platens' faces are walls for the membrane's free balls (fix
     membrane/flexible end_walls, docs/rig.md Sec. 3, end walls).  Without them
-    (end_walls no) this same run ends with 55 balls lying over the top
-    platen's face and 5 below the bottom one's (measured 2026-12-16), and on
+    (end_walls no) this same run ends with free balls past both faces: the
+    face check below finds 56 above the top limit and 38 below the bottom
+    one (measured 2026-12-16; 55 of them lie over the top platen), and on
     the 20,000-grain specimen the membrane folded over the platen and the
     carried stress rose 13 % (docs/rig.md Sec. 8)."""
     wd = shortened_runs[np_ranks]
@@ -157,8 +165,7 @@ def test_membrane_stays_between_platens(shortened_runs, np_ranks):
     z_bot = z[typ == 2].mean() + 0.5 * dm  # platen faces from the platen balls
     z_top = z[typ == 3].mean() - 0.5 * dm
     mem = typ == 4
-    nt = round(2 * math.pi * 2.7e-3 / dm)
-    ring = (tag[mem] - tag[~mem].max() - 1) // nt  # ball k = tag - tag0 - 1 sits in ring k // nt
+    ring = membrane_rows(tag, mem)
     free = (ring > 0) & (ring < ring.max())  # all but the two clamped end rings
     zf = z[mem][free]
     tol = 1e-8  # the dump's 6 significant digits
