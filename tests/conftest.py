@@ -1,10 +1,13 @@
 """Shared helpers for the LIGGGHTS-Unsat test suite."""
 from __future__ import annotations
 
+import json
 import os
+import shutil
 import subprocess
+import sys
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Tuple
 
 import pytest
 
@@ -44,3 +47,55 @@ def run_lmp(deck: Path, workdir: Path, np_ranks: int = 1, variables: Optional[Di
 def built() -> None:
     for exe in (LMP, BRIDGE):
         assert exe.is_file(), f"{exe} missing: run 'make'"
+
+
+# The tiny main job of the suite (issue 5): an 8 mm x 8 mm specimen of the
+# scaled grading (about 600 particles, 3 vibration cycles), the wetting
+# series, Mr tests at Sr 5 and 40 % under sequences 6 and 8, one cycle each
+# (ts 0.005: not quasi-static; the plumbing and the water, not Mr itself).
+TINY_JOB = {"D": 8e-3, "H": 8e-3, "vib_max": 3, "saturations": [0.05, 0.4], "seqs": "6 8", "cycles": 1, "cond": 0,
+            "ts": 0.005}
+MAIN_CLI = [sys.executable, "-m", "unsatpost.cli"]
+
+
+def start_main_job(out: Path, job: Path) -> subprocess.Popen:
+    """``unsatpost run --np 2`` of the job file ``job`` into ``out`` (own process group)."""
+    return subprocess.Popen(MAIN_CLI + ["run", "--np", "2", "--out", str(out), "--job", str(job)], cwd=ROOT,
+                            env=mpi_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            start_new_session=True)
+
+
+@pytest.fixture(scope="session")
+def tiny_job_file(tmp_path_factory) -> Path:
+    f = tmp_path_factory.mktemp("job") / "tiny.json"
+    f.write_text(json.dumps(TINY_JOB))
+    return f
+
+
+@pytest.fixture(scope="session")
+def tiny_specimen(tmp_path_factory, built, tiny_job_file) -> Path:
+    """The tiny job's specimen case -- its first case, the same
+    ``unsatpost.pipeline.Case`` that ``unsatpost run`` runs (1 rank,
+    inputs/prepare_specimen.in) -- prepared once for the session: the deck
+    tests (tests/test_decks.py) use it, and the main job's runs start from it
+    as a finished case.  Returns the case directory (specimen.data, .json,
+    .restart, loose.restart, compaction.txt, done.json)."""
+    from unsatpost.pipeline import run_cases
+    from unsatpost.run import load_job
+
+    out = tmp_path_factory.mktemp("tiny_job")
+    run_cases(LMP, load_job(tiny_job_file).cases()[:1], out, np_ranks=2)
+    return out / "specimen"
+
+
+@pytest.fixture(scope="session")
+def main_job_run(tmp_path_factory, tiny_specimen, tiny_job_file) -> Tuple[Path, str]:
+    """The tiny main job through the CLI, uninterrupted, from its specimen
+    case (copied finished: ``specimen: finished before, skipped``); returns
+    the results directory and the CLI's output."""
+    out = tmp_path_factory.mktemp("results")
+    shutil.copytree(tiny_specimen, out / "specimen")
+    p = start_main_job(out, tiny_job_file)
+    text, _ = p.communicate(timeout=1500)
+    assert p.returncode == 0, text[-3000:]
+    return out, text

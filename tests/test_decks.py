@@ -1,8 +1,10 @@
 """The specimen-preparation and Mr decks end to end on a tiny specimen
 (issue 4, sections 1 and 4): a scaled-grading specimen in an 8 mm mould
 (about 600 particles, 3 vibration cycles, 1 rank because LIGGGHTS'
-insertion depends on the decomposition), then a dry Mr test on 2 ranks
-(sequence 6, two short cycles).
+insertion depends on the decomposition; the tiny main job's specimen case,
+prepared once for the session in tests/conftest.py), then a dry Mr test on
+2 ranks (sequence 6, three cycles, then sequence 8 to the permanent-strain
+stop) and the wet path on the main job's two Mr cases.
 
 References: the grading's expected particle count (unsatpost.grading,
 independent of LIGGGHTS), the void-ratio definition e = pi R^2 H / V_s - 1,
@@ -24,17 +26,8 @@ from unsatpost.readers import read_dump_custom
 D, H, RHO = 8e-3, 8e-3, 2690.0
 
 
-@pytest.fixture(scope="module")
-def specimen(tmp_path_factory, built):
-    wd = tmp_path_factory.mktemp("specimen")
-    run_lmp(INPUTS / "prepare_specimen.in", wd, np_ranks=1, timeout=900,
-            variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": H, "vib_max": 3, "vib_win": 3,
-                       "out": wd})
-    return wd
-
-
-def test_specimen_preparation(specimen):
-    s = json.loads((specimen / "specimen.json").read_text())
+def test_specimen_preparation(tiny_specimen):
+    s = json.loads((tiny_specimen / "specimen.json").read_text())
     # solids: the mass for H at the target e (0.36), to within the last layer
     target_vs = math.pi * (D / 2) ** 2 * H / (1 + 0.36)
     assert s["solid_volume_m3"] == pytest.approx(target_vs, rel=0.02)
@@ -47,30 +40,32 @@ def test_specimen_preparation(specimen):
     assert s["e"] == pytest.approx(e, rel=1e-6)
     # seating and vibration compact the loose state
     assert s["e_max"] > s["e"] + 0.02
-    c = np.loadtxt(specimen / "compaction.txt", comments="#", ndmin=2)
+    c = np.loadtxt(tiny_specimen / "compaction.txt", comments="#", ndmin=2)
     assert list(c[:, 0]) == [0, 1, 2, 3] and np.all((c[:, 1] > 0.3) & (c[:, 1] < s["e_max"] + 0.05))
-    assert (specimen / "specimen.data").is_file() and (specimen / "specimen.restart").is_file()
+    assert (tiny_specimen / "specimen.data").is_file() and (tiny_specimen / "specimen.restart").is_file()
 
 
 MAX_STRAIN = 0.008  # a T307-style stop inside this short run (the standard's is 0.05)
 
 
-@pytest.mark.parametrize("how", ["e", "dr"])
-def test_specimen_to_a_target_void_ratio(specimen, tmp_path, how):
+def test_specimen_to_a_target_void_ratio(tiny_specimen, tmp_path):
     """From the same loose packing (from_loose: no new layers), vibration
     stops at the first settled reading at or below a target void ratio
     between e_max and the 3-cycle e, and the final specimen (re-seated by
     the servo at 13.8 kPa) is at the target or below it by less than one
-    vibration cycle's compaction (0.05 here).  The target is given as a
-    void ratio (0.58) or as the relative density that means the same with
-    e_max = 0.65, e_min = 0.50 (Dr = (0.65 - 0.58) / 0.15)."""
-    first = json.loads((specimen / "specimen.json").read_text())
+    vibration cycle's compaction (0.05 here).  The target (e = 0.58) is
+    given as the relative density that means it with e_max = 0.65, e_min =
+    0.50 (Dr = (0.65 - 0.58) / 0.15): the deck turns a dr_target into
+    e_target = e_max - Dr (e_max - e_min) before the vibration loop, which
+    then runs as for an e_target given directly (a run with e_target 0.58
+    was the same trajectory; one run tests both)."""
+    first = json.loads((tiny_specimen / "specimen.json").read_text())
     target = 0.58
     assert first["e_max"] > target > first["e"]  # the target is between the loose state and 3 cycles
-    goal = {"e_target": target} if how == "e" else {"dr_target": (0.65 - target) / 0.15, "emax": 0.65, "emin": 0.50}
+    goal = {"dr_target": (0.65 - target) / 0.15, "emax": 0.65, "emin": 0.50}
     run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=1, timeout=900,
             variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": H, "vib_max": 10, "from_loose": 1,
-                       "loose_file": specimen / "loose.restart", "out": tmp_path, **goal})
+                       "loose_file": tiny_specimen / "loose.restart", "out": tmp_path, **goal})
     s = json.loads((tmp_path / "specimen.json").read_text())
     assert s["e_target"] == pytest.approx(target, rel=1e-12)
     assert s["stopped_by"] == 1 and s["e_max"] == pytest.approx(first["e_max"], rel=1e-9)
@@ -80,13 +75,13 @@ def test_specimen_to_a_target_void_ratio(specimen, tmp_path, how):
 
 
 @pytest.fixture(scope="module")
-def mr_run(specimen, tmp_path_factory):
+def mr_run(tiny_specimen, tmp_path_factory):
     """Sequence 6 (13.8 kPa deviator, nearly elastic here) three cycles, then
     sequence 8 (41.4 kPa: this loose specimen yields, about 0.3-0.6 % permanent
     strain per cycle) until the permanent-strain stop ends the test."""
     wd = tmp_path_factory.mktemp("mr")
     proc = run_lmp(INPUTS / "mr_test.in", wd, np_ranks=2, timeout=900,
-                   variables={"specimen": specimen / "specimen.data", "D": D, "Sr": 0, "seqs": "6 8", "cycles": 3,
+                   variables={"specimen": tiny_specimen / "specimen.data", "D": D, "Sr": 0, "seqs": "6 8", "cycles": 3,
                               "cond": 0, "ts": 0.1, "hist": 20, "max_strain": MAX_STRAIN, "out": wd})
     return wd, proc.stdout
 
@@ -209,7 +204,7 @@ def test_sphere_in_cylinder_reference():
     assert sphere_in_cylinder(1.0, 1e4, 0.0, 1e4, -2, 2, n=2000) == pytest.approx(v / 2, rel=1e-4)
 
 
-def test_swcc_series_on_a_specimen(specimen, tmp_path):
+def test_swcc_series_on_a_specimen(tiny_specimen, tmp_path):
     """The wetting series on a prepared specimen (issue 3, Sec. 4): grains
     wet, platens dry, Sr over the cylinder between the platens.  The void
     volume is checked against an independent count (cylinder minus the
@@ -220,10 +215,10 @@ def test_swcc_series_on_a_specimen(specimen, tmp_path):
     never more than the bridges hold, and Sr stays below 100 %."""
     from unsatpost.swcc import read_series
     run_lmp(INPUTS / "swcc_series.in", tmp_path, np_ranks=2,
-            variables={"fromspecimen": 1, "specimen": specimen / "specimen.data", "D": D, "overlap": 64,
+            variables={"fromspecimen": 1, "specimen": tiny_specimen / "specimen.data", "D": D, "overlap": 64,
                        "out": tmp_path})
     s = read_series(tmp_path / "log.liggghts")
-    a = read_specimen_atoms(specimen / "specimen.data")
+    a = read_specimen_atoms(tiny_specimen / "specimen.data")
     typ, dia, z = a[:, 0], a[:, 1], a[:, 4]
     dp = dia[typ == 3].max()
     z0 = z[typ == 2].mean() + 0.5 * dp
@@ -242,31 +237,35 @@ def test_swcc_series_on_a_specimen(specimen, tmp_path):
     assert np.all(np.diff(s.bulk_fraction[bulk]) >= -1e-12)  # bulk water takes over as N grows
 
 
-def test_wet_mr_deck(specimen, tmp_path):
-    """The Mr deck's wet path (issue 4, Sec. 4) on the tiny specimen, short
-    (one cycle of sequence 6): the specimen is wetted to the target
-    Sr within 0.5 percentage points (over the cylinder between the platens),
-    (ts 0.01: t_load 1 ms, not quasi-static -- this test is about water),
-    then loaded with the membrane on; the total water (bridges + particle
-    films, f_water[4]) does not change through the loading -- relative drift
-    below 1e-12 at every history line, whatever bridges rupture or form --
-    and the suction is that of wet bridges (positive at Sr = 10 %)."""
-    proc = run_lmp(INPUTS / "mr_test.in", tmp_path, np_ranks=2, timeout=900,
-                   variables={"specimen": specimen / "specimen.data", "D": D, "Sr": 0.10, "seqs": 6, "cycles": 1,
-                              "cond": 0, "ts": 0.01, "t_ramp": 0.005, "hist": 50, "out": tmp_path})
-    assert "MR_TEST_DONE" in proc.stdout
-    m = re.search(r"wetted to Sr ([0-9.eE+-]+) \(target ([0-9.eE+-]+)\)", proc.stdout)
-    assert m and abs(float(m.group(1)) - 0.10) < 0.005
-    h = np.loadtxt(tmp_path / "history.txt", comments="#", ndmin=2)
+@pytest.mark.parametrize("case, sr", [("mr_Sr05", 0.05), ("mr_Sr40", 0.40)])
+def test_wet_mr_deck(main_job_run, case, sr):
+    """The Mr deck's wet path (issue 4, Sec. 4) on the tiny specimen: the
+    main job's two Mr cases (tests/conftest.py: this module's specimen,
+    sequences 6 and 8, one cycle each, ts 0.005: t_load 0.5 ms, not
+    quasi-static -- this test is about water).  The specimen is wetted to
+    the target Sr within 0.5 percentage points (over the cylinder between
+    the platens), then loaded with the membrane on; the total water
+    (bridges + particle films, f_water[4]) does not change through the
+    loading -- relative drift below 1e-12 at every history line, whatever
+    bridges rupture or form -- and at Sr 5 % the suction is that of wet
+    bridges (positive; at 40 % it is negative, the toroidal bridges' convex
+    menisci, docs/model.md Sec. 5, so its sign is not asserted there)."""
+    wd = main_job_run[0] / case
+    stdout = (wd / "screen.txt").read_text()
+    assert "MR_TEST_DONE" in stdout
+    m = re.search(r"wetted to Sr ([0-9.eE+-]+) \(target ([0-9.eE+-]+)\)", stdout)
+    assert m and abs(float(m.group(1)) - sr) < 0.005
+    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
     # time seq cycle q_target q strain carried eps_v Sr suction inertial water drift ruptures formations
     water, drift = h[:, 11], h[:, 12]
     assert water[0] > 0 and np.all(np.abs(water / water[0] - 1) < 1e-12) and np.all(np.abs(drift) < 1e-12)
-    assert np.all(h[:, 9] > 0)  # suction
-    c = np.loadtxt(tmp_path / "cycles.txt", comments="#", ndmin=2)
-    assert c.shape[0] == 1 and c[0, MR] > 0
+    if sr < 0.1:
+        assert np.all(h[:, 9] > 0)  # suction
+    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
+    assert list(c[:, SEQ]) == [6, 8] and np.all(c[:, MR] > 0)
 
 
-def test_swcc_series_voxel_sr(specimen, tmp_path):
+def test_swcc_series_voxel_sr(tiny_specimen, tmp_path):
     """Sr on voxels (fix unsat/water sr_voxel, issue 3 Sec. 3: Sr may never
     exceed 100 %): on the prepared specimen up to N = 0.98, with voxels of
     0.1 d_min.  References: the voxel void volume against the exact void
@@ -280,7 +279,7 @@ def test_swcc_series_voxel_sr(specimen, tmp_path):
         wd = tmp_path / f"np{nr}"
         wd.mkdir()
         run_lmp(INPUTS / "swcc_series.in", wd, np_ranks=nr,
-                variables={"fromspecimen": 1, "specimen": specimen / "specimen.data", "D": D, "overlap": 64,
+                variables={"fromspecimen": 1, "specimen": tiny_specimen / "specimen.data", "D": D, "overlap": 64,
                            "voxel": 0.1, "Nlist": "0.1 0.6 0.9 0.98", "out": wd})
         runs[nr] = read_series(wd / "log.liggghts")
     s = runs[2]

@@ -1,7 +1,9 @@
 """The main job end to end on a tiny case (issue 5, Sec. 4): ``unsatpost
-run`` through the CLI (specimen, wetting series, Mr tests at two
-saturations, report), the ``summary.json`` contract, the figures and
-tables, the notebook executed on the output, and resume after a kill.
+run`` through the CLI (wetting series, Mr tests at two saturations,
+report; its specimen case, the same pipeline case, is prepared once for the
+session by tests/conftest.py and also tested in tests/test_decks.py), the
+``summary.json`` contract, the figures and tables, the notebook executed on
+the output, and resume after a kill.
 
 References: the contract's keys (issue 5), the wetting targets (Sr within
 0.5 percentage points, from the deck's own report), water conservation
@@ -12,44 +14,15 @@ from __future__ import annotations
 import json
 import os
 import signal
-import subprocess
-import sys
 import time
-from pathlib import Path
 
 import pytest
 
-from conftest import ROOT, mpi_env
-
-JOB = {"D": 8e-3, "H": 8e-3, "vib_max": 2, "saturations": [0.05, 0.4], "seqs": "6 8", "cycles": 1, "cond": 0,
-       "ts": 0.005}
-CLI = [sys.executable, "-m", "unsatpost.cli"]
+from conftest import ROOT, start_main_job
 
 
-def _run(out: Path, job: Path, **kw) -> subprocess.Popen:
-    return subprocess.Popen(CLI + ["run", "--np", "2", "--out", str(out), "--job", str(job)], cwd=ROOT,
-                            env=mpi_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            start_new_session=True, **kw)
-
-
-@pytest.fixture(scope="module")
-def job_file(tmp_path_factory):
-    f = tmp_path_factory.mktemp("job") / "tiny.json"
-    f.write_text(json.dumps(JOB))
-    return f
-
-
-@pytest.fixture(scope="module")
-def main_run(tmp_path_factory, built, job_file):
-    out = tmp_path_factory.mktemp("results")
-    p = _run(out, job_file)
-    text, _ = p.communicate(timeout=1500)
-    assert p.returncode == 0, text[-3000:]
-    return out, text
-
-
-def test_summary_contract(main_run):
-    out, text = main_run
+def test_summary_contract(main_job_run):
+    out, text = main_job_run
     s = json.loads((out / "summary.json").read_text())
     for k in ("swcc", "mr", "suction_stress", "water_conservation_rel_error", "particles", "mpi_ranks",
               "wall_seconds"):
@@ -72,8 +45,8 @@ def test_summary_contract(main_run):
     assert "case 3/4" in text and "remaining" in text
 
 
-def test_report_files(main_run):
-    out, _ = main_run
+def test_report_files(main_job_run):
+    out, _ = main_job_run
     for f in ("report.md", "swcc.csv", "mr.csv", "mr_cycles.csv", "table2.csv", "suction_stress.csv",
               "capillary_stress.csv", "fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png",
               "fig_suction_stress.png"):
@@ -86,10 +59,10 @@ def test_report_files(main_run):
     assert (out / "fig_mr.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_notebook_executes(main_run):
+def test_notebook_executes(main_job_run):
     nbformat = pytest.importorskip("nbformat")
     nbclient = pytest.importorskip("nbclient")
-    out, _ = main_run
+    out, _ = main_job_run
     nb = nbformat.read(ROOT / "post" / "notebooks" / "explore_run.ipynb", as_version=4)
     old = os.environ.get("UNSAT_RESULTS")
     os.environ["UNSAT_RESULTS"] = str(out)
@@ -104,7 +77,7 @@ def test_notebook_executes(main_run):
     assert "particles" in printed and "Mr" in printed
 
 
-def test_resume_after_kill(main_run, job_file, tmp_path):
+def test_resume_after_kill(main_job_run, tiny_job_file, tmp_path):
     """Kill the job while the second Mr case runs (once it has written a
     restart file), run it again: the finished cases are skipped (their
     done.json untouched), the killed one continues from its newest restart
@@ -112,11 +85,11 @@ def test_resume_after_kill(main_run, job_file, tmp_path):
     trajectories part by round-off after a restart)."""
     import shutil
 
-    ref_out, _ = main_run
+    ref_out, _ = main_job_run
     out = tmp_path / "results"
     for c in ("specimen", "swcc", "mr_Sr05"):  # finished cases of an earlier start (saves their time)
         shutil.copytree(ref_out / c, out / c)
-    p = _run(out, job_file)
+    p = start_main_job(out, tiny_job_file)
     deadline = time.time() + 1200
     rdir = out / "mr_Sr40" / "restart"
     while time.time() < deadline and not (rdir.exists() and list(rdir.glob("mr.2.*"))):
@@ -127,7 +100,7 @@ def test_resume_after_kill(main_run, job_file, tmp_path):
     p.wait()
     done = {c: (out / c / "done.json").stat().st_mtime for c in ("specimen", "swcc", "mr_Sr05")}
     assert not (out / "mr_Sr40" / "done.json").exists()
-    p = _run(out, job_file)
+    p = start_main_job(out, tiny_job_file)
     text, _ = p.communicate(timeout=1500)
     assert p.returncode == 0, text[-3000:]
     assert text.count("finished before, skipped") == 3
