@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "post"))
-from unsatpost.mr import CYCLE_COLUMNS, read_cycles, read_history, HISTORY_COLUMNS  # noqa: E402
+from unsatpost.mr import read_cycles, read_history, HISTORY_COLUMNS  # noqa: E402
 from unsatpost.readers import read_dump_custom  # noqa: E402
 
 PEAK_TOL, RMS_TOL, CARRIED_TOL = 0.02, 0.05, 0.02  # issue 4: peak 2 %, RMS 5 %; carried stress 2 %
@@ -55,17 +55,16 @@ def main(argv=None) -> int:
     ap.add_argument("--t-ramp", type=float, default=0.01, help="the deck's pressure ramp t_ramp [s]")
     args = ap.parse_args(argv)
     c = read_cycles(args.dir / "cycles.txt")
-    col = {n: c.data[:, k] for k, n in enumerate(CYCLE_COLUMNS)}
     h = read_history(args.dir / "history.txt")
     hc = {n: h[:, k] for k, n in enumerate(HISTORY_COLUMNS)}
     cycles = []
-    for k in range(len(c.data)):
-        sel = (hc["seq"] == col["seq"][k]) & (hc["cycle"] == col["cycle"][k])
+    for k in range(len(c)):
+        sel = (hc["seq"] == c["seq"][k]) & (hc["cycle"] == c["cycle"][k])
         carried = hc["carried_confining_Pa"][sel] / args.pconf - 1
-        cycles.append({"seq": int(col["seq"][k]), "cycle": int(col["cycle"][k]),
-                       "q_max_Pa": col["q_max_Pa"][k], "q_target_max_Pa": col["q_target_max_Pa"][k],
-                       "peak_err": col["peak_err"][k], "rms_err": col["rms_err"][k],
-                       "inertial_max": col["inertial_max"][k], "Mr_MPa": col["Mr_Pa"][k] / 1e6,
+        cycles.append({"seq": int(c["seq"][k]), "cycle": int(c["cycle"][k]),
+                       "q_max_Pa": c["q_max_Pa"][k], "q_target_max_Pa": c["q_target_max_Pa"][k],
+                       "peak_err": c["peak_err"][k], "rms_err": c["rms_err"][k],
+                       "inertial_max": c["inertial_max"][k], "Mr_MPa": c["Mr_Pa"][k] / 1e6,
                        "carried_rel_min": float(carried.min()), "carried_rel_max": float(carried.max())})
     after = hc["time_s"] > args.t_ramp
     carried = hc["carried_confining_Pa"][after] / args.pconf - 1
