@@ -105,6 +105,12 @@ def test_resume_after_kill(main_job_run, tiny_job_file, tmp_path):
     assert p.returncode == 0, text[-3000:]
     assert text.count("finished before, skipped") == 3
     assert "mr_Sr40: continuing from mr.2." in text
+    # it did continue: LIGGGHTS read the restart file and did not wet the
+    # specimen again (a fresh start wets it; until 2026-12-16 every continued
+    # run failed on the deck and the pipeline silently started it again)
+    screen = (out / "mr_Sr40" / "screen.txt").read_text()
+    assert "Reading restart file" in screen and "wetted to Sr" not in screen
+    assert "cannot be read" not in text
     assert {c: (out / c / "done.json").stat().st_mtime for c in done} == done
     a = json.loads((ref_out / "summary.json").read_text())
     b = json.loads((out / "summary.json").read_text())

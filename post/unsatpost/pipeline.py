@@ -20,6 +20,45 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
 
 
+class CaseFailed(RuntimeError):
+    """A case's LIGGGHTS run failed.
+
+    Attributes
+    ----------
+    restart_unreadable : bool
+        The run failed while LIGGGHTS read the restart file it was to
+        continue from (see :func:`restart_unreadable`).
+    """
+
+    def __init__(self, message: str, restart_unreadable: bool = False) -> None:
+        super().__init__(message)
+        self.restart_unreadable = restart_unreadable
+
+
+def restart_unreadable(screen: Sequence[str]) -> bool:
+    """Whether a failed LIGGGHTS run failed reading its restart file.
+
+    True when its first ``ERROR`` line comes from LIGGGHTS' restart reader
+    (``read_restart.cpp``: e.g. "Did not assign all atoms correctly" for a
+    file cut short by a kill while it was written, "Invalid flag in ... of
+    restart file"), or when it ended without any ``ERROR`` line before its
+    first run was set up (a crash while reading).  Any other failure --
+    an error in the deck, in a fix, after the file was read -- is False:
+    the file is good and must not be discarded.
+
+    Parameters
+    ----------
+    screen : sequence of str
+        The run's screen output, line by line.
+    """
+    for line in screen:
+        if line.startswith("ERROR"):
+            return "read_restart.cpp" in line or "restart file" in line.lower()
+        if line.startswith("Setting up run"):
+            return False
+    return True
+
+
 @dataclass
 class Case:
     """One deck run.
@@ -155,8 +194,9 @@ def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t
             print(f"  {label} {case.name}: continuing from {f.name} (step {step})", flush=True)
         try:
             return _run_once(lmp, case, out, np_ranks, label, t_start, estimate, extra)
-        except RuntimeError as exc:
-            if rs and "restart" in str(exc).lower():
+        except CaseFailed as exc:
+            if rs and exc.restart_unreadable:
+                print(f"  {label} {case.name}: {rs[-1][2].name} cannot be read (cut short?), removed", flush=True)
                 rs[-1][2].unlink()
                 continue
             raise
@@ -169,8 +209,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     Progress lines: ``label name: run c/C, elapsed, remaining``; the
     remaining time of the whole list is ``estimate(runs done, seconds in
     this case)`` (:func:`remaining_seconds`), shown when it is known.
-    Raises ``RuntimeError`` with the log tail if LIGGGHTS fails or the
-    deck did not print ``done_text``.
+    Raises :class:`CaseFailed` (a ``RuntimeError``) with the log tail if
+    LIGGGHTS fails or the deck did not print ``done_text``.
     """
     wd = out / case.name
     wd.mkdir(parents=True, exist_ok=True)
@@ -187,6 +227,7 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, errors="replace",
                             env=mpi_env(), cwd=wd)
     tail: List[str] = []
+    head: List[str] = []  # up to the first run's set-up or error (restart_unreadable)
     chunks = 0
     last_print = 0.0
     seen_done = False
@@ -195,6 +236,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
         for line in proc.stdout:
             screen.write(line)
             tail = (tail + [line])[-40:]
+            if not head or not head[-1].startswith(("Setting up run", "ERROR")):
+                head.append(line)
             if case.done_text and case.done_text in line:
                 seen_done = True
             if _LOOP.match(line):
@@ -213,7 +256,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     rc = proc.wait()
     wall = time.time() - t0
     if rc != 0 or (case.done_text and not seen_done):
-        raise RuntimeError(f"case {case.name}: LIGGGHTS failed (exit {rc}) -- {wd}/screen.txt:\n" + "".join(tail))
+        raise CaseFailed(f"case {case.name}: LIGGGHTS failed (exit {rc}) -- {wd}/screen.txt:\n" + "".join(tail),
+                         restart_unreadable=bool(extra) and restart_unreadable(head))
     if case.after:
         case.after(wd)
     (wd / "done.json").write_text(json.dumps({"case": case.name, "wall_seconds": wall, "ranks": np_ranks,

@@ -274,3 +274,67 @@ def test_paper_comparison_side_by_side():
     assert rows["Bulk water overtakes meniscus water at Sr (%)"]["this_run"] == "does not in this series"
     md = markdown_table(compare_with_paper(summary))
     assert md[0].startswith("| quantity | this run | the paper |") and len(md) == 2 + len(rows)
+
+
+# Screen lines of real LIGGGHTS 3.8 runs of inputs/mr_test.in (2026-12-16):
+# a restart file cut to 300 kB (a kill while it was written), and the
+# deck's old 'include' inside 'if' (which failed every continued run).
+_CUT_SHORT = ["LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)\n", "Reading restart file ...\n", "  184751 atoms\n",
+              "ERROR: Did not assign all atoms correctly (./src/read_restart.cpp:351)\n"]
+_DECK_ERROR = ["Reading restart file ...\n", "  1399 atoms\n", "583 atoms in group spec\n",
+               "ERROR: Cannot use include command within an if command (./src/input.cpp:846)\n"]
+
+
+def test_restart_unreadable_only_for_the_restart_reader():
+    """Only a failure of LIGGGHTS' restart reader (or a crash before the first
+    run was set up) marks the restart file unreadable; a deck or fix error
+    after the file was read does not (the old test matched 'restart' anywhere
+    in the log tail -- 'Reading restart file' -- and so discarded every good
+    restart file and silently started the case again from the beginning)."""
+    from unsatpost.pipeline import restart_unreadable
+
+    assert restart_unreadable(_CUT_SHORT)
+    assert restart_unreadable(["Reading restart file ...\n", "ERROR: Invalid flag in peratom section of restart file\n"])
+    assert restart_unreadable(["Reading restart file ...\n", "  1399 atoms\n"])  # died without an error line
+    assert not restart_unreadable(_DECK_ERROR)
+    assert not restart_unreadable(["Reading restart file ...\n", "Setting up run at Wed Dec 16 19:30:15 2026\n",
+                                   "ERROR: fix servo/haversine: something (./fix_servo_haversine.cpp:1)\n"])
+
+
+def _stand_in_lmp(path: Path, lines_for: dict) -> Path:
+    """An executable that prints the screen lines given for the restart file
+    it was asked to continue from (-var restart_file F), exits 1 after an
+    ERROR line, else prints the done text."""
+    table = {k: "".join(v) for k, v in lines_for.items()}
+    path.write_text("#!/usr/bin/env python3\nimport sys\n"
+                    f"table = {table!r}\n"
+                    "a = sys.argv\n"
+                    "f = a[a.index('restart_file') + 1].rsplit('/', 1)[-1] if 'restart_file' in a else ''\n"
+                    "text = table.get(f, '')\n"
+                    "sys.stdout.write(text)\n"
+                    "sys.exit(1 if 'ERROR' in text else (print('MR_TEST_DONE') or 0))\n")
+    path.chmod(0o755)
+    return path
+
+
+def test_run_case_drops_only_an_unreadable_restart(tmp_path):
+    """run_case continues from the newest restart file; one that LIGGGHTS
+    cannot read is removed and the next older one used; a good file whose
+    run fails for another reason is kept and the failure raised."""
+    from unsatpost.pipeline import Case, CaseFailed, run_case
+
+    case = Case("mr_x", Path("deck.in"), done_text="MR_TEST_", restarts=True)
+    rdir = tmp_path / "mr_x" / "restart"
+    rdir.mkdir(parents=True)
+    for f in ("mr.2.100", "mr.2.200"):
+        (rdir / f).write_text("x")
+    lmp = _stand_in_lmp(tmp_path / "lmp", {"mr.2.200": _CUT_SHORT, "mr.2.100": ["Reading restart file ...\n"]})
+    run_case(lmp, case, tmp_path, 1)
+    assert sorted(p.name for p in rdir.iterdir()) == ["mr.2.100"]
+    assert (tmp_path / "mr_x" / "done.json").is_file()
+
+    (tmp_path / "mr_x" / "done.json").unlink()
+    lmp = _stand_in_lmp(tmp_path / "lmp", {"mr.2.100": _DECK_ERROR})
+    with pytest.raises(CaseFailed, match="include command within an if"):
+        run_case(lmp, case, tmp_path, 1)
+    assert sorted(p.name for p in rdir.iterdir()) == ["mr.2.100"]
