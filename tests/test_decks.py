@@ -78,11 +78,18 @@ def test_specimen_to_a_target_void_ratio(tiny_specimen, tmp_path):
 def mr_run(tiny_specimen, tmp_path_factory):
     """Sequence 6 (13.8 kPa deviator, nearly elastic here) three cycles, then
     sequence 8 (41.4 kPa: this loose specimen yields, about 0.3-0.6 % permanent
-    strain per cycle) until the permanent-strain stop ends the test."""
+    strain per cycle) until the permanent-strain stop ends the test.
+
+    The rest after each pulse is 0.4 s instead of T307's 0.9 s (before the
+    time scale; the main job's runs keep 0.9): half the steps.  Measured on
+    this specimen (2026-12-16): sequence 6's Mr 3.51 / 3.45 / 3.50 MPa
+    against 3.53 / 3.46 / 3.50 with the 0.9 s rest, peak errors of cycles 2
+    and 3 +0.01 / -0.48 % against +0.10 / -0.39 %; the stop in sequence 8's
+    first cycle in both."""
     wd = tmp_path_factory.mktemp("mr")
     proc = run_lmp(INPUTS / "mr_test.in", wd, np_ranks=2, timeout=900,
                    variables={"specimen": tiny_specimen / "specimen.data", "D": D, "Sr": 0, "seqs": "6 8", "cycles": 3,
-                              "cond": 0, "ts": 0.1, "hist": 20, "max_strain": MAX_STRAIN, "out": wd})
+                              "cond": 0, "ts": 0.1, "t_rest": 0.4, "hist": 20, "max_strain": MAX_STRAIN, "out": wd})
     return wd, proc.stdout
 
 
