@@ -227,7 +227,6 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, errors="replace",
                             env=mpi_env(), cwd=wd)
     tail: List[str] = []
-    head: List[str] = []  # up to the first run's set-up or error (restart_unreadable)
     chunks = 0
     last_print = 0.0
     seen_done = False
@@ -236,8 +235,6 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
         for line in proc.stdout:
             screen.write(line)
             tail = (tail + [line])[-40:]
-            if not head or not head[-1].startswith(("Setting up run", "ERROR")):
-                head.append(line)
             if case.done_text and case.done_text in line:
                 seen_done = True
             if _LOOP.match(line):
@@ -257,7 +254,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     wall = time.time() - t0
     if rc != 0 or (case.done_text and not seen_done):
         raise CaseFailed(f"case {case.name}: LIGGGHTS failed (exit {rc}) -- {wd}/screen.txt:\n" + "".join(tail),
-                         restart_unreadable=bool(extra) and restart_unreadable(head))
+                         restart_unreadable=bool(extra) and
+                         restart_unreadable((wd / "screen.txt").read_text(errors="replace").splitlines(True)))
     if case.after:
         case.after(wd)
     (wd / "done.json").write_text(json.dumps({"case": case.name, "wall_seconds": wall, "ranks": np_ranks,
