@@ -29,7 +29,7 @@ LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_
 LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
 KTEST_SRC := $(wildcard tests/kernel/*.cpp)
 
-.PHONY: all deps venv test test-kernel test-python run study bench clean distclean
+.PHONY: all deps venv test test-kernel test-python run study bench specimens clean distclean
 
 all: $(BUILD)/lmp_unsat $(BUILD)/unsat-bridge
 
@@ -86,6 +86,16 @@ bench: all venv $(BUILD)/kernel_floor
 # the kernel's own cost per bridge (the floor of any implementation; docs/performance.md)
 $(BUILD)/kernel_floor: bench/kernel_floor.cpp $(wildcard src_ext/unsat_*.h) | $(BUILD)/.deps-apt
 	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra -Isrc_ext -o $@ $<
+
+# shipped specimens, unpacked for the decks (inputs/specimens/; docs/rig.md Sec. 8):
+#   mpirun -np 2 build/lmp_unsat -in inputs/mr_test.in -var specimen build/specimens/paper_gap_20k.data ...
+SPECIMENS := $(patsubst inputs/specimens/%.data.gz,$(BUILD)/specimens/%.data,$(wildcard inputs/specimens/*.data.gz))
+specimens: $(SPECIMENS)
+
+$(BUILD)/specimens/%.data: inputs/specimens/%.data.gz
+	mkdir -p $(dir $@)
+	gunzip -c $< > $@
+	cp inputs/specimens/$*.json $(dir $@)
 
 clean:
 	rm -rf $(BUILD)

@@ -95,6 +95,45 @@ def test_specimen_to_a_target_void_ratio(tiny_specimen, tmp_path):
     assert c[-1, 1] <= target and np.all(c[:-1, 1] > target) and c[-1, 0] == s["vibration_cycles"]
 
 
+def test_specimen_target_read_during_the_cycle(tiny_specimen, tmp_path):
+    """``e_step`` > 0 reads e every e_step periods during a vibration cycle
+    and its rests, and the first reading at or below the target ends the
+    vibration at once (friction back to mu).  From the same loose packing
+    with the friction off during the vibration (``mu_vib 0``, the lever of
+    the dense 20,000-grain specimen, docs/rig.md Sec. 8), target 0.52,
+    e_step 0.1: the reading falls below the target within the first cycle,
+    at a chunk boundary (a multiple of ceil(0.1 nper) steps), and the
+    re-seated specimen springs back to just below it.  Measured
+    (2026-12-16, twice, identical): hit at 0.5101 after 6,640 of the
+    cycle's 8,296 steps (8 chunks of 830), final 0.5172; the same run
+    without e_step read 0.536 after the first cycle's rest and 0.504 after
+    the second (final 0.512).  Bounds: the target from above (the deck
+    vibrates on if the settled e is above it) and 0.01 below it (the
+    measured final e is 0.003 below)."""
+    target = 0.52
+    proc = run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=1, timeout=900,
+                   variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": H, "vib_max": 4, "from_loose": 1,
+                              "loose_file": tiny_specimen / "loose.restart", "mu_vib": 0, "e_target": target,
+                              "e_step": 0.1, "out": tmp_path})
+    m = re.search(r"^e (\S+) <= target (\S+) in vibration cycle 1 after (\d+) of its (\d+) steps: vibration stopped",
+                  proc.stdout, re.M)
+    assert m, proc.stdout[-3000:]
+    hit, done, nper = float(m.group(1)), int(m.group(3)), int(m.group(4))
+    assert hit <= target and 0 < done < nper and done % math.ceil(0.1 * nper) == 0
+    s = json.loads((tmp_path / "specimen.json").read_text())
+    assert s["stopped_by"] == 1 and s["vibration_cycles"] == 1
+    assert target - 0.01 < s["e"] <= target
+    c = np.loadtxt(tmp_path / "compaction.txt", comments="#", ndmin=2)
+    assert c[-1, 0] == 1 and c[-1, 1] == pytest.approx(hit, rel=1e-9)
+
+
+def test_specimen_bad_e_step(tmp_path, built):
+    """A negative e_step stops the deck at once, naming the variable."""
+    proc = run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=0, variables={"e_step": -1, "out": tmp_path},
+                   check=False, timeout=60)
+    assert proc.returncode != 0 and "ERROR: e_step must be >= 0" in proc.stdout
+
+
 @pytest.fixture(scope="module")
 def mr_run(tiny_specimen, tmp_path_factory):
     """Sequence 6 (13.8 kPa deviator, nearly elastic here) three cycles, then

@@ -91,13 +91,15 @@ class MainJob:
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
                         "overlap": "64", "bonds": "1"}, chunks=15))  # run 0 + one per N (14)
         nseq = len(self.seqs.split())
+        t_rest = float(self.mr_extra.get("t_rest", 0.9))        # the deck's defaults, before the time scale [s]
+        hold = float(self.mr_extra.get("hold", t_rest)) / (0.1 + t_rest)  # in cycle periods
         for sr in self.saturations:
             cs.append(Case(mr_case_name(sr), inputs / "mr_test.in",
                            {"specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}", "Sr": f"{sr:g}",
                             "seqs": self.seqs, "cycles": str(self.cycles), "cond": str(self.cond),
                             "ts": f"{self.ts:g}", "P": f"{self.P:g}", "hist": str(self.hist),
                             "t_ramp": f"{0.5 * self.ts:g}", "restart_every": str(self.restart_every)},
-                           chunks=mr_runs(self.cond, nseq, self.cycles), done_text="MR_TEST_",
+                           chunks=mr_runs(self.cond, nseq, self.cycles, hold), done_text="MR_TEST_",
                            restarts=self.restart_every > 0))
         for c in cs:
             if c.name.startswith("mr_"):
@@ -146,8 +148,8 @@ def mr_runs(cond: int, nseq: int, cycles: int, hold: float = 0.9) -> int:
 
     The deck runs its programmes in chunks of one cycle period after a
     ``run 0``; a programme is, per sequence, a hold of ``hold`` periods
-    (``fix servo/haversine``: hold = t_rest = 0.9 of the T307 period) and
-    its cycles.  Plus the deck's first ``run 0`` (reading the specimen).
+    (``fix servo/haversine``: by default hold = t_rest = 0.9 of the T307
+    period of 0.1 + 0.9) and its cycles.  Plus the deck's first ``run 0`` (reading the specimen).
     """
     runs = 1 + 1 + int(math.ceil(nseq * (hold + cycles) - 1e-9))
     if cond:
