@@ -67,9 +67,10 @@ test-kernel: $(BUILD)/test_kernel
 test-python: all venv
 	$(VENV)/bin/python -m pytest tests
 
+# the 25 slowest tests are listed at the end (where the suite's time goes)
 test: all venv $(BUILD)/test_kernel
 	$(BUILD)/test_kernel
-	$(VENV)/bin/python -m pytest tests
+	$(VENV)/bin/python -m pytest tests --durations=25
 
 run: all venv
 	$(VENV)/bin/unsatpost run --np $(NP) --out results
