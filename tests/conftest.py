@@ -53,12 +53,8 @@ def built() -> None:
 # scaled grading (about 600 particles, 3 vibration cycles), the wetting
 # series, Mr tests at Sr 5 and 40 % under sequences 6 and 8, one cycle each
 # (ts 0.005: not quasi-static; the plumbing and the water, not Mr itself).
-# The Mr cases rest 0.4 s after each pulse (before the time scale) instead
-# of T307's 0.9 s, and hold as long before each sequence: about half the
-# steps of the two wet cases, the suite's costliest runs (the dry Mr deck
-# test does the same, tests/test_decks.py; `make run` keeps 0.9 s).
 TINY_JOB = {"D": 8e-3, "H": 8e-3, "vib_max": 3, "saturations": [0.05, 0.4], "seqs": "6 8", "cycles": 1, "cond": 0,
-            "ts": 0.005, "mr_extra": {"t_rest": "0.4"}}
+            "ts": 0.005}
 MAIN_CLI = [sys.executable, "-m", "unsatpost.cli"]
 
 
