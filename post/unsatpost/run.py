@@ -190,12 +190,13 @@ def study_job() -> MainJob:
     ts = 0.1 (quasi-static).  The specimen is compacted at three times its
     size and scaled back (``prep_scale`` 3: a 30 mm x 60 mm mould, 0.97 and
     5.6 mm grains, friction 0 and 0.5 mm amplitude during the vibration --
-    0.167 mm, ASTM D4253's, at the paper's size), the recipe measured in
+    0.167 mm, ASTM D4253's, at the paper's size -- with e read every 0.02
+    periods so that the collapse stops at e = 0.36), the recipe measured in
     docs/rig.md Sec. 8.  Hours per case on a workstation: meant for a
     cluster (``make study SLURM=1``)."""
     return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30, prep_scale=3.0,
                    saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, hist=200,
-                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5"}, "swcc": {"range": "1.3"}},
+                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5", "e_step": "0.02"}, "swcc": {"range": "1.3"}},
                    mr_extra={"range": "1.3", "Nmax": "0.98"})
 
 

@@ -126,7 +126,7 @@ def test_study_compacts_at_three_times():
     spec = job.cases()[0]
     assert job.prep_scale == 3.0
     assert math.isclose(float(spec.variables["D"]), 30e-3) and math.isclose(float(spec.variables["H"]), 60e-3)
-    assert spec.variables["amp"] == "0.5e-3" and spec.variables["mu_vib"] == "0"
+    assert spec.variables["amp"] == "0.5e-3" and spec.variables["mu_vib"] == "0" and spec.variables["e_step"] == "0.02"
 
 
 def test_prep_scale_must_be_positive():
