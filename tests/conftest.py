@@ -43,6 +43,26 @@ def run_lmp(deck: Path, workdir: Path, np_ranks: int = 1, variables: Optional[Di
     return proc
 
 
+def read_specimen_atoms(path: Path) -> "np.ndarray":
+    """(type, diameter, x, y, z) rows from the Atoms section of a
+    specimen.data, gzipped or not (atom style granular: id type diameter
+    density x y z)."""
+    import gzip
+
+    import numpy as np
+
+    text = gzip.open(path, "rt").read() if path.suffix == ".gz" else path.read_text()
+    lines = text.splitlines()
+    start = lines.index("Atoms") + 2
+    rows = []
+    for line in lines[start:]:
+        if not line.strip():
+            break
+        v = line.split()
+        rows.append([float(v[1]), float(v[2]), float(v[4]), float(v[5]), float(v[6])])
+    return np.array(rows)
+
+
 @pytest.fixture(scope="session")
 def built() -> None:
     for exe in (LMP, BRIDGE):

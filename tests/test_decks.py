@@ -19,7 +19,7 @@ import re
 import numpy as np
 import pytest
 
-from conftest import INPUTS, run_lmp
+from conftest import INPUTS, read_specimen_atoms, run_lmp
 from unsatpost.grading import read_grading
 from unsatpost.readers import read_dump_custom
 
@@ -219,20 +219,6 @@ def test_t307_permanent_strain_stop(mr_run):
     h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
     eps0 = h[h[:, 2] > 0, 5][0]  # strain at the first sample of the first cycle (every 20 steps)
     assert c[-1, PERM_TOTAL] == pytest.approx(c[-1, EPERM] - eps0, abs=2e-5)
-
-
-def read_specimen_atoms(path):
-    """(type, diameter, x, y, z) from the Atoms section of a specimen.data
-    (atom style granular: id type diameter density x y z)."""
-    lines = path.read_text().splitlines()
-    start = lines.index("Atoms") + 2
-    rows = []
-    for line in lines[start:]:
-        if not line.strip():
-            break
-        v = line.split()
-        rows.append([float(v[1]), float(v[2]), float(v[4]), float(v[5]), float(v[6])])
-    return np.array(rows)
 
 
 def sphere_in_cylinder(r, rho, zc, R, z0, z1, n=400):

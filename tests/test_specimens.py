@@ -10,44 +10,29 @@ spheres' volume.
 """
 from __future__ import annotations
 
-import gzip
 import json
 import math
 
 import numpy as np
 
-from conftest import INPUTS
+from conftest import INPUTS, read_specimen_atoms
 
 SPECIMENS = INPUTS / "specimens"
 
 
-def _atoms(path):
-    """id, type, diameter, z of the Atoms section of a (gzipped) write_data file."""
-    with gzip.open(path, "rt") as f:
-        lines = f.read().splitlines()
-    start = lines.index("Atoms") + 2
-    rows = []
-    for line in lines[start:]:
-        if not line.strip():
-            break
-        v = line.split()
-        rows.append((int(v[0]), int(v[1]), float(v[2]), float(v[6])))
-    return np.array(rows)
-
-
 def test_paper_gap_20k_is_its_record():
     rec = json.loads((SPECIMENS / "paper_gap_20k.json").read_text())
-    a = _atoms(SPECIMENS / "paper_gap_20k.data.gz")
-    grains = a[a[:, 1] == 1]
+    a = read_specimen_atoms(SPECIMENS / "paper_gap_20k.data.gz")  # type, diameter, x, y, z
+    grains = a[a[:, 0] == 1]
     assert len(grains) == rec["particles"] == 19674
     # two classes: the paper_gap grading x 3 (0.974 mm, 5.60 mm) scaled by 1/3
-    d = np.unique(np.round(grains[:, 2], 9))
+    d = np.unique(np.round(grains[:, 1], 9))
     assert len(d) == 2 and np.allclose(d, [9.745998e-4 / 3, 5.600007e-3 / 3], rtol=1e-6)
-    vs = math.pi / 6 * (grains[:, 2] ** 3).sum()
+    vs = math.pi / 6 * (grains[:, 1] ** 3).sum()
     assert abs(vs / rec["solid_volume_m3"] - 1) < 1e-9  # the record's digits: 15 (LIGGGHTS' print)
-    bottom, top = a[a[:, 1] == 2], a[a[:, 1] == 3]
-    dp = bottom[:, 2].max()
-    h = (top[:, 3].mean() - 0.5 * dp) - (bottom[:, 3].mean() + 0.5 * dp)
+    bottom, top = a[a[:, 0] == 2], a[a[:, 0] == 3]
+    dp = bottom[:, 1].max()
+    h = (top[:, 4].mean() - 0.5 * dp) - (bottom[:, 4].mean() + 0.5 * dp)
     assert abs(h / rec["height_m"] - 1) < 1e-9
     e = math.pi * (0.5 * rec["diameter_m"]) ** 2 * h / vs - 1
     assert abs(e - rec["e"]) < 1e-6
