@@ -24,7 +24,7 @@ LMP_CPPFLAGS := -Isrc_ext -isystem $(GEN) -isystem $(LIGGGHTS_INC)
 export OMPI_ALLOW_RUN_AS_ROOT := 1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
 
-LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_water.cpp \
+LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_water.cpp src_ext/fix_unsat_bonds.cpp \
             src_ext/fix_membrane_flexible.cpp src_ext/fix_servo_haversine.cpp
 LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
 KTEST_SRC := $(wildcard tests/kernel/*.cpp)

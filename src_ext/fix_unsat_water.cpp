@@ -154,9 +154,9 @@ double FixUnsatWater::wet_at(double N) {
    of the trial passes are then cleared. */
 void FixUnsatWater::wet_to_target() {
   unsat::WaterState *s = state();
-  if (!(s->neck_ratio > 0.0))
+  if (!(s->params.neck_ratio > 0.0))
     error->all(FLERR, "fix unsat/water: keyword 'target_sr' needs fix property/global unsatNeckRatio (the largest N)");
-  const double nmax = s->neck_ratio, tol = 1e-4;
+  const double nmax = s->params.neck_ratio, tol = 1e-4;
   double lo = 0.0, flo = -target_sr_;  // Sr -> 0 as N -> 0
   double hi = nmax, fhi = wet_at(hi) - target_sr_;
   if (fhi < 0.0) {
@@ -238,7 +238,7 @@ void FixUnsatWater::compute_clusters() {
   for (size_t b = 0; b < s->bond_key.size(); ++b) {
     const std::vector<int64_t>::const_iterator it = std::lower_bound(cl.keys.begin(), cl.keys.end(), s->bond_key[b]);
     const bool found = it != cl.keys.end() && *it == s->bond_key[b];
-    s->bond_hist[b][unsat::H_CLUSTER] = found ? cl.id[it - cl.keys.begin()] : 0.0;
+    s->bond_hist[b]->cluster = found ? cl.id[it - cl.keys.begin()] : 0.0;
   }
 }
 

@@ -24,6 +24,7 @@
 #include "cohesion_model_capillary_unsat.h"
 #include "fix_membrane_flexible.h"
 #include "fix_servo_haversine.h"
+#include "fix_unsat_bonds.h"
 #include "fix_unsat_water.h"
 #include "unsat_register.h"
 
@@ -92,6 +93,7 @@ void register_granular_styles() {
 void register_fix_styles(LAMMPS *lmp) {
   std::map<std::string, FixCreatorT> *map = lmp->modify->*fix_map_member();
   (*map)["unsat/water"] = &fix_creator<FixUnsatWater>;
+  (*map)["unsat/bonds"] = &fix_creator<FixUnsatBonds>;
   (*map)["membrane/flexible"] = &fix_creator<FixMembraneFlexible>;
   (*map)["servo/haversine"] = &fix_creator<FixServoHaversine>;
 }
@@ -127,6 +129,7 @@ void print_styles(FILE *out) {
                "    rolling_friction off|epsd2|cdt (hertz + history)\n"
                "* Fix styles:\n"
                "  unsat/water            wetting and water budget (bridges, particles, Sr)\n"
+               "  unsat/bonds            the wet bonds, stored with their atoms (internal: made by capillary/unsat)\n"
                "  membrane/flexible      membrane of balls holding a confining pressure\n"
                "  servo/haversine        stress-controlled platen: T307 haversine pulses, Mr per cycle\n\n");
 }

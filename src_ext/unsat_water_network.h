@@ -52,52 +52,23 @@ inline bool bulk_triangle(const double *xa, const double *xb, const double *xc, 
          caps_overlap(ca, cb, alpha_ca, alpha_cb);
 }
 
-/** A particle's wet bonds: count, then (partner tag, half-filling angle on
- *  this particle [rad], neck radius [m]) triples sorted by tag, stored in one
- *  row of doubles (tags are exact in a double up to 2^53). */
-struct BondRow {
-  static constexpr int STRIDE = 3;
-  double *row;
-  int count() const { return static_cast<int>(row[0]); }
-  double tag(int k) const { return row[1 + STRIDE * k]; }
-  double alpha(int k) const { return row[2 + STRIDE * k]; }
-  double neck(int k) const { return row[3 + STRIDE * k]; }
-  /** index of partner tag t, or -1 (binary search) */
-  int find(double t) const {
-    int lo = 0, hi = count() - 1;
-    while (lo <= hi) {
-      const int mid = (lo + hi) / 2;
-      const double m = tag(mid);
-      if (m == t) return mid;
-      if (m < t) lo = mid + 1; else hi = mid - 1;
-    }
-    return -1;
-  }
-  /** append; returns false when the row is full */
-  bool add(double t, double a, double y, int capacity) {
-    const int n = count();
-    if (n >= capacity) return false;
-    row[1 + STRIDE * n] = t;
-    row[2 + STRIDE * n] = a;
-    row[3 + STRIDE * n] = y;
-    row[0] = n + 1;
-    return true;
-  }
-  /** insertion sort by tag (rows are short) */
-  void sort() {
-    const int n = count();
-    for (int k = 1; k < n; ++k) {
-      double e[STRIDE];
-      for (int c = 0; c < STRIDE; ++c) e[c] = row[1 + STRIDE * k + c];
-      int m = k - 1;
-      while (m >= 0 && tag(m) > e[0]) {
-        for (int c = 0; c < STRIDE; ++c) row[1 + STRIDE * (m + 1) + c] = row[1 + STRIDE * m + c];
-        --m;
-      }
-      for (int c = 0; c < STRIDE; ++c) row[1 + STRIDE * (m + 1) + c] = e[c];
-    }
-  }
+/** One end of a wet bond as a particle sees it: the partner's tag, the
+ *  half-filling angle on this particle [rad], the neck radius [m] and the
+ *  bridge volume [m^3].  A particle's ends are kept sorted by tag. */
+struct WetEnd {
+  double tag, alpha, neck, volume;
 };
+
+/** Index of partner tag t among n ends sorted by tag, or -1 (binary search). */
+inline int find_end(const WetEnd *e, int n, double t) {
+  int lo = 0, hi = n - 1;
+  while (lo <= hi) {
+    const int mid = (lo + hi) / 2;
+    if (e[mid].tag == t) return mid;
+    if (e[mid].tag < t) lo = mid + 1; else hi = mid - 1;
+  }
+  return -1;
+}
 
 /** Key of the bond between two particle tags, independent of their order. */
 inline int64_t bond_key(int64_t ta, int64_t tb) {

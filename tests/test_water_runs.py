@@ -2,12 +2,10 @@
 
 LIGGGHTS 3.8 recreates its neighbour lists at every run's init once
 'neigh_modify one/page' was used (Neighbor::init compares the sizes with
-old_pgsize/old_oneatom, which only neigh_modify sets), and the pair
-history in them -- every bridge with its water -- was dropped before the
-contact-history fix could save it.  Found on the Mr deck (its large 'one'
-for wide gradings): Sr 10 % at the wetting 'run 0', 0 in the next run, no
-rupture.  fix unsat/water now records the sizes as current at setup, and
-stops a run whose water changed since the previous one.
+old_pgsize/old_oneatom, which only neigh_modify sets), and drops the pair
+history in them.  The wet bonds live with their atoms (fix unsat/bonds),
+not in that history, so the water survives; fix unsat/water still stops a
+run whose water changed between two runs.
 """
 from __future__ import annotations
 
@@ -37,10 +35,17 @@ def test_water_kept_across_runs_after_neigh_modify(tmp_path):
         assert np.all(np.abs(blk[:, 2] / wet[2] - 1) < 1e-15) and np.all(np.abs(blk[:, 3]) < 1e-15)
 
 
-def test_history_dropped_between_runs_is_an_error(tmp_path):
-    """page = 2: one/page changed after the wetting; LIGGGHTS really drops
-    the pair history, and fix unsat/water stops the run naming the cause."""
-    proc = run_lmp(DECK, tmp_path, np_ranks=0, variables={"page": 2}, check=False)
-    assert proc.returncode != 0 and "WATER_RUNS_DONE" not in proc.stdout
-    assert "ERROR: fix unsat/water: the total water changed" in proc.stdout
-    assert "neigh_modify one/page" in proc.stdout
+def test_water_kept_when_neighbour_lists_change_after_wetting(tmp_path):
+    """page = 2: one/page changed after the wetting, so LIGGGHTS rebuilds
+    its neighbour lists and drops the pair history between the runs.  The
+    bonds are not in it (fix unsat/bonds keeps them with their atoms): the
+    bridges and the water of the wetting run 0 are still there in both
+    later runs (bridge count exactly, water to 1e-15), drift 0."""
+    proc = run_lmp(DECK, tmp_path, np_ranks=0, variables={"page": 2})
+    assert "WATER_RUNS_DONE" in proc.stdout
+    b = blocks(tmp_path)
+    wet = b[0][-1]
+    assert wet[1] > 100 and wet[2] > 0
+    for blk in b[1:]:
+        np.testing.assert_array_equal(blk[:, 1], wet[1])
+        assert np.all(np.abs(blk[:, 2] / wet[2] - 1) < 1e-15) and np.all(np.abs(blk[:, 3]) < 1e-15)

@@ -30,22 +30,15 @@ TEST(Network, BulkTriangle) {
   EXPECT_FALSE(bulk_triangle(a, b, c, 31 * d, 31 * d, 31 * d, 31 * d, 29 * d, 30 * d));
 }
 
-TEST(Network, BondRowSortFind) {
-  std::vector<double> buf(1 + BondRow::STRIDE * 4, 0.0);
-  BondRow r{buf.data()};
-  EXPECT_TRUE(r.add(7, 0.7, 7e-4, 4));
-  EXPECT_TRUE(r.add(3, 0.3, 3e-4, 4));
-  EXPECT_TRUE(r.add(9, 0.9, 9e-4, 4));
-  EXPECT_TRUE(r.add(5, 0.5, 5e-4, 4));
-  EXPECT_FALSE(r.add(1, 0.1, 1e-4, 4));  // full
-  r.sort();
-  EXPECT_EQ(r.count(), 4);
-  EXPECT_EQ(r.tag(0), 3);
-  EXPECT_EQ(r.tag(3), 9);
-  EXPECT_EQ(r.find(5), 1);
-  EXPECT_DOUBLE_EQ(r.alpha(r.find(7)), 0.7);
-  EXPECT_DOUBLE_EQ(r.neck(r.find(9)), 9e-4);
-  EXPECT_EQ(r.find(4), -1);
+TEST(Network, FindEnd) {
+  const std::vector<WetEnd> e = {{3, 0.3, 3e-4, 1}, {5, 0.5, 5e-4, 2}, {7, 0.7, 7e-4, 3}, {9, 0.9, 9e-4, 4}};
+  EXPECT_EQ(find_end(e.data(), 4, 3), 0);
+  EXPECT_EQ(find_end(e.data(), 4, 9), 3);
+  EXPECT_EQ(find_end(e.data(), 4, 5), 1);
+  EXPECT_DOUBLE_EQ(e[find_end(e.data(), 4, 7)].alpha, 0.7);
+  EXPECT_EQ(find_end(e.data(), 4, 4), -1);
+  EXPECT_EQ(find_end(e.data(), 4, 10), -1);
+  EXPECT_EQ(find_end(e.data(), 0, 3), -1);
 }
 
 // Clusters: triangles sharing a bond join; numbering by smallest bond key,

@@ -1,0 +1,96 @@
+/* LIGGGHTS-Unsat -- fix unsat/bonds: the wet bonds, stored with their atoms
+ *
+ * Internal fix, created by cohesion model capillary/unsat (ID unsat_bonds);
+ * a deck never names it.  Each wet bond (unsat::Bond: partner tag plus a
+ * typed unsat::BondHistory, unsat_bond.h) lives with its owner, the atom of
+ * the smaller tag, and moves with it: exchange between ranks, sorting,
+ * restart files (grow_arrays / copy_arrays / pack_exchange /
+ * unpack_exchange / pack_restart / unpack_restart, as LIGGGHTS' own
+ * per-atom fixes do).  Bonds therefore outlive the neighbour lists: the
+ * granular pair style keeps its ordinary range, and a stretched bridge is
+ * followed through its partner's ghost copy (the ghost cutoff reaches the
+ * bond range; cohesion model capillary/unsat sets comm's cutghostuser).
+ *
+ * Two communications per pass, both driven by the cohesion model:
+ *  - forward, variable size: each atom's row of owned wet bonds (partner,
+ *    half-filling angles, neck, volume) to its ghost copies, for the
+ *    bulk/meniscus classification and the water counted once;
+ *  - reverse, fixed size: what the owner's bonds did to a ghost partner
+ *    (capillary force, water to or from its film, pending marks, half of
+ *    each bridge's water) back to the partner's owner.
+ * GPL-2.0-or-later, like LIGGGHTS.
+ */
+#ifdef FIX_CLASS
+FixStyle(unsat/bonds,FixUnsatBonds)
+#else
+
+#ifndef LMP_FIX_UNSAT_BONDS_H
+#define LMP_FIX_UNSAT_BONDS_H
+
+#include <vector>
+
+#include "fix.h"
+#include "unsat_bond.h"
+
+namespace LAMMPS_NS {
+
+class FixUnsatBonds : public Fix {
+ public:
+  /** Columns of the reverse communication (per atom). */
+  enum Acc { ACC_FX = 0, ACC_FY, ACC_FZ, ACC_WATER, ACC_MARKS, ACC_SHARE, ACC_COUNT };
+  /** One entry of a row: an owned wet bond, as its ghost copies see it. */
+  enum Row { ROW_PARTNER = 0, ROW_ALPHA_A, ROW_ALPHA_B, ROW_NECK, ROW_VOLUME, ROW_COUNT };
+
+  FixUnsatBonds(class LAMMPS *, int, char **);
+  ~FixUnsatBonds();
+  int setmask() { return 0; }
+  void init();
+  double memory_usage();
+
+  void grow_arrays(int);
+  void copy_arrays(int, int, int);
+  void set_arrays(int);
+  int pack_exchange(int, double *);
+  int unpack_exchange(int, double *);
+  int pack_restart(int, double *);
+  void unpack_restart(int, int);
+  int size_restart(int);
+  int maxsize_restart();
+
+  int pack_comm(int, int *, double *, int, int *);
+  void unpack_comm(int, int, double *);
+  int pack_reverse_comm(int, int, double *);
+  void unpack_reverse_comm(int, int *, double *);
+
+  /** The bonds owned by local atom i. */
+  std::vector<unsat::Bond> &bonds(int i) { return bonds_[i]; }
+  /** Index of the bond of atom i with partner tag t, or -1. */
+  int find(int i, int64_t t) const;
+  void set_max_bonds(int m);
+  int max_bonds() const { return max_bonds_; }
+
+  /** Rows: filled for the local atoms from their bonds, then sent to the
+   *  ghosts (forward_rows).  row(i) points at row_size(i) entries of
+   *  ROW_COUNT doubles. */
+  void forward_rows();
+  const double *row(int i) const { return &row_data_[row_off_[i]]; }
+  int row_size(int i) const { return row_n_[i]; }
+
+  /** Per-atom accumulators for local and ghost atoms, zeroed by clear_acc;
+   *  reverse_acc() adds the ghosts' values to their owners. */
+  void clear_acc();
+  double *acc(int i) { return &acc_[static_cast<size_t>(i) * ACC_COUNT]; }
+  void reverse_acc();
+
+ private:
+  std::vector<std::vector<unsat::Bond>> bonds_;  // per local atom (nmax slots)
+  int max_bonds_ = 32;
+  std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
+  std::vector<double> row_data_;
+  std::vector<double> acc_;           // nmax x ACC_COUNT
+};
+
+}  // namespace LAMMPS_NS
+
+#endif
+#endif

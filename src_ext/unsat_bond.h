@@ -1,0 +1,287 @@
+/* LIGGGHTS-Unsat -- the wet bond: its state and its state machine.
+ *
+ * Pure C++, no LIGGGHTS dependency (tested alone in tests/kernel).  A wet
+ * bond is one pair of particles that holds (or is about to hold) a liquid
+ * bridge.  Its state is a BondHistory, stored with the particle of the
+ * smaller tag (the bond's owner, fix unsat/bonds); the LIGGGHTS adapter
+ * (cohesion model capillary/unsat) finds the partner, computes the gap and
+ * calls the functions below, which are the whole life of a bond:
+ *
+ *   wet_bond       [P] Sec. 2.2 step 1: the bridge of a wetting pass
+ *   follow_bond    [P] Sec. 2.2 step 4, Fig. 3: constant volume, neck
+ *                  re-solved by secant (between solves: the line through
+ *                  the last two, unsat::BridgeLine), rupture to the films
+ *   form_from_films a new bridge from the particles' films at a new contact
+ *   bond_force     [P] Sec. 2.2 step 3: gorge force (meniscus water) or the
+ *                  boundary method [H74] (bulk water)
+ *
+ * Conventions: the owner is particle "a" (smaller tag), its partner "b".
+ * The kernel's sphere 1 is the larger particle, ties broken by the owner
+ * (owner_is_1 = R_a >= R_b), so the result never depends on which rank or
+ * which atom index sees the bond.  SI units (m, m^3, Pa, N, rad).
+ * Sources as in unsat_bridge.h; the choices are in docs/model.md.
+ * GPL-2.0-or-later, like LIGGGHTS.
+ */
+#ifndef LIGGGHTS_UNSAT_BOND_H
+#define LIGGGHTS_UNSAT_BOND_H
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+#include <type_traits>
+
+#include "unsat_bridge.h"
+
+namespace unsat {
+
+/** Life of a bond. */
+enum BondState : int { BOND_NONE = 0, BOND_BRIDGE = 1, BOND_PENDING = 2, BOND_SATURATED = 3 };
+
+/** Water type of a wet bond after classification. */
+enum WaterType : int { WATER_MENISCUS = 1, WATER_BULK = 2 };
+
+/** Model parameters: read once (cohesion model capillary/unsat), validated
+ *  once (validate_params), shared by the pair style and the fixes. */
+struct BondParams {
+  Liquid liquid;               // surface tension [N/m], contact angle [rad]
+  double neck_ratio = 0.0;     // N = Y_b / R2 at wetting [-] (0: volume mode)
+  double bridge_volume = 0.0;  // V at wetting [m^3] (0: neck-ratio mode)
+  double formation_gap = 0.0;  // surface gap below which wetting forms a bridge [m]
+  bool rupture_lian = true;    // rupture at Lian et al.'s gap [L93] eq. 24 (default) or the toroidal limit
+  double resolve_gap = 2e-5;   // the line stands in for a solve while |h - h0| <= this * neck [-]
+  bool bulk = true;            // classify bulk water (off: all meniscus)
+  int max_bonds = 32;          // wet bonds a particle may hold [-]
+  double range_factor = 1.0;   // bond range: a bridge ruptures at the latest at
+                               // (range_factor - 1) (R1 + R2) / kRangeMargin [-]
+};
+
+/** Bond range / largest rupture gap [-]: the margin between the gap at
+ *  which every bridge has ruptured and the range the partners are kept at. */
+constexpr double kRangeMargin = 1.05;
+
+/** An empty string if p is valid, else the message naming the keyword and
+ *  what it expects (the adapter passes it to LIGGGHTS' error->all). */
+inline std::string validate_params(const BondParams &p, double theta_deg) {
+  char msg[320];
+  auto bad = [&](const char *key, const char *expected, double got) {
+    snprintf(msg, sizeof msg, "%s expects %s, got %g", key, expected, got);
+    return std::string(msg);
+  };
+  if (!(p.liquid.gamma > 0.0))
+    return bad("unsatSurfaceTension", "a surface tension > 0 in N/m (water at 20 C: 0.0728)", p.liquid.gamma);
+  if (!(theta_deg >= 0.0 && theta_deg < 90.0))
+    return bad("unsatContactAngle", "a contact angle in degrees, 0 <= theta < 90", theta_deg);
+  if ((p.neck_ratio != 0.0) == (p.bridge_volume != 0.0))
+    return "define exactly one of fix property/global unsatNeckRatio (neck radius / smaller radius, 0 < N < 1) "
+           "or unsatBridgeVolume (water volume per bridge, m^3)";
+  if (p.neck_ratio != 0.0 && !(p.neck_ratio > 0.0 && p.neck_ratio < 1.0))
+    return bad("unsatNeckRatio", "a neck ratio N with 0 < N < 1", p.neck_ratio);
+  if (p.bridge_volume != 0.0 && !(p.bridge_volume > 0.0))
+    return bad("unsatBridgeVolume", "a bridge water volume > 0 in m^3", p.bridge_volume);
+  if (!(p.formation_gap >= 0.0)) return bad("unsatFormationGap", "a surface gap >= 0 in m", p.formation_gap);
+  if (!(p.resolve_gap >= 0.0 && p.resolve_gap <= 1e-2))
+    return bad("resolve_gap", "a gap change per neck radius 0 <= g <= 0.01 (0: solve every step; default 2e-5)",
+               p.resolve_gap);
+  if (!(p.max_bonds >= 4 && p.max_bonds <= 1000))
+    return bad("unsatMaxBondsPerParticle", "a whole number of wet bonds per particle from 4 to 1000", p.max_bonds);
+  return std::string();
+}
+
+/** The state of one wet bond.  Trivially copyable and a whole number of
+ *  doubles, so that it moves through LIGGGHTS' double buffers (exchange,
+ *  restart) as its bytes. */
+struct BondHistory {
+  double volume = 0.0;   // bridge water [m^3], constant from formation to rupture
+  int32_t state = BOND_NONE;
+  int32_t type = WATER_MENISCUS;  // of the last classification
+  int64_t pstep = 0;     // step at which a pending bond was marked
+  int64_t pass = -1;     // pass that made the bond (it is not advanced again in it)
+  double cluster = 0.0;  // bulk cluster id (0: none, or not computed this step)
+  double force = 0.0;    // capillary force applied, attractive [N]
+  Bridge now;            // the bridge this step (sphere 1: the larger; ties: the owner)
+  BridgeLine line;       // the line through the last exact solve(s)
+  int64_t line_ok = 0;   // 1: the line may stand in for a solve
+  int64_t owner_is_1 = 1;  // the owner is the kernel's sphere 1
+  double alpha_a() const { return owner_is_1 ? now.alpha1 : now.alpha2; }  // on the owner [rad]
+  double alpha_b() const { return owner_is_1 ? now.alpha2 : now.alpha1; }  // on the partner [rad]
+  double f_boundary() const { return 0.5 * (now.force_boundary1 + now.force_boundary2); }  // [H74], mean [N]
+  bool wet() const { return state == BOND_BRIDGE || state == BOND_SATURATED; }
+};
+
+/** A bond as stored with its owner: the partner's tag and the state. */
+struct Bond {
+  int64_t partner = 0;
+  BondHistory h;
+};
+static_assert(std::is_trivially_copyable<Bond>::value, "a Bond is copied as bytes");
+static_assert(sizeof(Bond) % sizeof(double) == 0, "a Bond packs into whole doubles");
+constexpr int kBondDoubles = static_cast<int>(sizeof(Bond) / sizeof(double));
+
+/** The geometry of one bond this step: radii of owner and partner [m],
+ *  surface gap [m]. */
+struct BondGeometry {
+  double Ra, Rb, h;
+  bool owner_is_1() const { return Ra >= Rb; }
+  double R1() const { return owner_is_1() ? Ra : Rb; }
+  double R2() const { return owner_is_1() ? Rb : Ra; }
+};
+
+/** What one step did to a bond, for the adapter and the tallies. */
+struct BondStep {
+  int solves = 0, iterations = 0;  // exact neck solves and their volume evaluations
+  bool on_line = false;            // followed the line, no solve
+  bool ruptured = false, formed = false;
+  double water_a = 0.0, water_b = 0.0;  // water given to (+) or taken from (-) the films [m^3]
+};
+
+namespace detail {
+
+inline Bridge solve_counted(const BondGeometry &g, double V, double y_guess, const Liquid &L, BondStep &st) {
+  const NeckSolve ns = neck_from_volume(g.R1(), g.R2(), g.h, V, L, y_guess);
+  st.solves += 1;
+  st.iterations += ns.iterations;
+  return ns.bridge;
+}
+
+/** Store an exact or line bridge in the bond; an exact one ("fresh") also
+ *  renews the line: through the previous solve if the bond kept its state
+ *  and both solves lie within 4 resolve_gap necks, else a flat start. */
+inline void record(BondHistory &b, const Bridge &br, bool fresh, int entry_state, const BondGeometry &g,
+                   const BondParams &p) {
+  b.now = br;
+  b.owner_is_1 = g.owner_is_1() ? 1 : 0;
+  b.pstep = 0;
+  if (!(fresh && p.resolve_gap > 0.0)) return;
+  const double y0 = b.line.b0.neck, h0 = b.line.h0;
+  if (y0 > 0.0 && b.state == entry_state && g.h != h0) {
+    b.line = bridge_line(h0, b.line.b0, g.h, br);
+    b.line_ok = line_reaches(g.h, h0, 4.0 * p.resolve_gap * y0) ? 1 : 0;
+  } else {
+    b.line = BridgeLine();
+    b.line.h0 = g.h;
+    b.line.b0 = br;
+    b.line_ok = 0;
+  }
+}
+
+/** Existence after a solve or the line: bridge, saturated, or none. */
+inline int state_of(const Bridge &br) {
+  if (br.exists()) return BOND_BRIDGE;
+  if (br.reason == NoBridge::VolumeTooLarge && br.neck > 0.0) return BOND_SATURATED;
+  return BOND_NONE;
+}
+
+}  // namespace detail
+
+/** The largest gap a bond may reach before it ruptures at the bond range
+ *  (the safety net behind the physical rupture rule) [m]. */
+inline double range_gap(const BondGeometry &g, const BondParams &p) {
+  return (p.range_factor - 1.0) * (g.Ra + g.Rb) / kRangeMargin;
+}
+
+/** [P] Sec. 2.2 step 1: wet a pair at gap g.h (<= the formation gap): the
+ *  bridge whose neck is N R2 (neck_ratio N) or whose volume is the given
+ *  one.  Returns false (b untouched) if no bridge exists there. */
+inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const BondParams &p, int64_t pass,
+                     BondStep &st) {
+  const Bridge br = p.neck_ratio > 0.0 ? bridge_from_neck_ratio(g.R1(), g.R2(), g.h, N, p.liquid)
+                                       : detail::solve_counted(g, p.bridge_volume, 0.0, p.liquid, st);
+  if (!br.exists()) return false;
+  b = BondHistory();
+  b.volume = br.volume;
+  b.pass = pass;
+  detail::record(b, br, true, BOND_NONE, g, p);
+  b.state = BOND_BRIDGE;
+  return true;
+}
+
+/** Water of a ruptured bridge to the films, in proportion to the particles'
+ *  surface areas R^2 (docs/model.md, "Rupture"). */
+inline void rupture_to_films(BondHistory &b, const BondGeometry &g, BondStep &st) {
+  const double ra2 = g.Ra * g.Ra, rb2 = g.Rb * g.Rb;
+  st.water_a = b.volume * ra2 / (ra2 + rb2);
+  st.water_b = b.volume - st.water_a;
+  st.ruptured = true;
+  b = BondHistory();
+}
+
+/** [P] Sec. 2.2 step 4 / Fig. 3: a wet bond at its new gap, at constant
+ *  volume.  The bridge breaks beyond Lian's gap (rupture_lian) or where no
+ *  neck gives its volume (the toroidal limit), and at the latest at the
+ *  bond range; its water then goes to the films (st.water_a, water_b). */
+inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams &p, BondStep &st) {
+  const int entry = b.state;
+  const double V = b.volume;
+  Bridge br;  // "no bridge" unless found below
+  bool fresh = false;
+  if (!(p.rupture_lian && g.h > rupture_gap_lian(V, p.liquid)) && !(g.h > range_gap(g, p))) {
+    const double y0 = b.line.b0.neck, h0 = b.line.h0;
+    if (b.line_ok && line_reaches(g.h, h0, p.resolve_gap * y0)) {
+      br = bridge_on_line(b.line, g.h);
+      st.on_line = true;
+    } else {
+      // warm start: the line's neck at h (the last two solves), else the last neck
+      const double yl = y0 + (g.h - h0) * b.line.d_neck;
+      br = detail::solve_counted(g, V, y0 > 0.0 && yl > 0.0 ? yl : b.now.neck, p.liquid, st);
+      fresh = true;
+    }
+  }
+  const int s = detail::state_of(br);
+  if (s == BOND_NONE) {
+    rupture_to_films(b, g, st);
+    return;
+  }
+  b.state = s;
+  detail::record(b, br, fresh, entry, g, p);
+}
+
+/** The particles' films at the start of the pass [m^3] and the number of
+ *  pending bonds marked on each at the step the bond was marked. */
+struct Films {
+  double w_a, w_b;
+  double n_a, n_b;
+};
+
+/** A pending bond (marked at a new contact in the previous step) forms from
+ *  the films: each particle gives an equal share of its film to each bond
+ *  marked on it then, capped so that the bridge ruptures inside the bond
+ *  range (docs/model.md, "New bridges").  No bridge possible: the bond is
+ *  dropped and the water stays on the particles. */
+inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &f, const BondParams &p,
+                            BondStep &st) {
+  double take_a = f.w_a / f.n_a, take_b = f.w_b / f.n_b;
+  double V = take_a + take_b;
+  const double hcap = range_gap(g, p);  // rupture must come before this gap
+  const double vcap = p.rupture_lian ? std::pow(hcap / (1.0 + 0.5 * p.liquid.theta), 3)
+                                     : min_volume_at_gap(g.R1(), g.R2(), hcap, p.liquid);
+  if (V > vcap) {
+    const double s = vcap / V;
+    take_a *= s;
+    take_b *= s;
+    V = take_a + take_b;
+  }
+  b = BondHistory();
+  if (!(V > 0.0)) return;
+  const Bridge nb = detail::solve_counted(g, V, 0.0, p.liquid, st);
+  const int s = detail::state_of(nb);
+  if (s == BOND_NONE) return;
+  st.water_a = -take_a;
+  st.water_b = -take_b;
+  st.formed = true;
+  b.volume = V;
+  detail::record(b, nb, true, BOND_NONE, g, p);
+  b.state = s;
+}
+
+/** [P] Sec. 2.2 step 3: the capillary force of a wet bond, attractive [N]:
+ *  the gorge force for meniscus water, the boundary method [H74] (mean of
+ *  the two contact lines, floored at zero: unsat::bulk_water_force) for
+ *  bulk water. */
+inline double bond_force(const BondHistory &b, bool bulk) {
+  return bulk ? bulk_water_force(b.f_boundary()) : b.now.force_gorge;
+}
+
+}  // namespace unsat
+
+#endif  // LIGGGHTS_UNSAT_BOND_H

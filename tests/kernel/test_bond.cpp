@@ -1,0 +1,255 @@
+// Unit tests of the wet bond's state machine (src_ext/unsat_bond.h), with no
+// LIGGGHTS dependency.  The references are the bridge kernel's own exact
+// functions (unsat_bridge.h, tested against independent numbers in
+// test_bridge.cpp) and closed forms (Lian et al. 1993 rupture gap, the
+// R^2 split of docs/model.md); tolerances are stated at each test.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "unsat_bond.h"
+
+using namespace unsat;
+
+namespace {
+
+BondParams params(bool lian = true) {
+  BondParams p;
+  p.liquid = make_liquid(0.0728, deg2rad(10.0));
+  p.neck_ratio = 0.5;
+  p.formation_gap = 2e-5;
+  p.rupture_lian = lian;
+  p.range_factor = 3.0;  // wide: the physical rule decides
+  return p;
+}
+
+// a bond wetted at gap h0 between radii Ra (owner) and Rb
+BondHistory wetted(const BondParams &p, double Ra, double Rb, double h0) {
+  BondHistory b;
+  BondStep st;
+  EXPECT_TRUE(wet_bond(b, BondGeometry{Ra, Rb, h0}, p.neck_ratio, p, 1, st));
+  return b;
+}
+
+}  // namespace
+
+// Every parameter is checked in one place, and the message names the keyword.
+TEST(Bond, ValidateParamsNamesKeyword) {
+  BondParams p = params();
+  EXPECT_EQ(validate_params(p, 10.0), "");
+  struct Case {
+    const char *key;
+    std::function<void(BondParams &, double &)> set;
+  };
+  const std::vector<Case> cases = {
+      {"unsatSurfaceTension", [](BondParams &q, double &) { q.liquid.gamma = 0.0; }},
+      {"unsatContactAngle", [](BondParams &, double &t) { t = 90.0; }},
+      {"unsatNeckRatio", [](BondParams &q, double &) { q.neck_ratio = 1.2; }},
+      {"exactly one", [](BondParams &q, double &) { q.bridge_volume = 1e-12; }},
+      {"unsatBridgeVolume", [](BondParams &q, double &) { q.neck_ratio = 0.0; q.bridge_volume = -1.0; }},
+      {"unsatFormationGap", [](BondParams &q, double &) { q.formation_gap = -1e-6; }},
+      {"resolve_gap", [](BondParams &q, double &) { q.resolve_gap = 0.5; }},
+      {"unsatMaxBondsPerParticle", [](BondParams &q, double &) { q.max_bonds = 2; }},
+  };
+  for (const Case &c : cases) {
+    BondParams q = params();
+    double theta = 10.0;
+    c.set(q, theta);
+    const std::string m = validate_params(q, theta);
+    EXPECT_NE(m.find(c.key), std::string::npos) << c.key << ": " << m;
+  }
+}
+
+// A Bond moves through LIGGGHTS' double buffers as its bytes.
+TEST(Bond, PacksIntoDoubles) {
+  const BondParams p = params();
+  Bond b;
+  b.partner = 123456789;
+  b.h = wetted(p, 1e-3, 0.7e-3, 1e-5);
+  std::vector<double> buf(kBondDoubles);
+  std::memcpy(buf.data(), &b, sizeof(Bond));
+  Bond c;
+  std::memcpy(static_cast<void *>(&c), buf.data(), sizeof(Bond));
+  EXPECT_EQ(c.partner, b.partner);
+  EXPECT_EQ(c.h.volume, b.h.volume);
+  EXPECT_EQ(c.h.now.neck, b.h.now.neck);
+  EXPECT_EQ(c.h.state, BOND_BRIDGE);
+  EXPECT_TRUE(c.h.now.exists());
+}
+
+// [P] step 1: the bond's volume is the kernel's for Y_b = N R2 at the wetting
+// gap (exact: the same function), and the owner's half-filling angle is the
+// kernel's on the owner's sphere, whichever sphere is the larger.
+TEST(Bond, WetBondIsTheKernelsBridge) {
+  const BondParams p = params();
+  for (const bool owner_larger : {true, false}) {
+    const double Ra = owner_larger ? 1e-3 : 0.6e-3, Rb = owner_larger ? 0.6e-3 : 1e-3, h = 1e-5;
+    const BondHistory b = wetted(p, Ra, Rb, h);
+    const Bridge ref = bridge_from_neck_ratio(1e-3, 0.6e-3, h, 0.5, p.liquid);
+    EXPECT_EQ(b.volume, ref.volume);
+    EXPECT_EQ(b.alpha_a(), owner_larger ? ref.alpha1 : ref.alpha2);
+    EXPECT_EQ(b.alpha_b(), owner_larger ? ref.alpha2 : ref.alpha1);
+    EXPECT_EQ(b.now.force_gorge, ref.force_gorge);
+  }
+  // beyond the existence of a bridge at that neck: no bond
+  BondHistory b;
+  BondStep st;
+  EXPECT_FALSE(wet_bond(b, BondGeometry{1e-3, 1e-3, -0.9e-3}, 0.1, params(), 1, st));
+}
+
+// [P] step 4: at each new gap the bond keeps its volume; the bridge it
+// carries is the exact solve at that gap to the secant's tolerance (1e-9 of
+// the neck: the solve converges to 1e-12), or, on its line, within 1e-6 of
+// the gorge force (the line's error at resolve_gap 2e-5 is below 3e-8,
+// test_bridge.cpp LineBetweenSolvesIsSecondOrder).
+TEST(Bond, FollowKeepsVolume) {
+  const BondParams p = params();
+  const double Ra = 0.8e-3, Rb = 1e-3;
+  BondHistory b = wetted(p, Ra, Rb, 5e-6);
+  const double V = b.volume;
+  int lines = 0, solves = 0;
+  for (int k = 1; k <= 400; ++k) {
+    const double h = 5e-6 + 2e-9 * k;  // pulled apart, 2 nm per step (the line's reach: 2e-5 necks, 5 nm)
+    BondStep st;
+    follow_bond(b, BondGeometry{Ra, Rb, h}, p, st);
+    ASSERT_TRUE(b.wet()) << "h " << h;
+    EXPECT_EQ(b.volume, V);
+    const NeckSolve ex = neck_from_volume(1e-3, 0.8e-3, h, V, p.liquid);
+    ASSERT_TRUE(ex.bridge.exists());
+    EXPECT_NEAR(b.now.force_gorge, ex.bridge.force_gorge, 1e-6 * ex.bridge.force_gorge);
+    if (st.on_line) ++lines;
+    else {
+      ++solves;
+      EXPECT_NEAR(b.now.neck, ex.bridge.neck, 1e-9 * ex.bridge.neck);
+    }
+  }
+  EXPECT_GT(solves, 0);
+  EXPECT_GT(lines, 0);  // the line stood in for some steps
+}
+
+// Rupture (default): at Lian et al.'s gap (1 + theta/2) V^(1/3) [L93] eq. 24,
+// within one step of 1e-7 m; the water goes to the films in proportion to
+// R^2 (docs/model.md), summing to V exactly (to round-off, 1e-15).
+TEST(Bond, RupturesAtLianGapToFilms) {
+  const BondParams p = params(true);
+  const double Ra = 1e-3, Rb = 0.5e-3;
+  BondHistory b = wetted(p, Ra, Rb, 0.0);
+  const double V = b.volume, hl = rupture_gap_lian(V, p.liquid);
+  double h = 0.0, wa = 0, wb = 0;
+  BondStep st;
+  while (!st.ruptured) {
+    h += 1e-7;
+    st = BondStep();
+    follow_bond(b, BondGeometry{Ra, Rb, h}, p, st);
+    wa = st.water_a;
+    wb = st.water_b;
+    ASSERT_LT(h, 2 * hl);
+  }
+  EXPECT_GT(h, hl);
+  EXPECT_LE(h - 1e-7, hl);
+  EXPECT_EQ(b.state, BOND_NONE);
+  EXPECT_NEAR(wa + wb, V, 1e-15 * V);
+  EXPECT_NEAR(wa / wb, (Ra * Ra) / (Rb * Rb), 1e-12);
+}
+
+// Rupture with rupture_lian off: at the toroidal existence limit
+// (unsat::rupture_gap, bisection to 1e-9 of the gap), within one step.
+TEST(Bond, RupturesAtToroidalLimitWhenAsked) {
+  const BondParams p = params(false);
+  const double Ra = 1e-3, Rb = 1e-3;
+  BondHistory b = wetted(p, Ra, Rb, 0.0);
+  const double hr = rupture_gap(Ra, Rb, b.volume, p.liquid, 1e-9);
+  EXPECT_GT(hr, rupture_gap_lian(b.volume, p.liquid));  // the toroid outlives Lian's gap
+  BondStep st;
+  follow_bond(b, BondGeometry{Ra, Rb, 0.999 * hr}, p, st);
+  EXPECT_TRUE(b.wet());
+  follow_bond(b, BondGeometry{Ra, Rb, 1.001 * hr}, p, st);
+  EXPECT_TRUE(st.ruptured);
+}
+
+// The bond range is the safety net: a bridge ruptures there even where its
+// own rule would keep it.
+TEST(Bond, RupturesAtTheBondRange) {
+  BondParams p = params(false);
+  p.range_factor = 1.01;
+  const double R = 1e-3;
+  BondHistory b = wetted(p, R, R, 0.0);
+  const double hcap = range_gap(BondGeometry{R, R, 0.0}, p);
+  EXPECT_NEAR(hcap, 0.01 * 2 * R / kRangeMargin, 1e-18);
+  BondStep st;
+  follow_bond(b, BondGeometry{R, R, 0.99 * hcap}, p, st);
+  EXPECT_TRUE(b.wet());
+  follow_bond(b, BondGeometry{R, R, 1.01 * hcap}, p, st);
+  EXPECT_TRUE(st.ruptured);
+}
+
+// New bridge from films: each particle gives w / n (its film over its
+// pending bonds); the volume is capped so that the bridge ruptures inside the
+// bond range (Lian: V_cap = (h_cap / (1 + theta/2))^3); the water taken equals
+// the bridge's volume (conservation, to round-off).
+TEST(Bond, FormsFromFilmsConservingWater) {
+  const BondParams p = params(true);
+  const double Ra = 1e-3, Rb = 0.9e-3;
+  const BondGeometry g{Ra, Rb, -1e-7};
+  BondHistory b;
+  BondStep st;
+  form_from_films(b, g, Films{3e-12, 1e-12, 3.0, 2.0}, p, st);
+  ASSERT_TRUE(st.formed);
+  EXPECT_TRUE(b.wet());
+  EXPECT_NEAR(b.volume, 1e-12 + 0.5e-12, 1e-27);
+  EXPECT_EQ(-(st.water_a + st.water_b), b.volume);
+  EXPECT_NEAR(st.water_a, -1e-12, 1e-27);
+  // a film too large: capped at the range
+  BondParams q = p;
+  q.range_factor = 1.02;
+  const double vcap = std::pow(range_gap(g, q) / (1.0 + 0.5 * q.liquid.theta), 3);
+  BondHistory c;
+  BondStep sc;
+  form_from_films(c, g, Films{1e-9, 1e-9, 1.0, 1.0}, q, sc);
+  ASSERT_TRUE(sc.formed);
+  EXPECT_NEAR(c.volume, vcap, 1e-12 * vcap);
+  EXPECT_NEAR(sc.water_a, -0.5 * vcap, 1e-12 * vcap);
+  // no water: no bridge, nothing taken
+  BondHistory d;
+  BondStep sd;
+  form_from_films(d, g, Films{0.0, 0.0, 1.0, 1.0}, p, sd);
+  EXPECT_FALSE(sd.formed);
+  EXPECT_EQ(d.state, BOND_NONE);
+  EXPECT_EQ(sd.water_a + sd.water_b, 0.0);
+}
+
+// [P] step 3: gorge force for meniscus water; the mean boundary force
+// [H74], floored at zero, for bulk water.
+TEST(Bond, ForceByWaterType) {
+  const BondParams p = params();
+  const BondHistory b = wetted(p, 1e-3, 1e-3, 1e-5);
+  EXPECT_EQ(bond_force(b, false), b.now.force_gorge);
+  EXPECT_EQ(bond_force(b, true), bulk_water_force(0.5 * (b.now.force_boundary1 + b.now.force_boundary2)));
+  EXPECT_GT(bond_force(b, true), 0.0);
+}
+
+// Too much water for a concave bridge at the gap: a saturated bond, which
+// keeps its water (docs/model.md, "Saturated bridges"), and follows its gap.
+TEST(Bond, SaturatedKeepsWater) {
+  const BondParams p = params();  // range factor 3: no cap on these films
+  const double R = 1e-3;
+  const NeckSolve big = neck_from_volume(R, R, -1e-6, 2e-8, p.liquid);
+  ASSERT_EQ(big.bridge.reason, NoBridge::VolumeTooLarge);  // 2e-8 m^3 exceeds every concave bridge here
+  BondHistory c;
+  BondStep sc;
+  form_from_films(c, BondGeometry{R, R, -1e-6}, Films{1e-8, 1e-8, 1.0, 1.0}, p, sc);
+  ASSERT_TRUE(sc.formed);
+  EXPECT_EQ(c.state, BOND_SATURATED);
+  EXPECT_EQ(c.volume, 2e-8);
+  EXPECT_EQ(-(sc.water_a + sc.water_b), c.volume);
+  // pressed further together it stays saturated (the largest concave bridge shrinks)
+  ASSERT_EQ(neck_from_volume(R, R, -2e-6, 2e-8, p.liquid).bridge.reason, NoBridge::VolumeTooLarge);
+  BondStep sf;
+  follow_bond(c, BondGeometry{R, R, -2e-6}, p, sf);
+  EXPECT_EQ(c.state, BOND_SATURATED);
+  EXPECT_EQ(c.volume, 2e-8);
+}
