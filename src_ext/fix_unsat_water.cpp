@@ -16,6 +16,8 @@
 #include "domain.h"
 #include "error.h"
 #include "fix_property_atom.h"
+#include "fix_unsat_bonds.h"
+#include "memory.h"
 #include "force.h"
 #include "modify.h"
 #include "neighbor.h"
@@ -88,9 +90,13 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
     } else if (strcmp(arg[iarg], "drift_warning") == 0) {
       drift_tol_ = a.positive(iarg, 0, "a relative tolerance > 0");
       iarg += 2;
+    } else if (strcmp(arg[iarg], "bonds") == 0) {
+      bonds_every_ = a.integer(iarg, 0, 1, INT_MAX, "a whole number of steps >= 1 (per-bond output every N steps)");
+      iarg += 2;
     } else {
       std::string m = std::string("fix unsat/water: unknown keyword '") + arg[iarg] +
-                      "' (expected wet, void_volume, sr_region, sr_voxel, target_sr, overlap_samples, clusters or drift_warning)";
+                      "' (expected wet, void_volume, sr_region, sr_voxel, target_sr, overlap_samples, clusters, "
+                      "bonds or drift_warning)";
       error->all(FLERR, m.c_str());
     }
   }
@@ -107,6 +113,57 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
+  if (bonds_every_ > 0) {  // per-bond local array for dump local (f_ID[1] .. f_ID[NBOND])
+    local_flag = 1;
+    size_local_cols = NBOND;
+    size_local_rows = 0;
+    local_freq = bonds_every_;
+  }
+}
+
+FixUnsatWater::~FixUnsatWater() { memory->destroy(bond_array_); }
+
+/* The columns of the per-bond output, in order (docs/fix_unsat_water.md):
+ * each wet or pending bond once, on the rank of its owner (the smaller tag). */
+const char *const FixUnsatWater::kBondColumns[NBOND] = {
+    "id1",        "id2",  "x1",    "y1",      "z1",    "x2",    "y2",      "z2",     "gap",    "volume",
+    "neck",       "suction", "force", "state", "type", "cluster", "alpha1", "alpha2", "f_gorge", "f_boundary"};
+
+/* Fill the per-bond local array from the bonds of the last pass. */
+void FixUnsatWater::fill_bonds() {
+  const int k = modify->find_fix("unsat_bonds");
+  FixUnsatBonds *fb = k >= 0 ? dynamic_cast<FixUnsatBonds *>(modify->fix[k]) : NULL;
+  int n = 0;
+  if (fb)
+    for (int i = 0; i < atom->nlocal; ++i) n += static_cast<int>(fb->bonds(i).size());
+  if (n > bond_rows_max_) {
+    bond_rows_max_ = n;
+    memory->destroy(bond_array_);
+    memory->create(bond_array_, bond_rows_max_, NBOND, "unsat/water:bonds");
+  }
+  size_local_rows = n;
+  array_local = bond_array_;
+  if (!fb) return;
+  double **x = atom->x;
+  const double *rad = atom->radius;
+  int row = 0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (const unsat::Bond &b : fb->bonds(i)) {
+      double *r = bond_array_[row++];
+      const int m = atom->map(static_cast<int>(b.partner));
+      const int j = m >= 0 ? domain->closest_image(i, m) : i;
+      const unsat::BondHistory &h = b.h;
+      const bool wet = h.wet();
+      const double v[NBOND] = {static_cast<double>(atom->tag[i]), static_cast<double>(b.partner),
+                               x[i][0], x[i][1], x[i][2], x[j][0], x[j][1], x[j][2],
+                               std::sqrt((x[i][0] - x[j][0]) * (x[i][0] - x[j][0]) + (x[i][1] - x[j][1]) * (x[i][1] - x[j][1]) +
+                                         (x[i][2] - x[j][2]) * (x[i][2] - x[j][2])) - rad[i] - rad[j],
+                               h.volume, wet ? h.now.neck : 0.0, wet ? h.now.suction : 0.0, wet ? h.force : 0.0,
+                               static_cast<double>(h.state), wet ? static_cast<double>(h.type) : 0.0, h.cluster,
+                               wet ? h.alpha_a() : 0.0, wet ? h.alpha_b() : 0.0, wet ? h.now.force_gorge : 0.0,
+                               wet ? h.f_boundary() : 0.0};
+      for (int c = 0; c < NBOND; ++c) r[c] = v[c];
+    }
 }
 
 int FixUnsatWater::setmask() { return PRE_FORCE | END_OF_STEP; }
@@ -121,6 +178,14 @@ void FixUnsatWater::init() {
   unsat::WaterState *s = state();
   if (!s)
     error->all(FLERR, "fix unsat/water requires 'pair_style gran ... cohesion capillary/unsat' to be defined");
+  if (bonds_every_ > 0 && comm->me == 0 && !bond_columns_told_) {  // the local array's columns, once
+    std::string m = "fix unsat/water: per-bond output f_" + std::string(id) + "[k], k =";
+    for (int c = 0; c < NBOND; ++c) m += " " + std::to_string(c + 1) + ":" + kBondColumns[c];
+    m += "\n";
+    if (screen) fputs(m.c_str(), screen);
+    if (logfile) fputs(m.c_str(), logfile);
+  }
+  bond_columns_told_ = true;
   if (wet_ && !wet_posted_) {
     s->wet_request = true;
     wet_posted_ = true;
@@ -205,6 +270,7 @@ void FixUnsatWater::end_of_step() {
     compute_clusters();
     cached_step_ = -1;
   }
+  if (bonds_every_ > 0 && update->ntimestep % bonds_every_ == 0) fill_bonds();
 }
 
 /* Bulk clusters from the triangles of the last pass: gathered on rank 0,
@@ -281,6 +347,7 @@ double FixUnsatWater::region_saturation(double &vvoid) {
 
 void FixUnsatWater::setup(int) {
   if (collecting_) compute_clusters();
+  if (bonds_every_ > 0) fill_bonds();
   cached_step_ = -1;
   gather();
   if (!have_w0_) {  // the wetting reference: the drift is zero now
@@ -292,20 +359,11 @@ void FixUnsatWater::setup(int) {
     char msg[640];
     snprintf(msg, sizeof msg,
              "fix unsat/water: the total water changed by %.3e (relative; %.6e -> %.6e m^3, %g bridges now) before "
-             "this run: the bridges' contact history was discarded (LIGGGHTS rebuilds its neighbour lists, and "
-             "drops the pair history, when 'neigh_modify one/page' or the pair style changed after the water was "
-             "made; set them before wetting) or atoms were deleted (then define a new fix unsat/water)",
+             "this run: atoms were deleted (then define a new fix unsat/water) or the wet bonds were lost "
+             "(fix unsat_bonds deleted, or a restart file written without them)",
              out_[6], w0_, out_[3], out_[0]);
     error->all(FLERR, msg);
   }
-  // LIGGGHTS 3.8 (src/neighbor.cpp): Neighbor::init compares pgsize/oneatom
-  // with old_pgsize/old_oneatom, which only 'neigh_modify' sets, so after one
-  // 'neigh_modify one/page' every later run recreates the neighbour lists
-  // at init -- before FixContactHistory copies the pair history out of them
-  // -- and every bridge made in the previous run (including its water)
-  // vanishes.  The lists now have the new sizes: record them as current.
-  neighbor->old_pgsize = neighbor->pgsize;
-  neighbor->old_oneatom = neighbor->oneatom;
 }
 
 void FixUnsatWater::gather() {

@@ -2,7 +2,7 @@
  *
  *   fix ID group unsat/water [wet yes|no] [void_volume V|auto]
  *        [sr_region block xlo xhi ylo yhi zlo zhi | sr_region zcylinder xc yc R zlo zhi]
- *        [target_sr S] [overlap_samples M] [clusters N] [drift_warning TOL]
+ *        [target_sr S] [overlap_samples M] [clusters N] [bonds N] [drift_warning TOL]
  *
  * Wets the packing (once, at the start of the next run) with the water
  * parameters of cohesion model capillary/unsat, and reports the water
@@ -20,6 +20,9 @@
  *                                          f_ID[21] neck ratio N of the last wetting [-]
  *   f_ID[22] water counted once [m^3]      f_ID[23] overlap not counted twice [m^3]
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
+ * With 'bonds N' it also keeps a local array of every wet or pending bond,
+ * refreshed every N steps, for 'dump local ... f_ID[1] ... f_ID[20]'; its
+ * columns are kBondColumns (fix_unsat_water.cpp, docs/fix_unsat_water.md).
  * Documentation: docs/fix_unsat_water.md.  GPL-2.0-or-later.
  */
 #ifdef FIX_CLASS
@@ -39,6 +42,7 @@ namespace LAMMPS_NS {
 class FixUnsatWater : public Fix {
  public:
   FixUnsatWater(class LAMMPS *, int, char **);
+  ~FixUnsatWater();
   int setmask();
   void init();
   void setup_pre_force(int);
@@ -49,7 +53,8 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 26 };
+  enum { NOUT = 26, NBOND = 20 };
+  static const char *const kBondColumns[NBOND];
 
  private:
   unsat::WaterState *state();
@@ -58,6 +63,7 @@ class FixUnsatWater : public Fix {
   double void_volume();
   double region_saturation(double &vvoid);
   void wet_to_target();
+  void fill_bonds();
   double wet_at(double N);
 
   bool wet_;           // wetting requested by the user
@@ -78,6 +84,10 @@ class FixUnsatWater : public Fix {
   bool have_w0_;
   bigint cached_step_;
   double out_[NOUT];
+  int bonds_every_ = 0;      // per-bond local array every this many steps (0: none)
+  int bond_rows_max_ = 0;
+  bool bond_columns_told_ = false;
+  double **bond_array_ = nullptr;
 };
 
 }  // namespace LAMMPS_NS

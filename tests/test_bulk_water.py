@@ -18,9 +18,9 @@ from unsatpost.readers import read_dump_local, read_table
 DECK = ROOT / "tests" / "decks" / "few_spheres.in"
 R, G = 1.0e-3, 2.0e-6
 L = 2 * R + G  # centre distance of touching-but-for-the-gap neighbours
-# dump local columns (compute pair/gran/local pos id history)
-COL = {"x1": 1, "y1": 2, "x2": 4, "y2": 5, "id1": 7, "id2": 8, "volume": 10, "force": 13, "type": 16,
-       "cluster": 17, "f_gorge": 20, "f_boundary": 21}
+# dump local columns: fix unsat/water's per-bond output (docs/fix_unsat_water.md)
+COL = {"id1": 1, "id2": 2, "x1": 3, "y1": 4, "x2": 6, "y2": 7, "volume": 10, "force": 13, "type": 15,
+       "cluster": 16, "f_gorge": 19, "f_boundary": 20}
 
 
 def atoms(path, positions, held, mover):
@@ -37,7 +37,7 @@ def run(tmp_path, positions, held, mover, np_ranks=0, **var):
 
 
 def col(table, name):
-    return table[f"c_bonds[{COL[name]}]"]
+    return table[f"f_water[{COL[name]}]"]
 
 
 def bond(table, a, b):
@@ -66,10 +66,12 @@ def test_triangle_opens_to_meniscus(tmp_path, built):
     """Sphere 3 is rotated about sphere 2 (its bridge to 2 keeps its gap) until
     the wetted caps on sphere 2 stop overlapping: at the angle alpha_21 +
     alpha_23 = 2 alpha (kernel).  The triangle then holds meniscus water: all
-    three bonds switch to the gorge force; no water is lost."""
+    three bonds switch to the gorge force; no water is lost.  Rupture at the
+    toroidal limit (rupture_lian off): bond 1-3, stretched by the turn, would
+    pass Lian's gap, and this test is about the classification alone."""
     period = 0.24  # s per turn; dt = 1e-6 s
     water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=30000, dumpevery=1000, rotate=1, px=L / 2,
-                       period=period)
+                       period=period, lian="off")
     bulk = water["bulk"]
     k = int(np.flatnonzero(bulk == 0)[0])
     assert np.all(bulk[:k] == 3) and np.all(bulk[k:] == 0) and np.all(water["meniscus"][k:] == 3)
@@ -100,8 +102,9 @@ def test_stretched_bulk_bond_never_pushes(tmp_path, built):
     value while positive, zero after, never repulsive.  Water is conserved.
     Reference: the kernel through build/unsat-bridge at each dumped gap, with
     the wetting volume (N = 0.62 at 2 um); tolerance 1e-6 relative (the line
-    between solves is within 2e-8), 1e-12 N absolute at the zero crossing."""
-    water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=22000, dumpevery=2000, vy=0.1)
+    between solves is within 2e-8), 1e-12 N absolute at the zero crossing.
+    Rupture at the toroidal limit (rupture_lian off), the regime this guards."""
+    water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=22000, dumpevery=2000, vy=0.1, lian="off")
     assert np.all(water["bridges"] == 3) and np.all(water["bulk"] == 3)
     np.testing.assert_array_equal(water["total_water"], water["total_water"][0])
     v0 = KERNEL["volume"]

@@ -61,16 +61,17 @@ def test_same_on_1_2_4_ranks(by_ranks, column):
 
 
 def test_dump_local_per_bond(shaken):
-    """Per-bond output (compute pair/gran/local ... history): the bridges'
-    volumes add up to fix unsat/water's bridge water, each bond listed once."""
+    """Per-bond output (fix unsat/water bonds N, dump local f_water[...]):
+    the bridges' volumes add up to fix unsat/water's bridge water, each bond
+    listed once."""
     from unsatpost.readers import read_dump_local
 
     snaps = read_dump_local(shaken.source.replace("water.txt", "bonds.local"))
     step, bonds = snaps[-1]
     assert step == 10000
-    volume, neck, suction, force, state = (bonds[f"c_bonds[{k}]"] for k in range(4, 9))
+    volume, neck, suction, force, state = (bonds[f"f_water[{k}]"] for k in range(10, 15))
     wet = (state == 1) | (state == 3)
-    pairs = {tuple(sorted(p)) for p in zip(bonds["c_bonds[1]"][wet], bonds["c_bonds[2]"][wet])}
+    pairs = {tuple(sorted(p)) for p in zip(bonds["f_water[1]"][wet], bonds["f_water[2]"][wet])}
     assert len(pairs) == wet.sum() == shaken["bridges"][-1]
     assert volume[wet].sum() == pytest.approx(shaken["bridge_water_m3"][-1], rel=1e-12)
     assert np.all(neck[wet] > 0) and np.all(force[wet] > 0)

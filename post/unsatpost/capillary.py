@@ -74,12 +74,13 @@ def bonds_to_tensor(bond_ids: np.ndarray, force: np.ndarray, atom_ids: np.ndarra
     return {"tensor_Pa": s, "p_cap_Pa": capillary_pressure(s), "bonds": int(len(force))}
 
 
-def bond_dump_pressure(path, volume: float, pos_columns: Sequence[str] = ("c_bl[1]", "c_bl[2]", "c_bl[3]", "c_bl[4]",
-                                                                          "c_bl[5]", "c_bl[6]"),
-                       force_column: str = "c_bl[13]") -> Dict[str, object]:
+def bond_dump_pressure(path, volume: float,
+                       pos_columns: Sequence[str] = ("f_water[3]", "f_water[4]", "f_water[5]", "f_water[6]",
+                                                     "f_water[7]", "f_water[8]"),
+                       force_column: str = "f_water[13]") -> Dict[str, object]:
     """Capillary stress tensor of one ``dump local`` snapshot of bonds
-    (``compute pair/gran/local pos id history``: both centres, and the
-    applied capillary force, history value 4 -- column 13 of that compute),
+    (fix unsat/water's per-bond output, ``bonds N``: both centres, columns
+    3-8, and the applied capillary force, column 13; docs/fix_unsat_water.md),
     as ``inputs/swcc_series.in -var bonds 1`` writes it.
 
     Returns ``tensor_Pa``, ``p_cap_Pa`` and ``bonds`` (bonds with a force).

@@ -155,10 +155,10 @@ def test_capillary_pressure_from_a_bond_dump(tmp_path):
     z 2 mm apart, and a dry pair (force 0): sigma_xx = 2 * 1e-3 / V,
     sigma_zz = 1 * 2e-3 / V, p_cap = (2e-3 + 2e-3) / (3 V)."""
     from unsatpost.capillary import bond_dump_pressure
-    rows = ["0 0 0 0.001 0 0 1 2 2.0", "0 0 0 0 0 0.002 1 3 1.0", "5 5 5 6 5 5 4 5 0"]
+    rows = ["1 2 0 0 0 0.001 0 0 2.0", "1 3 0 0 0 0 0 0.002 1.0", "4 5 5 5 5 6 5 5 0"]
     f = tmp_path / "bonds_0.5.local"
     f.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n3\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
-                 "ITEM: ENTRIES c_bl[1] c_bl[2] c_bl[3] c_bl[4] c_bl[5] c_bl[6] c_bl[7] c_bl[8] c_bl[13]\n"
+                 "ITEM: ENTRIES f_water[1] f_water[2] f_water[3] f_water[4] f_water[5] f_water[6] f_water[7] f_water[8] f_water[13]\n"
                  + "\n".join(rows) + "\n")
     V = 1e-6
     r = bond_dump_pressure(f, V)
@@ -166,8 +166,8 @@ def test_capillary_pressure_from_a_bond_dump(tmp_path):
     np.testing.assert_allclose(np.diag(r["tensor_Pa"]), [2e-3 / V, 0.0, 2e-3 / V], rtol=1e-12)
     assert r["p_cap_Pa"] == pytest.approx(4e-3 / (3 * V), rel=1e-12)
     f.write_text("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ENTRIES\n1\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\n"
-                 "ITEM: ENTRIES c_bl[1] c_bl[2]\n1 2\n")
-    with pytest.raises(MalformedFileError, match="c_bl"):
+                 "ITEM: ENTRIES f_water[1] f_water[2]\n1 2\n")
+    with pytest.raises(MalformedFileError, match="f_water"):
         bond_dump_pressure(f, V)
 
 
