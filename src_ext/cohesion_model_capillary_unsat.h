@@ -123,7 +123,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     unsat::BondParams p;
     const double gamma = scalar_property("unsatSurfaceTension", true, found);
     const double theta_deg = scalar_property("unsatContactAngle", true, found);
-    p.liquid = unsat::make_liquid(gamma, unsat::deg2rad(theta_deg));
+    p.liquid.gamma = gamma;  // checked below (validate_params), then made a Liquid
     bool has_n = false, has_v = false, has_gap = false, has_mb = false;
     p.neck_ratio = scalar_property("unsatNeckRatio", false, has_n);
     p.bridge_volume = scalar_property("unsatBridgeVolume", false, has_v);
@@ -141,6 +141,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // every value checked in one place (unsat::validate_params)
     const std::string bad = unsat::validate_params(p, theta_deg);
     if (!bad.empty()) error->all(FLERR, (std::string(who) + ": " + bad).c_str());
+    p.liquid = unsat::make_liquid(gamma, unsat::deg2rad(theta_deg));
 
     // dry atom types (platens, membrane balls): optional unsatWettable
     // peratomtype 1|0; a pair with a dry type is never wetted and never

@@ -98,10 +98,14 @@ void FixUnsatBonds::unpack_restart(int nlocal, int nth) {
 
 int FixUnsatBonds::size_restart(int i) { return 2 + static_cast<int>(bonds_[i].size()) * unsat::kBondDoubles; }
 
+// the largest record over all ranks: LIGGGHTS writes rank 0's value into the
+// file header, and the reader sizes every atom's slot by it
+// (Modify::write_restart calls this on every rank)
 int FixUnsatBonds::maxsize_restart() {
-  int n = 0;
+  int n = 0, nall = 0;
   for (int i = 0; i < atom->nlocal; ++i) n = std::max(n, static_cast<int>(bonds_[i].size()));
-  return 2 + n * unsat::kBondDoubles;
+  MPI_Allreduce(&n, &nall, 1, MPI_INT, MPI_MAX, world);
+  return 2 + nall * unsat::kBondDoubles;
 }
 
 /* ---- rows --------------------------------------------------------------- */

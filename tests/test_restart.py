@@ -1,5 +1,6 @@
-"""A run split by write_restart/read_restart continues the uninterrupted run
-(issue 3, section 5).
+"""A run split by write_restart/read_restart continues the uninterrupted run,
+also on another number of ranks (the wet bonds travel in the restart file
+with their owner atoms, fix unsat/bonds).
 
 What a restart can reproduce exactly is the state at the split: the setup
 pass after read_restart has the bonds (count, water, pending) and the films
@@ -23,10 +24,11 @@ from conftest import INPUTS, run_lmp
 from unsatpost.readers import read_table, read_thermo
 
 CASES = {
-    # shaken simple-cubic packing: ruptures, films and pending contacts at the split
-    "sc_shaken": dict(run=dict(n=10, N=0.3), split=2000),
-    # fcc packing with bulk water
-    "fcc_bulk": dict(run=dict(n=8, lat="fcc", alat=1.4142135623730951e-3, N=0.6, v0=0.05), split=100),
+    # shaken simple-cubic packing: ruptures, films and pending contacts at
+    # the split; continued on 1 rank (the file was written on 2)
+    "sc_shaken": dict(run=dict(n=10, N=0.3), split=2000, cont_np=1),
+    # fcc packing with bulk water, continued on 4 ranks
+    "fcc_bulk": dict(run=dict(n=8, lat="fcc", alat=1.4142135623730951e-3, N=0.6, v0=0.05), split=100, cont_np=4),
 }
 
 
@@ -38,7 +40,7 @@ def test_restart_split(tmp_path, built, name):
     run_lmp(INPUTS / "wet_packing.in", full, 2,
             dict(out=full, nsteps=split + after, every=10, rsave=split, **c["run"]))
     cont = tmp_path / "cont"
-    run_lmp(INPUTS / "wet_packing_continue.in", cont, 2,
+    run_lmp(INPUTS / "wet_packing_continue.in", cont, c["cont_np"],
             dict(out=cont, restart=full / f"wet.{split}", nsteps=after, every=10, N=c["run"]["N"]))
     a = read_table(full / "water.txt")
     b = read_table(cont / "water_continued.txt")
