@@ -81,7 +81,7 @@ study: all venv
 	$(VENV)/bin/unsatpost study --np $(NP) --out study $(if $(filter 1,$(SLURM)),--slurm,)
 
 # benchmarks (not tests): bench/results/bench.{csv,md,json,png}; BENCH_ARGS=--quick for a smoke run
-bench: all venv $(BUILD)/kernel_floor
+bench: all venv $(BUILD)/kernel_floor specimens
 	$(VENV)/bin/python bench/run_bench.py --np $(NP) $(BENCH_ARGS)
 
 # the kernel's own cost per bridge (the floor of any implementation; docs/performance.md)

@@ -27,10 +27,12 @@ bench/cache/):
 3. time per 100,000 steps against particle count (complete model, settled);
 4. memory per particle (LIGGGHTS' "Memory usage per processor"), and the
    time per haversine loading cycle of the paper-scale specimen
-   (``--cycle-specimen``, default bench/cache/paper_specimen.data: the Mr
-   deck on it, wet, one T307 sequence-8 cycle at a short time scale; the
-   cost per step of the loading chunks times the steps of one cycle at
-   time scales 0.1 and 1 gives the time per cycle and per 100 cycles).
+   (``--cycle-specimen``, default build/specimens/paper_gap_20k.data, made by
+   ``make specimens``: the Mr deck on it, wet and dry, one T307 sequence-8
+   cycle at a short time scale; the cost per step of the loading chunks
+   times the steps of one cycle at time scales 0.1 and 1 gives the time per
+   cycle), and plain Hertz on the same grains without the rig
+   (bench/specimen_plain.in): the rig's own cost.
 
 Usage: ``python bench/run_bench.py [--quick] [--repeat 3] [--np 2]``.
 """
@@ -38,7 +40,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import functools
 import json
 import os
 import platform
@@ -56,10 +57,11 @@ CACHE = ROOT / "bench" / "cache"
 OUT = ROOT / "bench" / "results"
 MODELS = {1: "plain hertz", 2: "easo/capillary/viscous", 3: "unsat meniscus only", 4: "unsat complete"}
 
+DEFAULT_RG = "5e-05 (default)"  # unsat::kDefaultResolveGap, as the floor rows name it
 _LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 _MEM = re.compile(r"Memory usage per processor = ([0-9.eE+-]+) Mbytes")
 _NEIGH = re.compile(r"Ave neighs/atom = ([0-9.eE+-]+)")
-_FACTOR = re.compile(r"contact distance factor ([0-9.eE+-]+)")
+_FACTOR = re.compile(r"bond range factor ([0-9.eE+-]+)")
 
 
 def env() -> Dict[str, str]:
@@ -100,15 +102,12 @@ def packing(n: int, np_ranks: int) -> Path:
     return f
 
 
-def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool,
-         skin: Optional[float] = None, resolve_gap: Optional[float] = None) -> Dict[str, float]:
+def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool = True,
+         resolve_gap: Optional[float] = None) -> Dict[str, float]:
     """One timed run of bench/cost.in: seconds per step, memory, neighbours
-    per atom, the contact distance factor (unsat models), water figures."""
-    v = {"packing": packing(n, 2), "model": model, "steps": steps, "settle": settle}
-    if lian:
-        v["lian"] = 1
-    if skin is not None:
-        v["skin"] = skin
+    per atom, the bond range factor (unsat models), water figures.  lian:
+    rupture at Lian's gap (the model's default) or the toroidal limit."""
+    v = {"packing": packing(n, 2), "model": model, "steps": steps, "settle": settle, "lian": int(lian)}
     if resolve_gap is not None:
         v["rg"] = resolve_gap
     out = lmp(ROOT / "bench" / "cost.in", np_ranks, v, OUT / "work")
@@ -124,7 +123,7 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool,
         res["neighbours_per_atom"] = float(nb[-1])
     fac = _FACTOR.findall(out)
     if fac:
-        res["contact_distance_factor"] = float(fac[-1])
+        res["bond_range_factor"] = float(fac[-1])
     # last thermo row of the unsat models: Sr, bridges, bulk bonds, line fraction
     rows = [l.split() for l in out.splitlines() if re.match(r"^\s*\d+\s+\d+\s", l)]
     if model >= 3 and rows and len(rows[-1]) >= 9:
@@ -141,9 +140,9 @@ def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str,
     ``ts``.  Returns the seconds per step of the loading chunks (each one
     cycle period long: its step count is the steps per cycle), the steps per
     cycle, atoms and memory per particle."""
-    wd = OUT / "work" / "cycle"
+    wd = OUT / "work" / f"cycle_Sr{sr:g}"
     v = {"specimen": specimen.resolve(), "Sr": sr, "seqs": "8", "cycles": 1, "cond": 0, "ts": ts,
-         "t_ramp": 0.5 * ts, "hist": 1000, "range": 1.3, "Nmax": 0.98, "out": wd.resolve()}
+         "t_ramp": 0.5 * ts, "hist": 1000, "out": wd.resolve()}
     out = lmp(ROOT / "inputs" / "mr_test.in", np_ranks, v, wd)
     loops = [(float(t), int(p), int(n), int(na)) for t, p, n, na in _LOOP.findall(out)]
     if not loops:
@@ -156,23 +155,13 @@ def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str,
             "atoms": atoms, "bytes_per_particle": (float(mem[-1]) * np_ranks * 1e6 / atoms) if mem else float("nan")}
 
 
-@functools.lru_cache(maxsize=None)
-def packing_dmax(n: int) -> float:
-    """The largest grain diameter of a cached packing [m] (its Atoms section;
-    read once per packing)."""
-    dmax = 0.0
-    in_atoms = False
-    with open(packing(n, 2)) as fh:
-        for line in fh:
-            t = line.split()
-            if not t:
-                continue
-            if t[0] in ("Atoms", "Velocities"):
-                in_atoms = t[0] == "Atoms"
-                continue
-            if in_atoms and len(t) >= 7:
-                dmax = max(dmax, float(t[2]))  # atom_style granular: id type diameter density x y z
-    return dmax
+def specimen_plain_cost(specimen: Path, np_ranks: int, steps: int) -> Dict[str, float]:
+    """Plain Hertz on the specimen's grains without the rig
+    (bench/specimen_plain.in): seconds per step and atoms."""
+    out = lmp(ROOT / "bench" / "specimen_plain.in", np_ranks, {"specimen": specimen.resolve(), "steps": steps},
+              OUT / "work" / "specimen_plain")
+    t, _, nsteps, atoms = _LOOP.findall(out)[-1]
+    return {"s_per_step": float(t) / int(nsteps), "atoms": int(atoms)}
 
 
 def repeat(fn, k: int) -> Tuple[List[float], Dict[str, float]]:
@@ -199,7 +188,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     ap.add_argument("--steps", type=int, default=200, help="timed steps per run")
     ap.add_argument("--sizes", default="2000,9000,20000,27000", help="particle counts for the size scan")
     ap.add_argument("--quick", action="store_true", help="4,000 grains, 1 repeat, 100 steps (a smoke run)")
-    ap.add_argument("--cycle-specimen", type=Path, default=CACHE / "paper_specimen.data",
+    ap.add_argument("--cycle-specimen", type=Path, default=ROOT / "build" / "specimens" / "paper_gap_20k.data",
                     help="specimen data file for the time per loading cycle (skipped if missing)")
     ap.add_argument("--cycle-ts", type=float, default=0.01, help="time scale of the timed cycle")
     ap.add_argument("--cycle-sr", type=float, default=0.4, help="degree of saturation of the timed cycle")
@@ -241,36 +230,25 @@ def main(argv: Optional[List[str]] = None) -> int:
             record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
                    {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
             for model in (2, 3, 4):
-                for lian in ((False, True) if model >= 3 else (False,)):
+                for lian in ((True, False) if model >= 3 else (True,)):
                     vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
-                    name = MODELS[model] + (" (rupture_lian)" if lian else "")
+                    name = MODELS[model] + ("" if lian else " (toroidal rupture)")
                     extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
                     for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
-                              "contact_distance_factor"):
+                              "bond_range_factor"):
                         if k in last:
                             extra[k] = last[k]
                     record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
-                    if regime == "settled" and model == 4 and not lian:
-                        settled_complete["2e-05 (default)"] = dict(last, s_per_step=statistics.median(vals))
-                    if model == 4 and not lian and "contact_distance_factor" in last:
-                        # the floor of any model that keeps its bridges in the
-                        # neighbour lists: plain Hertz whose lists reach as far
-                        # (skin = (factor - 1) d_max + the default skin)
-                        skin = (last["contact_distance_factor"] - 1.0) * packing_dmax(a.n) + 1e-4
-                        vals, wide = repeat(lambda: cost(a.n, 1, a.np, a.steps, settle, False, skin), a.repeat)
-                        record("cost", f"{regime}: {MODELS[1]}, neighbour range of {name} [ms/step]",
-                               [1e3 * v for v in vals],
-                               {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np,
-                                "atoms": wide["atoms"], "skin_m": skin,
-                                "neighbours_per_atom": wide.get("neighbours_per_atom", float("nan"))})
+                    if regime == "settled" and model == 4 and lian:
+                        settled_complete[DEFAULT_RG] = dict(last, s_per_step=statistics.median(vals))
 
     # 1b. the line between solves: cost and share of the bridges on it against resolve_gap
     if want("resolve"):
         print("1b. complete model (settled) against resolve_gap")
-        for rg in (2e-5, 2e-4, 1e-3):
-            vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, False, resolve_gap=rg), a.repeat)
-            if rg == 2e-5:  # the cost benchmark's run at the default: one floor row per resolve_gap
-                settled_complete.pop("2e-05 (default)", None)
+        for rg in (2e-5, 5e-5, 2e-4, 1e-3):
+            vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, resolve_gap=rg), a.repeat)
+            if rg == 5e-5:  # the cost benchmark's run at the default: one floor row per resolve_gap
+                settled_complete.pop(DEFAULT_RG, None)
             settled_complete[f"{rg:g}"] = dict(last, s_per_step=statistics.median(vals))
             record("resolve", f"resolve_gap {rg:g} [ms/step]", [1e3 * v for v in vals],
                    {"ranks": a.np, "atoms": last["atoms"], "resolve_gap": rg,
@@ -318,7 +296,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         for model in (1, 4):
             t1 = None
             for nr in (1, 2, 4):
-                vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 1000, False), a.repeat)
+                vals, last = repeat(lambda: cost(a.n, model, nr, a.steps, 1000), a.repeat)
                 med = statistics.median(vals)
                 t1 = med if nr == 1 else t1
                 sp = t1 / med
@@ -331,26 +309,36 @@ def main(argv: Optional[List[str]] = None) -> int:
     if want("size"):
         print("3./4. size scan (complete model, settled) and memory per particle")
         for n in [int(s) for s in a.sizes.split(",") if s]:
-            vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 1000, False), a.repeat)
+            vals, last = repeat(lambda: cost(n, 4, a.np, a.steps, 1000), a.repeat)
             mem_pp = last["mem_MB_per_proc"] * last["procs"] * 1e6 / last["atoms"]
             record("size", f"{last['atoms']} atoms [s per 100,000 steps]", [1e5 * v for v in vals],
                    {"atoms": last["atoms"], "bytes_per_particle": mem_pp, "ranks": a.np})
 
-    # 4. time per loading cycle of the paper-scale specimen
+    # 4. time per loading cycle of the paper-scale specimen: wet, dry, and
+    # plain Hertz on its grains without the rig (the rig's own cost)
     if want("cycle"):
         if a.cycle_specimen.exists():
-            print(f"4. time per loading cycle: {a.cycle_specimen}, Sr {a.cycle_sr:g}, ts {a.cycle_ts:g}, {a.np} ranks")
-            c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, a.cycle_sr)
-            base = {"ranks": a.np, "atoms": c["atoms"], "steps_per_cycle_at_ts": c["steps_per_cycle"],
-                    "time_scale": a.cycle_ts, "Sr": a.cycle_sr, "bytes_per_particle": c["bytes_per_particle"]}
-            record("cycle", "loading cost [ms/step]", [1e3 * c["s_per_step"]], base)
-            for ts in (0.1, 1.0):
-                per = c["s_per_step"] * c["steps_per_cycle"] * ts / a.cycle_ts
-                record("cycle", f"one T307 cycle at time scale {ts:g} [h]", [per / 3600.0], base)
-                record("cycle", f"100 cycles at time scale {ts:g} [h]", [100 * per / 3600.0], base)
+            print(f"4. time per loading cycle: {a.cycle_specimen}, Sr {a.cycle_sr:g} and dry, ts {a.cycle_ts:g}, "
+                  f"{a.np} ranks")
+            plain = specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5)
+            record("cycle", "plain Hertz on the specimen's grains, no rig [ms/step]", [1e3 * plain["s_per_step"]],
+                   {"ranks": a.np, "atoms": plain["atoms"]})
+            per_step = {}
+            for sr in (0.0, a.cycle_sr):
+                c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, sr)
+                per_step[sr] = c["s_per_step"]
+                label = "dry" if sr == 0 else f"wet (Sr {sr:g})"
+                base = {"ranks": a.np, "atoms": c["atoms"], "steps_per_cycle_at_ts": c["steps_per_cycle"],
+                        "time_scale": a.cycle_ts, "Sr": sr, "bytes_per_particle": c["bytes_per_particle"]}
+                extra = dict(base, ratio_to_dry=c["s_per_step"] / per_step[0.0],
+                             ratio_to_plain_specimen=c["s_per_step"] / plain["s_per_step"])
+                record("cycle", f"{label}: loading cost [ms/step]", [1e3 * c["s_per_step"]], extra)
+                for ts in (0.1, 1.0):
+                    per = c["s_per_step"] * c["steps_per_cycle"] * ts / a.cycle_ts
+                    record("cycle", f"{label}: one T307 cycle at time scale {ts:g} [h]", [per / 3600.0], base)
         else:
-            print(f"4. time per loading cycle: skipped ({a.cycle_specimen} missing; docs/performance.md says how to "
-                  "make the paper-scale specimen)")
+            print(f"4. time per loading cycle: skipped ({a.cycle_specimen} missing: 'make specimens' unpacks the "
+                  "shipped 20,000-grain specimen)")
 
     # tables
     keys: List[str] = []

@@ -78,6 +78,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       unsat::water_state_registry()[lmp] = &state_;
       state_.compute_union = [this](int samples) { compute_union(samples); };
       state_.compute_voxels = [this](const unsat::SrRegion &reg, double hv, int64_t *c) { compute_voxels(reg, hv, c); };
+      state_.compute_tallies = [this]() { compute_tallies(); };
     }
   }
 
@@ -93,22 +94,16 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   //     limit (off); docs/model.md, "Rupture"
   //   [resolve_gap g]: between exact neck solves a bridge follows the line
   //     through its last solves while the gap moved by at most g * neck
-  //     (default 2e-5; 0: solve every step), docs/performance.md
+  //     (default unsat::kDefaultResolveGap = 5e-5, chosen by accuracy;
+  //     0: solve every step), docs/performance.md
   //   [bulk on|off]: off: every wet bond is meniscus water (no triangle
   //     search; for comparisons and benchmarks), default on
   void registerSettings(Settings &settings) {
     settings.registerOnOff("rupture_lian", rupture_lian_, true);
-    settings.registerDoubleSetting("resolve_gap", resolve_gap_, 2e-5);
+    settings.registerDoubleSetting("resolve_gap", resolve_gap_, unsat::kDefaultResolveGap);
     settings.registerOnOff("bulk", bulk_on_, true);
   }
-  void postSettings(IContactHistorySetup *, ContactModelBase *) {
-    if (!(resolve_gap_ >= 0.0 && resolve_gap_ <= 1e-2)) {
-      char msg[256];
-      snprintf(msg, sizeof msg, "cohesion model capillary/unsat: keyword 'resolve_gap' expects a gap change per neck "
-               "radius 0 <= g <= 0.01 (0: solve every step; default 2e-5), got %g", resolve_gap_);
-      error->all(FLERR, msg);
-    }
-  }
+  void postSettings(IContactHistorySetup *, ContactModelBase *) {}
 
   void connectToProperties(PropertyRegistry &) {
     if (is_wall_) return;
@@ -233,12 +228,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     }
     fix_aux_->do_forward_comm();
     fix_bonds_->clear_acc();
-    if (static_cast<int>(state_.bridge_share.size()) < atom->nmax) state_.bridge_share.resize(atom->nmax);
-    std::fill(state_.bridge_share.begin(), state_.bridge_share.begin() + nlocal, 0.0);
     state_.bond_hist.clear();
     state_.bond_key.clear();
     state_.triangles.clear();
-    state_.pass.clear();
+    state_.pass.clear_events();
   }
 
   void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &, ForceData &) {
@@ -344,12 +337,18 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const double *rad = atom->radius;
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
+    partner_of_.clear();
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
       for (size_t k = 0; k < v.size();) {
         unsat::BondHistory &b = v[k].h;
-        if (b.pass == pass_) { ++k; count_pending(b); continue; }  // made in this pass
         const int j = partner_index(i, v[k].partner);
+        if (b.pass == pass_) {  // made in this pass: not advanced again
+          partner_of_.push_back(j);
+          ++k;
+          count_pending(b);
+          continue;
+        }
         const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
         const unsat::BondGeometry g{rad[i], rad[j], std::sqrt(dx * dx + dy * dy + dz * dz) - rad[i] - rad[j]};
         unsat::BondStep st;
@@ -375,6 +374,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           v.erase(v.begin() + k);
           continue;
         }
+        partner_of_.push_back(j);
         count_pending(b);
         ++k;
       }
@@ -443,13 +443,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     PairGran *pg = dynamic_cast<PairGran *>(force->pair);
     const bool tally = pg && pg->evflag;
     const bool want_tri = state_.collect_triangles;
+    size_t n = 0;  // the bonds in advance_bonds' order: their partners' images there
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
       for (size_t k = 0; k < v.size(); ++k) {
         unsat::BondHistory &b = v[k].h;
+        const int j = partner_of_[n++];
         if (!b.wet()) continue;
         const int jm = atom->map(static_cast<int>(v[k].partner));
-        const int j = domain->closest_image(i, jm);
         bool bulk = false;
         if (state_.params.bulk) {
           // common wet neighbours c of i and j: merge of their sorted ends
@@ -478,27 +479,15 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             ++q;
           }
         }
-        const double V = b.volume;
         const double F = unsat::bond_force(b, bulk);
         b.type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
         b.force = F;
         if (!bulk) b.cluster = 0.0;
-        unsat::PassTally &t = state_.pass;
-        t.n_bridge += 1.0;
-        if (b.state == unsat::BOND_SATURATED) t.n_saturated += 1.0;
-        t.v_bridge.add(V);
-        t.vs_bridge.add(V * b.now.suction);
-        if (bulk) { t.n_bulk += 1.0; t.v_bulk.add(V); }
-        else { t.n_meniscus += 1.0; t.v_meniscus.add(V); }
         if (want_tri) {
           state_.bond_hist.push_back(&b);
           state_.bond_key.push_back(unsat::bond_key(tag[i], v[k].partner));
         }
-        // half of the bridge's water with each particle (Sr of a region)
-        state_.bridge_share[i] += 0.5 * V;
         double *aj = j < nlocal ? NULL : fix_bonds_->acc(j);
-        if (aj) aj[FixUnsatBonds::ACC_SHARE] += 0.5 * V;
-        else state_.bridge_share[j] += 0.5 * V;
         // attractive, along the line of centres
         const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
         const double s = F / std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -525,7 +514,32 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       f[i][2] += a[FixUnsatBonds::ACC_FZ];
       w[i] += a[FixUnsatBonds::ACC_WATER];
       aux[i][unsat::A_CCUR] += a[FixUnsatBonds::ACC_MARKS];
-      state_.bridge_share[i] += a[FixUnsatBonds::ACC_SHARE];
+    }
+  }
+
+  /* The water sums of the last pass (fix unsat/water reads them): over the
+   * bonds owned here, and per local atom half of each of its bridges (its
+   * ends, owned here or by a ghost partner). */
+  void compute_tallies() {
+    unsat::PassTally &t = state_.pass;
+    t.clear_water();
+    const int nlocal = atom->nlocal;
+    for (int i = 0; i < nlocal; ++i)
+      for (const unsat::Bond &bd : fix_bonds_->bonds(i)) {
+        const unsat::BondHistory &b = bd.h;
+        if (!b.wet()) continue;
+        t.n_bridge += 1.0;
+        if (b.state == unsat::BOND_SATURATED) t.n_saturated += 1.0;
+        t.v_bridge.add(b.volume);
+        t.vs_bridge.add(b.volume * b.now.suction);
+        if (b.type == unsat::WATER_BULK) { t.n_bulk += 1.0; t.v_bulk.add(b.volume); }
+        else { t.n_meniscus += 1.0; t.v_meniscus.add(b.volume); }
+      }
+    if (static_cast<int>(state_.bridge_share.size()) < atom->nmax) state_.bridge_share.resize(atom->nmax);
+    for (int i = 0; i < nlocal; ++i) {
+      double s = 0.0;
+      for (int e = 0; e < n_ends(i); ++e) s += ends(i)[e].volume;
+      state_.bridge_share[i] = 0.5 * s;
     }
   }
 
@@ -748,6 +762,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   unsat::WaterState state_;
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
+  std::vector<int> partner_of_;             // per owned bond (in order): its partner's closest image this pass
   std::vector<unsat::WetEnd> ends_;
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels
   std::vector<unsat::Ball> balls_;
@@ -755,7 +770,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   bool is_wall_;
   bool active_ = false;        // this pass computes (not a read-only pass)
   bool rupture_lian_ = true;
-  double resolve_gap_ = 2e-5;  // line between solves while |h - h0| <= this * neck [-]
+  double resolve_gap_ = unsat::kDefaultResolveGap;  // line between solves while |h - h0| <= this * neck [-]
   bool bulk_on_ = true;        // classify bulk water (off: all meniscus)
   bool range_capped_ = false;  // unsatContactRangeFactor below the worst-case factor
   bool wetting_ = false;

@@ -112,22 +112,29 @@ int FixUnsatBonds::maxsize_restart() {
 
 void FixUnsatBonds::forward_rows() {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  row_off_.resize(std::max<size_t>(row_off_.size(), atom->nmax));
-  row_n_.resize(std::max<size_t>(row_n_.size(), atom->nmax));
-  row_data_.clear();
+  if (row_off_.size() < static_cast<size_t>(atom->nmax)) {
+    row_off_.resize(atom->nmax);
+    row_n_.resize(atom->nmax);
+  }
+  size_t n = 0;
+  for (int i = 0; i < nlocal; ++i)
+    for (const unsat::Bond &b : bonds_[i]) n += b.h.wet();
+  row_data_.resize(n * ROW_COUNT);  // the ghosts' rows are appended by unpack_comm
+  double *r = row_data_.data();
   for (int i = 0; i < nlocal; ++i) {
-    row_off_[i] = static_cast<int>(row_data_.size());
-    int n = 0;
+    row_off_[i] = static_cast<int>(r - row_data_.data());
+    int m = 0;
     for (const unsat::Bond &b : bonds_[i]) {
       if (!b.h.wet()) continue;
-      row_data_.push_back(static_cast<double>(b.partner));
-      row_data_.push_back(b.h.alpha_a());
-      row_data_.push_back(b.h.alpha_b());
-      row_data_.push_back(b.h.now.neck);
-      row_data_.push_back(b.h.volume);
-      ++n;
+      r[ROW_PARTNER] = static_cast<double>(b.partner);
+      r[ROW_ALPHA_A] = b.h.alpha_a();
+      r[ROW_ALPHA_B] = b.h.alpha_b();
+      r[ROW_NECK] = b.h.now.neck;
+      r[ROW_VOLUME] = b.h.volume;
+      r += ROW_COUNT;
+      ++m;
     }
-    row_n_[i] = n;
+    row_n_[i] = m;
   }
   for (int i = nlocal; i < nall; ++i) row_n_[i] = 0;
   comm->forward_comm_variable_fix(this);

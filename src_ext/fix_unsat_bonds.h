@@ -16,8 +16,8 @@
  *    half-filling angles, neck, volume) to its ghost copies, for the
  *    bulk/meniscus classification and the water counted once;
  *  - reverse, fixed size: what the owner's bonds did to a ghost partner
- *    (capillary force, water to or from its film, pending marks, half of
- *    each bridge's water) back to the partner's owner.
+ *    (capillary force, water to or from its film, pending marks) back to
+ *    the partner's owner.
  * GPL-2.0-or-later, like LIGGGHTS.
  */
 #ifdef FIX_CLASS
@@ -37,7 +37,7 @@ namespace LAMMPS_NS {
 class FixUnsatBonds : public Fix {
  public:
   /** Columns of the reverse communication (per atom). */
-  enum Acc { ACC_FX = 0, ACC_FY, ACC_FZ, ACC_WATER, ACC_MARKS, ACC_SHARE, ACC_COUNT };
+  enum Acc { ACC_FX = 0, ACC_FY, ACC_FZ, ACC_WATER, ACC_MARKS, ACC_COUNT };
   /** One entry of a row: an owned wet bond, as its ghost copies see it. */
   enum Row { ROW_PARTNER = 0, ROW_ALPHA_A, ROW_ALPHA_B, ROW_NECK, ROW_VOLUME, ROW_COUNT };
 

@@ -370,6 +370,7 @@ void FixUnsatWater::gather() {
   if (cached_step_ == update->ntimestep) return;
   unsat::WaterState *s = state();
   if (!s) error->all(FLERR, "fix unsat/water: the capillary/unsat pair style was removed");
+  if (s->compute_tallies) s->compute_tallies();
   unsat::ExactSum vb = s->pass.v_bridge, vs = s->pass.vs_bridge, vm = s->pass.v_meniscus, vk = s->pass.v_bulk, vp;
   FixPropertyAtom *fw = static_cast<FixPropertyAtom *>(
       modify->find_fix_property("unsatWater", "property/atom", "scalar", 0, 0, "fix unsat/water", false));

@@ -49,7 +49,7 @@ struct BondParams {
   double bridge_volume = 0.0;  // V at wetting [m^3] (0: neck-ratio mode)
   double formation_gap = 0.0;  // surface gap below which wetting forms a bridge [m]
   bool rupture_lian = true;    // rupture at Lian et al.'s gap [L93] eq. 24 (default) or the toroidal limit
-  double resolve_gap = 2e-5;   // the line stands in for a solve while |h - h0| <= this * neck [-]
+  double resolve_gap = kDefaultResolveGap;  // the line stands in for a solve while |h - h0| <= this * neck [-]
   bool bulk = true;            // classify bulk water (off: all meniscus)
   int max_bonds = 32;          // wet bonds a particle may hold [-]
   double range_factor = 1.0;   // bond range: a bridge ruptures at the latest at
@@ -81,8 +81,7 @@ inline std::string validate_params(const BondParams &p, double theta_deg) {
     return bad("unsatBridgeVolume", "a bridge water volume > 0 in m^3", p.bridge_volume);
   if (!(p.formation_gap >= 0.0)) return bad("unsatFormationGap", "a surface gap >= 0 in m", p.formation_gap);
   if (!(p.resolve_gap >= 0.0 && p.resolve_gap <= 1e-2))
-    return bad("resolve_gap", "a gap change per neck radius 0 <= g <= 0.01 (0: solve every step; default 2e-5)",
-               p.resolve_gap);
+    return bad("resolve_gap", "a gap change per neck radius 0 <= g <= 0.01 (0: solve every step)", p.resolve_gap);
   if (!(p.max_bonds >= 4 && p.max_bonds <= 1000))
     return bad("unsatMaxBondsPerParticle", "a whole number of wet bonds per particle from 4 to 1000", p.max_bonds);
   return std::string();
@@ -99,6 +98,7 @@ struct BondHistory {
   int64_t pass = -1;     // pass that made the bond (it is not advanced again in it)
   double cluster = 0.0;  // bulk cluster id (0: none, or not computed this step)
   double force = 0.0;    // capillary force applied, attractive [N]
+  double h_lian = 0.0;   // Lian et al.'s rupture gap (1 + theta/2) V^(1/3) [L93] eq. 24 [m] (V is constant)
   Bridge now;            // the bridge this step (sphere 1: the larger; ties: the owner)
   BridgeLine line;       // the line through the last exact solve(s)
   int64_t line_ok = 0;   // 1: the line may stand in for a solve
@@ -190,6 +190,7 @@ inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const Bond
   if (!br.exists()) return false;
   b = BondHistory();
   b.volume = br.volume;
+  b.h_lian = rupture_gap_lian(b.volume, p.liquid);
   b.pass = pass;
   detail::record(b, br, true, BOND_NONE, g, p);
   b.state = BOND_BRIDGE;
@@ -215,7 +216,7 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
   const double V = b.volume;
   Bridge br;  // "no bridge" unless found below
   bool fresh = false;
-  if (!(p.rupture_lian && g.h > rupture_gap_lian(V, p.liquid)) && !(g.h > range_gap(g, p))) {
+  if (!(p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p))) {
     const double y0 = b.line.b0.neck, h0 = b.line.h0;
     if (b.line_ok && line_reaches(g.h, h0, p.resolve_gap * y0)) {
       br = bridge_on_line(b.line, g.h);
@@ -270,6 +271,7 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
   st.water_b = -take_b;
   st.formed = true;
   b.volume = V;
+  b.h_lian = rupture_gap_lian(V, p.liquid);
   detail::record(b, nb, true, BOND_NONE, g, p);
   b.state = s;
 }

@@ -482,6 +482,15 @@ struct BridgeLine {
   double d_force_gorge = 0.0, d_force_boundary = 0.0;                     // d/dh [N/m]
 };
 
+/** Default window of the line, resolve_gap [-]: the line stands in for an
+ *  exact solve while the gap is within this many neck radii of the last
+ *  solve.  Chosen by accuracy: the widest window (to a factor 2) whose worst
+ *  error over the grid of tests/kernel/test_bridge.cpp
+ *  (DefaultLineWindowWithinAccuracyTarget: radius ratios, neck ratios,
+ *  contact angles, gaps) stays within 1e-5 of the exact solve for forces,
+ *  suction and half-filling angles (measured 6.8e-6). */
+constexpr double kDefaultResolveGap = 5e-5;
+
 /** Gaps a and b [m] on the same side of contact (both separated, h >= 0,
  *  or both overlapping): the condition for a line between them. */
 inline bool same_side_of_contact(double a, double b) { return (a < 0.0) == (b < 0.0); }

@@ -31,21 +31,27 @@ enum AuxIndex : int {
   A_COUNT = 5
 };
 
-/** Sums over the bonds this rank counts (each bond on exactly one rank). */
+/** Sums over the bonds this rank owns (each bond on exactly one rank).
+ *  The events are counted during the pass; the water sums are made from the
+ *  stored bonds only when they are read (WaterState::compute_tallies), not
+ *  every step. */
 struct PassTally {
+  // counted during the pass
+  double n_pending = 0;
+  double n_solves = 0, n_iterations = 0;
+  double n_line = 0;  // bridges updated on their line, without a neck solve
+  double n_ruptured = 0, n_formed = 0;
+  // from the bonds, by compute_tallies
   ExactSum v_bridge;    // bridge water [m^3]
   ExactSum vs_bridge;   // sum of volume x suction [m^3 Pa]
   ExactSum v_meniscus;  // water of meniscus bonds [m^3]
   ExactSum v_bulk;      // water of bulk bonds [m^3]
-  double n_bridge = 0, n_saturated = 0, n_pending = 0;
+  double n_bridge = 0, n_saturated = 0;
   double n_meniscus = 0, n_bulk = 0;
-  double n_solves = 0, n_iterations = 0;
-  double n_line = 0;  // bridges updated on their line, without a neck solve
-  double n_ruptured = 0, n_formed = 0;
-  void clear() {
+  void clear_events() { n_pending = n_solves = n_iterations = n_line = n_ruptured = n_formed = 0; }
+  void clear_water() {
     v_bridge.clear(); vs_bridge.clear(); v_meniscus.clear(); v_bulk.clear();
-    n_bridge = n_saturated = n_pending = n_meniscus = n_bulk = 0;
-    n_solves = n_iterations = n_line = n_ruptured = n_formed = 0;
+    n_bridge = n_saturated = n_meniscus = n_bulk = 0;
   }
 };
 
@@ -64,6 +70,10 @@ struct WaterState {
   std::vector<int64_t> bond_key;
   // per local atom: half the water of each of its bridges [m^3] (last pass)
   std::vector<double> bridge_share;
+  // fills the water sums of `pass` and bridge_share from the bonds of the
+  // last pass (local, no communication); called by fix unsat/water before
+  // it reads them
+  std::function<void()> compute_tallies;
   // water counted once where bridges overlap (unsat_water_union.h), filled
   // by compute_union(samples) for the last pass: per local atom (halves of
   // its bridges) and the sum over the bonds this rank counts

@@ -481,3 +481,65 @@ TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
   EXPECT_FALSE(line_reaches(2e-9, -2e-9, 1.0e-7));  // within reach, across contact
   EXPECT_TRUE(line_reaches(-2e-9, -4e-9, 1.0e-8));
 }
+
+// The window of the line between solves, chosen by accuracy (issue: forces
+// and suction within 1e-5 relative of the exact solve at the same gap).  The
+// pair style's worst case, over a grid of radius ratios R2/R1 (1, 0.5, 0.2),
+// neck ratios at wetting (0.05 ... 0.9), contact angles (0, 20, 40 deg) and
+// gaps (a slight overlap, then 0.05 % to 95 % of the rupture gap): the line
+// through exact solves at h0 - 4 delta and h0, used at h0 +- delta, delta =
+// resolve_gap * neck, against the exact constant-volume solve at that gap.
+// Errors: gorge force relative to itself; boundary force relative to the
+// larger of itself and the gorge force (it crosses zero near Lian's gap);
+// suction relative to gamma (1/R_a + 1/Y_b), the size of its two curvature
+// terms (it crosses zero where the meridian turns convex); half-filling
+// angles relative to themselves.  Measured worst (the smallest bridges just
+// off contact): 1.0e-6 at 2e-5, 6.8e-6 at 5e-5, 2.6e-5 at 1e-4, 2.7e-3 at
+// 1e-3 -- second order, so 5e-5 is the widest round window within 1e-5.
+double line_window_error(double rg) {
+  const double R1 = 1e-3;
+  double worst = 0.0;
+  for (double ratio : {1.0, 0.5, 0.2})
+    for (double N : {0.05, 0.1, 0.3, 0.6, 0.9})
+      for (double th : {0.0, 20.0, 40.0}) {
+        const Liquid L = make_liquid(0.0728, deg2rad(th));
+        const double R2 = R1 * ratio;
+        const Bridge b0 = bridge_from_neck_ratio(R1, R2, 0.0, N, L);
+        if (!b0.exists()) continue;
+        const double V = b0.volume;
+        const double hr = std::min(rupture_gap_lian(V, L), rupture_gap(R1, R2, V, L, 1e-6));
+        for (double fr : {-0.002, 0.0005, 0.05, 0.2, 0.5, 0.8, 0.95}) {
+          const double h0 = fr < 0 ? fr * R2 : fr * hr;
+          const Bridge b = neck_from_volume(R1, R2, h0, V, L).bridge;
+          if (!b.exists()) continue;
+          const double d = rg * b.neck, hp = h0 - 4 * d;
+          if (!same_side_of_contact(hp, h0)) continue;
+          const Bridge bp = neck_from_volume(R1, R2, hp, V, L, b.neck).bridge;
+          if (!bp.exists()) continue;
+          const BridgeLine ln = bridge_line(hp, bp, h0, b);
+          for (double sg : {1.0, -1.0}) {
+            const double h = h0 + sg * d;
+            if (!same_side_of_contact(h, h0)) continue;
+            const Bridge ex = neck_from_volume(R1, R2, h, V, L, b.neck).bridge;
+            if (!ex.exists()) continue;
+            const Bridge on = bridge_on_line(ln, h);
+            const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
+            worst = std::max({worst, std::fabs(on.force_gorge / ex.force_gorge - 1.0),
+                              std::fabs(on.force_boundary1 - fb) / std::max(std::fabs(fb), ex.force_gorge),
+                              std::fabs(on.suction - ex.suction) / (L.gamma * (1.0 / ex.Ra + 1.0 / ex.neck)),
+                              std::fabs(on.alpha1 / ex.alpha1 - 1.0), std::fabs(on.alpha2 / ex.alpha2 - 1.0)});
+          }
+        }
+      }
+  return worst;
+}
+
+TEST(BridgeKernel, DefaultLineWindowWithinAccuracyTarget) {
+  const double at_default = line_window_error(kDefaultResolveGap);
+  const double at_double = line_window_error(2.0 * kDefaultResolveGap);
+  std::printf("line window: worst error %.3e at resolve_gap %g, %.3e at twice that\n", at_default,
+              kDefaultResolveGap, at_double);
+  EXPECT_LE(at_default, 1e-5);
+  EXPECT_GT(at_double, 1e-5);  // the default is the widest such window (to a factor 2)
+  EXPECT_GT(at_double / at_default, 3.0);  // second order: 4 in exact arithmetic
+}
