@@ -66,7 +66,7 @@ int main(int argc, char **argv) {
     return 2;
   }
   const unsat::Liquid L = unsat::make_liquid(0.0728, 0.0);
-  const double resolve_gap = 2e-5;  // the pair style's default [-]
+  const double resolve_gap = unsat::kDefaultResolveGap;  // the pair style's default [-]
   std::mt19937_64 rng(20261215);
   std::uniform_int_distribution<int> cls(0, 2);
   std::uniform_real_distribution<double> u01(0.0, 1.0);

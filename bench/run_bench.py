@@ -142,7 +142,7 @@ def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str,
     cycle, atoms and memory per particle."""
     wd = OUT / "work" / f"cycle_Sr{sr:g}"
     v = {"specimen": specimen.resolve(), "Sr": sr, "seqs": "8", "cycles": 1, "cond": 0, "ts": ts,
-         "t_ramp": 0.5 * ts, "hist": 1000, "out": wd.resolve()}
+         "t_ramp": 0.5 * ts, "hist": 1000, "maxbonds": 160, "out": wd.resolve()}
     out = lmp(ROOT / "inputs" / "mr_test.in", np_ranks, v, wd)
     loops = [(float(t), int(p), int(n), int(na)) for t, p, n, na in _LOOP.findall(out)]
     if not loops:
