@@ -35,6 +35,16 @@ BondHistory wetted(const BondParams &p, double Ra, double Rb, double h0) {
   return b;
 }
 
+// equal spheres R wetted at contact: still wet at gap `below`, ruptured at `above`
+void expect_rupture_between(const BondParams &p, double R, double below, double above) {
+  BondHistory b = wetted(p, R, R, 0.0);
+  BondStep st;
+  follow_bond(b, BondGeometry{R, R, below}, p, st);
+  EXPECT_TRUE(b.wet()) << "gap " << below;
+  follow_bond(b, BondGeometry{R, R, above}, p, st);
+  EXPECT_TRUE(st.ruptured) << "gap " << above;
+}
+
 }  // namespace
 
 // Every parameter is checked in one place, and the message names the keyword.
@@ -160,15 +170,10 @@ TEST(Bond, RupturesAtLianGapToFilms) {
 // (unsat::rupture_gap, bisection to 1e-9 of the gap), within one step.
 TEST(Bond, RupturesAtToroidalLimitWhenAsked) {
   const BondParams p = params(false);
-  const double Ra = 1e-3, Rb = 1e-3;
-  BondHistory b = wetted(p, Ra, Rb, 0.0);
-  const double hr = rupture_gap(Ra, Rb, b.volume, p.liquid, 1e-9);
-  EXPECT_GT(hr, rupture_gap_lian(b.volume, p.liquid));  // the toroid outlives Lian's gap
-  BondStep st;
-  follow_bond(b, BondGeometry{Ra, Rb, 0.999 * hr}, p, st);
-  EXPECT_TRUE(b.wet());
-  follow_bond(b, BondGeometry{Ra, Rb, 1.001 * hr}, p, st);
-  EXPECT_TRUE(st.ruptured);
+  const double R = 1e-3, V = wetted(p, R, R, 0.0).volume;
+  const double hr = rupture_gap(R, R, V, p.liquid, 1e-9);
+  EXPECT_GT(hr, rupture_gap_lian(V, p.liquid));  // the toroid outlives Lian's gap
+  expect_rupture_between(p, R, 0.999 * hr, 1.001 * hr);
 }
 
 // The bond range is the safety net: a bridge ruptures there even where its
@@ -177,14 +182,9 @@ TEST(Bond, RupturesAtTheBondRange) {
   BondParams p = params(false);
   p.range_factor = 1.01;
   const double R = 1e-3;
-  BondHistory b = wetted(p, R, R, 0.0);
   const double hcap = range_gap(BondGeometry{R, R, 0.0}, p);
   EXPECT_NEAR(hcap, 0.01 * 2 * R / kRangeMargin, 1e-18);
-  BondStep st;
-  follow_bond(b, BondGeometry{R, R, 0.99 * hcap}, p, st);
-  EXPECT_TRUE(b.wet());
-  follow_bond(b, BondGeometry{R, R, 1.01 * hcap}, p, st);
-  EXPECT_TRUE(st.ruptured);
+  expect_rupture_between(p, R, 0.99 * hcap, 1.01 * hcap);
 }
 
 // New bridge from films: each particle gives w / n (its film over its
