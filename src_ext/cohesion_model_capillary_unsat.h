@@ -160,9 +160,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // bond range: every bridge ruptures inside it (its rupture gap from the
     // largest bridges wetting can make in this packing, with a margin)
     double rmin, rmax;
-    radius_range(rmin, rmax);
-    state_.params = p;
-    p.range_factor = required_range_factor(rmin, rmax);
+    radius_range(p, rmin, rmax);
+    p.range_factor = required_range_factor(p, rmin, rmax);
     // optional cap (unsatContactRangeFactor): bridges rupture at the cap if
     // their own rupture gap lies beyond it (docs/capillary_unsat.md)
     bool has_rf = false;
@@ -712,7 +711,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   /* The smallest and largest particle radius over all ranks [m] (one
    * allreduce); with no particles yet, equal spheres of unit size (with a
    * warning where the bond range depends on the sizes). */
-  void radius_range(double &rmin, double &rmax) {
+  void radius_range(const unsat::BondParams &p, double &rmin, double &rmax) {
     rmin = 1e300;
     rmax = 0.0;
     for (int i = 0; i < atom->nlocal; ++i) {
@@ -725,7 +724,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     rmax = gg[1];
     if (!(rmax > 0.0)) {
       rmin = rmax = 1.0;
-      if (state_.params.bridge_volume > 0.0 || state_.params.formation_gap > 0.0)
+      if (p.bridge_volume > 0.0 || p.formation_gap > 0.0)
         error->warning(FLERR, "cohesion model capillary/unsat: no particles at init; bond range estimated for unit spheres");
     }
   }
@@ -733,8 +732,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   /* Bond range factor: 1 + the largest rupture gap / (R1 + R2) over the
    * bridges that wetting can create in this packing (radii rmin..rmax [m],
    * radius_range), with a margin. */
-  double required_range_factor(double rmin, double rmax) {
-    const unsat::BondParams &p = state_.params;
+  double required_range_factor(const unsat::BondParams &p, double rmin, double rmax) {
     double ratio = 0.0;
     const int nq = 6;
     for (int a = 0; a < nq; ++a) {
