@@ -690,7 +690,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   /* fix unsat/bonds, ID unsat_bonds: found (a later run, or re-created
    * after read_restart, when LIGGGHTS hands it the bonds of the file). */
   FixUnsatBonds *ensure_bond_fix() {
-    static const char *id = "unsat_bonds";
+    const char *id = FixUnsatBonds::kId;
     int k = modify->find_fix(id);
     if (k < 0) {
       add_fix({id, "all", "unsat/bonds"});

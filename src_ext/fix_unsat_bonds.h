@@ -36,6 +36,9 @@ namespace LAMMPS_NS {
 
 class FixUnsatBonds : public Fix {
  public:
+  /** The ID cohesion model capillary/unsat gives this fix (restart files
+   *  match per-atom data by it). */
+  static constexpr const char *kId = "unsat_bonds";
   /** Columns of the reverse communication (per atom). */
   enum Acc { ACC_FX = 0, ACC_FY, ACC_FZ, ACC_WATER, ACC_MARKS, ACC_COUNT };
   /** One entry of a row: an owned wet bond, as its ghost copies see it. */

@@ -131,7 +131,7 @@ const char *const FixUnsatWater::kBondColumns[NBOND] = {
 
 /* Fill the per-bond local array from the bonds of the last pass. */
 void FixUnsatWater::fill_bonds() {
-  const int k = modify->find_fix("unsat_bonds");
+  const int k = modify->find_fix(FixUnsatBonds::kId);
   FixUnsatBonds *fb = k >= 0 ? dynamic_cast<FixUnsatBonds *>(modify->fix[k]) : NULL;
   int n = 0;
   if (fb)
