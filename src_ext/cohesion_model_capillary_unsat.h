@@ -216,6 +216,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         for (int k = 0; k < unsat::A_COUNT; ++k) aux[i][k] = 0.0;
         aux[i][unsat::A_CCUR_STEP] = aux[i][unsat::A_CPREV_STEP] = -1.0;
         fix_bonds_->bonds(i).clear();
+        graph_changed_ = true;
       }
       if (aux[i][unsat::A_CCUR_STEP] != static_cast<double>(step)) {
         aux[i][unsat::A_CPREV] = aux[i][unsat::A_CCUR];
@@ -247,7 +248,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (is_wall_ || !active_) return;
     advance_bonds();
     fix_bonds_->forward_rows();
-    build_ends();
+    refresh_graph();
     classify_and_apply();
     finish_pass();
     if (wetting_) {
@@ -310,6 +311,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     std::vector<unsat::Bond>::iterator it = v.begin();
     while (it != v.end() && it->partner < nb.partner) ++it;
     v.insert(it, nb);
+    graph_changed_ = true;
   }
 
   /* The partner of a bond of local atom i: its image closest to i. */
@@ -336,12 +338,18 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const double *rad = atom->radius;
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
+    // the partners' images of the last pass hold while no atom moved between
+    // ranks or in memory (no neighbour build) and no bond was added since
+    const bool reuse = !graph_changed_ && neighbor->ncalls == partner_ncalls_;
+    partner_ncalls_ = neighbor->ncalls;
+    partner_prev_.swap(partner_of_);
     partner_of_.clear();
+    size_t old = 0;
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
       for (size_t k = 0; k < v.size();) {
         unsat::BondHistory &b = v[k].h;
-        const int j = partner_index(i, v[k].partner);
+        const int j = reuse ? partner_prev_[old++] : partner_index(i, v[k].partner);
         if (b.pass == pass_) {  // made in this pass: not advanced again
           partner_of_.push_back(j);
           ++k;
@@ -366,11 +374,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         tally_solves(st);
         if (st.ruptured) state_.pass.n_ruptured += 1.0;
         if (st.formed) state_.pass.n_formed += 1.0;
+        if (st.ruptured || st.formed) graph_changed_ = true;
         w[i] += st.water_a;
         if (j < nlocal) w[j] += st.water_b;
         else fix_bonds_->acc(j)[FixUnsatBonds::ACC_WATER] += st.water_b;
         if (b.state == unsat::BOND_NONE) {
           v.erase(v.begin() + k);
+          graph_changed_ = true;
           continue;
         }
         partner_of_.push_back(j);
@@ -415,10 +425,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             ++end_off_[x + 1];
             ++end_off_[y + 1];
           } else {
-            ends_[end_fill_[x]++] = unsat::WetEnd{r[FixUnsatBonds::ROW_PARTNER], r[FixUnsatBonds::ROW_ALPHA_A],
-                                                 r[FixUnsatBonds::ROW_NECK], r[FixUnsatBonds::ROW_VOLUME]};
-            ends_[end_fill_[y]++] = unsat::WetEnd{static_cast<double>(tag[x]), r[FixUnsatBonds::ROW_ALPHA_B],
-                                                 r[FixUnsatBonds::ROW_NECK], r[FixUnsatBonds::ROW_VOLUME]};
+            const int32_t entry = static_cast<int32_t>(r - fix_bonds_->rows());
+            ends_[end_fill_[x]++] = unsat::WetEnd{r[FixUnsatBonds::ROW_PARTNER], entry, FixUnsatBonds::ROW_ALPHA_A};
+            ends_[end_fill_[y]++] = unsat::WetEnd{static_cast<double>(tag[x]), entry, FixUnsatBonds::ROW_ALPHA_B};
           }
         }
       }
@@ -429,6 +438,65 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   }
   const unsat::WetEnd *ends(int x) const { return ends_.data() + end_off_[x]; }
   int n_ends(int x) const { return end_off_[x + 1] - end_off_[x]; }
+  // an end's values, from the rows of this pass
+  int alpha_at(const unsat::WetEnd &e) const { return e.entry + e.alpha_col; }
+  double end_value(const unsat::WetEnd &e, int col) const { return fix_bonds_->rows()[e.entry + col]; }
+
+  /* 2c. The bond graph (which pairs hold wet bonds, and where their rows
+   * and atoms are) changes only when a bond forms or ruptures somewhere or
+   * the ghosts are rebuilt.  Then, on every rank, the wet ends are gathered
+   * again and the candidate triangles of every owned wet bond listed
+   * (build_triangles); otherwise both stand, and the ends' values are read
+   * from the new rows.  One allreduce per pass: a bond formed on one rank
+   * moves the rows its ghosts have on the others. */
+  void refresh_graph() {
+    int changed = graph_changed_ || neighbor->ncalls != graph_ncalls_ ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, world);
+    graph_changed_ = false;
+    if (!changed) return;
+    graph_ncalls_ = neighbor->ncalls;
+    build_ends();
+    build_triangles();
+    state_.graph_builds += 1.0;
+  }
+
+  /* The candidate triangles of every owned wet bond (i, j): the particles c
+   * with wet bonds to both i and j (merge of the sorted ends of i and j),
+   * in the order of c's tag, with the image of c closest to i and where the
+   * four half-filling angles at the corners other than this bond's are in
+   * the rows.  Whether a candidate is bulk water depends on the angles and
+   * positions of the pass and is decided every pass (classify_and_apply). */
+  void build_triangles() {
+    tri_off_.assign(1, 0);
+    tris_.clear();
+    if (!state_.params.bulk) return;
+    const int nlocal = atom->nlocal;
+    const int *const tag = atom->tag;
+    for (int i = 0; i < nlocal; ++i) {
+      const std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
+      for (size_t k = 0; k < v.size(); ++k) {
+        if (v[k].h.wet()) {
+          const int jm = atom->map(static_cast<int>(v[k].partner));
+          const unsat::WetEnd *ei = ends(i), *ej = ends(jm);
+          const int ni = n_ends(i), nj = n_ends(jm);
+          int p = 0, q = 0;
+          while (p < ni && q < nj) {
+            if (ei[p].tag < ej[q].tag) { ++p; continue; }
+            if (ej[q].tag < ei[p].tag) { ++q; continue; }
+            const int cm = atom->map(static_cast<int>(ei[p].tag));
+            const unsat::WetEnd *ec = ends(cm);
+            const int ci = find_end(ec, n_ends(cm), tag[i]), cj = find_end(ec, n_ends(cm), tag[jm]);
+            if (ci >= 0 && cj >= 0)
+              tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), alpha_at(ec[ci]),
+                                       alpha_at(ec[cj]), static_cast<int64_t>(ei[p].tag)});
+            ++p;
+            ++q;
+          }
+        }
+        tri_off_.push_back(static_cast<int>(tris_.size()));
+      }
+    }
+  }
 
   /* 3. Every wet bond owned here: bulk or meniscus water ([P] Sec. 2.2
    * step 2: a triangle of wet bonds whose water overlaps at each corner),
@@ -442,40 +510,32 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     PairGran *pg = dynamic_cast<PairGran *>(force->pair);
     const bool tally = pg && pg->evflag;
     const bool want_tri = state_.collect_triangles;
+    const bool classify = state_.params.bulk;
+    if (classify && tri_off_.size() != partner_of_.size() + 1)
+      error->one(FLERR, "cohesion model capillary/unsat: internal error, triangle list out of step with the bonds");
+    const double *R = fix_bonds_->rows();
     size_t n = 0;  // the bonds in advance_bonds' order: their partners' images there
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
-      for (size_t k = 0; k < v.size(); ++k) {
+      for (size_t k = 0; k < v.size(); ++k, ++n) {
         unsat::BondHistory &b = v[k].h;
-        const int j = partner_of_[n++];
+        const int j = partner_of_[n];
         if (!b.wet()) continue;
-        const int jm = atom->map(static_cast<int>(v[k].partner));
         bool bulk = false;
-        if (state_.params.bulk) {
-          // common wet neighbours c of i and j: merge of their sorted ends
-          const unsat::WetEnd *ei = ends(i), *ej = ends(jm);
-          const int ni = n_ends(i), nj = n_ends(jm);
-          int p = 0, q = 0;
-          while (p < ni && q < nj && (!bulk || want_tri)) {
-            if (ei[p].tag < ej[q].tag) { ++p; continue; }
-            if (ej[q].tag < ei[p].tag) { ++q; continue; }
-            const int cm = atom->map(static_cast<int>(ei[p].tag));
-            const int ci = find_end(ends(cm), n_ends(cm), tag[i]), cj = find_end(ends(cm), n_ends(cm), tag[jm]);
-            if (ci >= 0 && cj >= 0) {
-              const int c = domain->closest_image(i, cm);
-              if (unsat::bulk_triangle(x[i], x[j], x[c], b.alpha_a(), ei[p].alpha, b.alpha_b(), ej[q].alpha,
-                                       ends(cm)[ci].alpha, ends(cm)[cj].alpha)) {
-                bulk = true;
-                // each triangle once: from the bond of its two smallest tags
-                if (want_tri && v[k].partner < ei[p].tag) {
-                  state_.triangles.push_back(tag[i]);
-                  state_.triangles.push_back(v[k].partner);
-                  state_.triangles.push_back(static_cast<int64_t>(ei[p].tag));
-                }
+        if (classify) {
+          // candidates c in tag order: bulk if the water overlaps at all three corners
+          for (int t = tri_off_[n]; t < tri_off_[n + 1] && (!bulk || want_tri); ++t) {
+            const Triangle &T = tris_[t];
+            if (unsat::bulk_triangle(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
+                                     R[T.alpha_ci], R[T.alpha_cj])) {
+              bulk = true;
+              // each triangle once: from the bond of its two smallest tags
+              if (want_tri && v[k].partner < T.tag_c) {
+                state_.triangles.push_back(tag[i]);
+                state_.triangles.push_back(v[k].partner);
+                state_.triangles.push_back(T.tag_c);
               }
             }
-            ++p;
-            ++q;
           }
         }
         const double F = unsat::bond_force(b, bulk);
@@ -537,7 +597,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (static_cast<int>(state_.bridge_share.size()) < atom->nmax) state_.bridge_share.resize(atom->nmax);
     for (int i = 0; i < nlocal; ++i) {
       double s = 0.0;
-      for (int e = 0; e < n_ends(i); ++e) s += ends(i)[e].volume;
+      for (int e = 0; e < n_ends(i); ++e) s += end_value(ends(i)[e], FixUnsatBonds::ROW_VOLUME);
       state_.bridge_share[i] = 0.5 * s;
     }
   }
@@ -558,13 +618,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       const int n = n_ends(a);
       for (int s = 0; s < n; ++s) {
         const int other = domain->closest_image(a, atom->map(static_cast<int>(e[s].tag)));
-        const unsat::BridgeShape self = shape(a, other, e[s].neck);
+        const unsat::BridgeShape self = shape(a, other, end_value(e[s], FixUnsatBonds::ROW_NECK));
         shapes_.clear();
         balls_.clear();
         for (int k = 0; k < n; ++k) {
           if (k == s) continue;
           const int kk = domain->closest_image(a, atom->map(static_cast<int>(e[k].tag)));
-          shapes_.push_back(shape(a, kk, e[k].neck));
+          shapes_.push_back(shape(a, kk, end_value(e[k], FixUnsatBonds::ROW_NECK)));
           unsat::Ball ball;
           for (int c = 0; c < 3; ++c) ball.x[c] = x[kk][c];
           ball.r = rad[kk];
@@ -574,8 +634,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         const bool a_is_1 = self.c1[0] == x[a][0] && self.c1[1] == x[a][1] && self.c1[2] == x[a][2];
         const double wgt = unsat::union_weight_half(self, a_is_1, shapes_.data(), static_cast<int>(shapes_.size()),
                                                     balls_.data(), static_cast<int>(balls_.size()), samples);
-        state_.union_share[a] += e[s].volume * wgt;
-        state_.union_bridge.add(e[s].volume * wgt);
+        const double vol = end_value(e[s], FixUnsatBonds::ROW_VOLUME);
+        state_.union_share[a] += vol * wgt;
+        state_.union_bridge.add(vol * wgt);
       }
     }
   }
@@ -761,7 +822,22 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   unsat::WaterState state_;
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
   std::vector<int> partner_of_;             // per owned bond (in order): its partner's closest image this pass
+  std::vector<int> partner_prev_;           // the same for the last pass
+  bigint partner_ncalls_ = -1;              // neighbour build of partner_of_
   std::vector<unsat::WetEnd> ends_;
+  // A candidate bulk triangle of an owned wet bond (i, j): the third
+  // particle c (its image closest to i, its tag) and where in the rows the
+  // half-filling angles on i towards c, on j towards c, on c towards i and
+  // on c towards j are.
+  struct Triangle {
+    int c;
+    int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
+    int64_t tag_c;
+  };
+  std::vector<int> tri_off_;     // per owned bond (in order): its candidates in tris_
+  std::vector<Triangle> tris_;
+  bool graph_changed_ = true;    // a bond was added or removed here since the last graph build
+  bigint graph_ncalls_ = -1;     // neighbour build of the ends and triangles
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels
   std::vector<unsat::Ball> balls_;
   std::vector<unsigned char> voxel_marks_;  // scratch for compute_voxels

@@ -78,6 +78,11 @@ class FixUnsatBonds : public Fix {
   void forward_rows();
   const double *row(int i) const { return &row_data_[row_off_[i]]; }
   int row_size(int i) const { return row_n_[i]; }
+  /** All rows, and where atom i's row starts in them: the layout is the
+   *  same from pass to pass while no wet bond forms or ruptures anywhere
+   *  and the ghosts are not rebuilt (offsets stay valid, values are new). */
+  const double *rows() const { return row_data_.data(); }
+  int row_entry(int i) const { return row_off_[i]; }
 
   /** Per-atom accumulators for local and ghost atoms, zeroed by clear_acc;
    *  reverse_acc() adds the ghosts' values to their owners. */

@@ -437,6 +437,7 @@ void FixUnsatWater::gather() {
   out_[23] = vox_water;
   out_[24] = vox_void;
   out_[25] = glob[0] > 0.0 ? glob[9] / glob[0] : 0.0;
+  out_[26] = s->graph_builds;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
   if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
     char msg[256];

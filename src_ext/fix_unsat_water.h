@@ -19,6 +19,9 @@
  *   f_ID[16] bulk water [m^3]              f_ID[20] void volume used for Sr [m^3]
  *                                          f_ID[21] neck ratio N of the last wetting [-]
  *   f_ID[22] water counted once [m^3]      f_ID[23] overlap not counted twice [m^3]
+ *   f_ID[24] water on the voxels [m^3]     f_ID[25] void volume on the voxels [m^3]
+ *   f_ID[26] share of bridges on their line [-]
+ *   f_ID[27] passes that rebuilt the bond graph [-]
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * With 'bonds N' it also keeps a local array of every wet or pending bond,
  * refreshed every N steps, for 'dump local ... f_ID[1] ... f_ID[20]'; its
@@ -53,7 +56,7 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 26, NBOND = 20 };
+  enum { NOUT = 27, NBOND = 20 };
   static const char *const kBondColumns[NBOND];
 
  private:

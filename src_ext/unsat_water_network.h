@@ -52,11 +52,15 @@ inline bool bulk_triangle(const double *xa, const double *xb, const double *xc, 
          caps_overlap(ca, cb, alpha_ca, alpha_cb);
 }
 
-/** One end of a wet bond as a particle sees it: the partner's tag, the
- *  half-filling angle on this particle [rad], the neck radius [m] and the
- *  bridge volume [m^3].  A particle's ends are kept sorted by tag. */
+/** One end of a wet bond as a particle sees it: the partner's tag and where
+ *  the bond's values are in the caller's buffer of bond rows (the entry's
+ *  first value, and the column of the half-filling angle on this particle),
+ *  so that ends built once stay valid while the rows are refilled in the
+ *  same layout.  A particle's ends are kept sorted by tag. */
 struct WetEnd {
-  double tag, alpha, neck, volume;
+  double tag;
+  int32_t entry;      // index of the bond's row entry in the row buffer
+  int32_t alpha_col;  // column of this particle's half-filling angle in it
 };
 
 /** Index of partner tag t among n ends sorted by tag, or -1 (binary search). */

@@ -93,6 +93,7 @@ struct WaterState {
   // tallies of the last pass, and running totals since the model was created
   PassTally pass;
   double cum_ruptured = 0, cum_formed = 0;
+  double graph_builds = 0;  // passes that rebuilt the bond graph (ends, candidate triangles) [-], the same on every rank
 };
 
 /** Registry: one WaterState per LIGGGHTS instance. */

@@ -98,3 +98,60 @@ def test_wetting_to_target_sr(tmp_path, built, target):
     assert abs(t["Sr"][0] - target) < 1e-4
     log = (tmp_path / "log.liggghts").read_text()
     assert "wetted to Sr" in log
+
+
+# The bond graph (wet ends, candidate bulk triangles) is rebuilt only when a
+# bond forms or ruptures somewhere or the neighbour lists are rebuilt; every
+# other pass re-tests the cached candidates with that pass's angles and
+# positions (docs/performance.md).  At N = 0.45 the fcc packing's triangles
+# sit near the overlap threshold (half-filling angles near 30 degrees), so
+# shaking turns bulk bonds into meniscus bonds and back (5250 -> 4761 -> 4784
+# bulk bonds) while the graph is rebuilt only a few times.  Reference: the
+# same run with the neighbour lists built every step, which rebuilds the
+# graph at every pass (the full recomputation).  Counts identical at every
+# output; positions within 1e-13 m at every dump (measured 1.5e-15: the
+# round-off of the pair loop's summation order, which a neighbour build
+# changes); forces to 1e-10 relative (the rank-independence tolerance above)
+# at step 30 (measured 5.8e-12; stiff contacts amplify the positions'
+# round-off to 2.8e-9 by step 300).
+NEAR = dict(FCC, N=0.45, v0=0.3, nsteps=300, every=300, thermo=30, fdump=30)
+
+
+@pytest.fixture(scope="module")
+def graph_runs(tmp_path_factory, built):
+    res = {}
+    for name, np_ranks, nevery in (("cached", 1, 0), ("cached2", 2, 0), ("full", 1, 1)):
+        work = tmp_path_factory.mktemp(name)
+        run_lmp(INPUTS / "wet_packing.in", work, np_ranks, dict(out=work, nevery=nevery, **NEAR))
+        (block,) = read_thermo(work / "log.liggghts")
+        res[name] = (block, by_position(read_forces(work / "forces.dump")))
+    return res
+
+
+def test_cached_graph_rebuilt_rarely(graph_runs):
+    full, cached = col(graph_runs["full"][0], 27), col(graph_runs["cached"][0], 27)
+    assert full[-1] == 301  # the setup pass and every step
+    assert cached[-1] <= 10, cached
+    bulk = col(graph_runs["cached"][0], 14)
+    assert bulk.max() - bulk.min() > 300  # classifications changed between rebuilds
+
+
+@pytest.mark.parametrize("k", [1, 2, 3, 4, 13, 14, 15, 16, 17, 18, 19])
+def test_cached_graph_equals_full_recomputation(graph_runs, k):
+    ref = col(graph_runs["full"][0], k)
+    for name in ("cached", "cached2"):
+        np.testing.assert_array_equal(col(graph_runs[name][0], k), ref, err_msg=name)
+
+
+def test_cached_graph_forces_equal_full_recomputation(graph_runs):
+    box = NEAR["n"] * NEAR["alat"]  # periodic cube; neighbour builds wrap atoms back into it
+    for name in ("cached", "cached2"):
+        for step in range(0, 301, 30):
+            ref, other = graph_runs["full"][1][step], graph_runs[name][1][step]
+            dx = other[:, 1:4] - ref[:, 1:4]
+            np.testing.assert_allclose(dx - box * np.round(dx / box), 0.0, rtol=0, atol=1e-13)
+        ref, other = graph_runs["full"][1][30], graph_runs[name][1][30]
+        f = ref[:, 4:7]
+        mag = np.maximum(np.linalg.norm(f, axis=1, keepdims=True), 1e-12 * np.max(np.abs(f)))
+        err = np.abs(other[:, 4:7] - f) / mag
+        assert err.max() < 1e-10, f"{name}: {err.max():.2e}"

@@ -31,11 +31,11 @@ TEST(Network, BulkTriangle) {
 }
 
 TEST(Network, FindEnd) {
-  const std::vector<WetEnd> e = {{3, 0.3, 3e-4, 1}, {5, 0.5, 5e-4, 2}, {7, 0.7, 7e-4, 3}, {9, 0.9, 9e-4, 4}};
+  const std::vector<WetEnd> e = {{3, 0, 1}, {5, 5, 1}, {7, 10, 2}, {9, 15, 1}};
   EXPECT_EQ(find_end(e.data(), 4, 3), 0);
   EXPECT_EQ(find_end(e.data(), 4, 9), 3);
   EXPECT_EQ(find_end(e.data(), 4, 5), 1);
-  EXPECT_DOUBLE_EQ(e[find_end(e.data(), 4, 7)].alpha, 0.7);
+  EXPECT_EQ(e[find_end(e.data(), 4, 7)].entry, 10);
   EXPECT_EQ(find_end(e.data(), 4, 4), -1);
   EXPECT_EQ(find_end(e.data(), 4, 10), -1);
   EXPECT_EQ(find_end(e.data(), 0, 3), -1);
