@@ -15,8 +15,11 @@ bench/cache/):
    (the wetted packing contracts under its capillary forces) and settled
    (after damped creep: the quasi-static regime of a loaded specimen), and
    with the toroidal and Lian rupture rules;
-   1b. the complete model against ``resolve_gap`` (the line between neck
-   solves): cost and the share of the bridges on the line;
+   plain Hertz also on the complete model's settled configuration (the water
+   pulls the packing into contact: the same contacts as the wet run);
+   1b. the complete model against ``resolve_tol`` (the accuracy of the
+   adaptive window of the line between neck solves; 0: the fixed window):
+   cost and the share of the bridges on the line;
    1c. the floor of the physics: the kernel's own work per bridge
    (``build/kernel_floor``, no LIGGGHTS: a bridge on its line, a warm neck
    solve, a bulk-triangle test), and with the settled complete model's
@@ -57,7 +60,7 @@ CACHE = ROOT / "bench" / "cache"
 OUT = ROOT / "bench" / "results"
 MODELS = {1: "plain hertz", 2: "easo/capillary/viscous", 3: "unsat meniscus only", 4: "unsat complete"}
 
-DEFAULT_RG = "5e-05 (default)"  # unsat::kDefaultResolveGap, as the floor rows name it
+DEFAULT_RT = "1e-05 (default)"  # unsat::kDefaultResolveTol, as the floor rows name it
 _LOOP = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 _MEM = re.compile(r"Memory usage per processor = ([0-9.eE+-]+) Mbytes")
 _NEIGH = re.compile(r"Ave neighs/atom = ([0-9.eE+-]+)")
@@ -103,13 +106,19 @@ def packing(n: int, np_ranks: int) -> Path:
 
 
 def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool = True,
-         resolve_gap: Optional[float] = None) -> Dict[str, float]:
+         resolve_tol: Optional[float] = None, start: Optional[Path] = None,
+         save: Optional[Path] = None) -> Dict[str, float]:
     """One timed run of bench/cost.in: seconds per step, memory, neighbours
     per atom, the bond range factor (unsat models), water figures.  lian:
-    rupture at Lian's gap (the model's default) or the toroidal limit."""
-    v = {"packing": packing(n, 2), "model": model, "steps": steps, "settle": settle, "lian": int(lian)}
-    if resolve_gap is not None:
-        v["rg"] = resolve_gap
+    rupture at Lian's gap (the model's default) or the toroidal limit;
+    resolve_tol: the adaptive window's accuracy (0: the fixed window);
+    start: a data file instead of the cached packing; save: write the
+    configuration after the settling steps there."""
+    v = {"packing": start or packing(n, 2), "model": model, "steps": steps, "settle": settle, "lian": int(lian)}
+    if resolve_tol is not None:
+        v["rt"] = resolve_tol
+    if save is not None:
+        v["wsave"], v["wdata"] = 1, save
     out = lmp(ROOT / "bench" / "cost.in", np_ranks, v, OUT / "work")
     loops = _LOOP.findall(out)
     if not loops:
@@ -124,13 +133,16 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool 
     fac = _FACTOR.findall(out)
     if fac:
         res["bond_range_factor"] = float(fac[-1])
-    # last thermo row of the unsat models: Sr, bridges, bulk bonds, line fraction
+    # last thermo row of the unsat models: Sr, bridges, bulk bonds, line
+    # fraction; ruptures and bond-graph rebuilds over the timed run (its
+    # first and last rows)
     rows = [l.split() for l in out.splitlines() if re.match(r"^\s*\d+\s+\d+\s", l)]
-    if model >= 3 and rows and len(rows[-1]) >= 9:
-        r = rows[-1]
+    if model >= 3 and len(rows) >= 2 and len(rows[-1]) >= 11:
+        r, r0 = rows[-1], rows[-2]
         res.update({"Sr": float(r[3]), "bridges": float(r[4]), "bulk_bonds": float(r[5]),
                     "line_fraction": float(r[6]), "evaluations_per_solve": float(r[7]),
-                    "bulk_triangles": float(r[8])})
+                    "bulk_triangles": float(r[8]), "ruptures_timed": float(r[9]) - float(r0[9]),
+                    "graph_builds_per_step": (float(r[10]) - float(r0[10])) / steps})
     return res
 
 
@@ -212,7 +224,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         print(f"  [{time.time() - t0:7.1f} s] {bench:12s} {case:48s} {med:.4g}", flush=True)
 
     only = set(x for x in a.only.split(",") if x)
-    # the settled regime's plain-Hertz cost and complete-model runs (by resolve_gap), for the floor
+    # the settled regime's plain-Hertz cost and complete-model runs (by resolve_tol), for the floor
     settled_plain: Optional[float] = None
     settled_complete: Dict[str, Dict[str, float]] = {}
 
@@ -235,23 +247,40 @@ def main(argv: Optional[List[str]] = None) -> int:
                     name = MODELS[model] + ("" if lian else " (toroidal rupture)")
                     extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
                     for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
-                              "bond_range_factor"):
+                              "bond_range_factor", "ruptures_timed", "graph_builds_per_step"):
                         if k in last:
                             extra[k] = last[k]
                     record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
                     if regime == "settled" and model == 4 and lian:
-                        settled_complete[DEFAULT_RG] = dict(last, s_per_step=statistics.median(vals))
+                        settled_complete[DEFAULT_RT] = dict(last, s_per_step=statistics.median(vals))
+            if regime == "settled":
+                # the water pulls the settled packing into contact (about 8 times the
+                # contacts of the dry one): plain Hertz on the complete model's
+                # settled configuration has the same contacts, so the ratio to it
+                # is the water model's own cost
+                wet = OUT / "work" / "settled_wet.data"
+                cost(a.n, 4, a.np, 1, settle, save=wet.resolve())
+                vals, last = repeat(lambda: cost(a.n, 1, a.np, a.steps, 1, start=wet.resolve()), a.repeat)
+                on_wet = statistics.median(vals)
+                record("cost", f"{regime}: {MODELS[1]} on the complete model's contacts [ms/step]",
+                       [1e3 * v for v in vals], {"ratio_to_plain": on_wet / base_med, "ranks": a.np, "atoms": last["atoms"]})
+                c = settled_complete.get(DEFAULT_RT)
+                if c:
+                    record("cost", f"{regime}: {MODELS[4]} / plain Hertz on its contacts [-]",
+                           [c["s_per_step"] / on_wet], {"ranks": a.np, "atoms": last["atoms"]})
 
-    # 1b. the line between solves: cost and share of the bridges on it against resolve_gap
+    # 1b. the line between solves: cost and share of the bridges on it against
+    # resolve_tol (0: the fixed window resolve_gap 5e-5)
     if want("resolve"):
-        print("1b. complete model (settled) against resolve_gap")
-        for rg in (2e-5, 5e-5, 2e-4, 1e-3):
-            vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, resolve_gap=rg), a.repeat)
-            if rg == 5e-5:  # the cost benchmark's run at the default: one floor row per resolve_gap
-                settled_complete.pop(DEFAULT_RG, None)
-            settled_complete[f"{rg:g}"] = dict(last, s_per_step=statistics.median(vals))
-            record("resolve", f"resolve_gap {rg:g} [ms/step]", [1e3 * v for v in vals],
-                   {"ranks": a.np, "atoms": last["atoms"], "resolve_gap": rg,
+        print("1b. complete model (settled) against resolve_tol")
+        for rt in (0.0, 1e-6, 1e-5, 1e-4):
+            vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, resolve_tol=rt), a.repeat)
+            if rt == 1e-5:  # the cost benchmark's run at the default: one floor row per resolve_tol
+                settled_complete.pop(DEFAULT_RT, None)
+            name = f"{rt:g}" if rt > 0 else "0 (fixed window 5e-5)"
+            settled_complete[name] = dict(last, s_per_step=statistics.median(vals))
+            record("resolve", f"resolve_tol {name} [ms/step]", [1e3 * v for v in vals],
+                   {"ranks": a.np, "atoms": last["atoms"], "resolve_tol": rt,
                     "line_fraction": last.get("line_fraction", float("nan")),
                     "evaluations_per_solve": last.get("evaluations_per_solve", float("nan"))})
 
@@ -283,7 +312,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             f_line = c["line_fraction"]
             kernel = (per_rank * (f_line * t_line + (1.0 - f_line) * t_solve)
                       + c.get("bulk_triangles", 0.0) / a.np * t_tri)
-            record("floor", f"settled, resolve_gap {rg_name}: plain Hertz + the kernel's work alone [ms/step]",
+            record("floor", f"settled, resolve_tol {rg_name}: plain Hertz + the kernel's work alone [ms/step]",
                    [1e3 * (plain + kernel)],
                    {"ratio_to_plain": 1.0 + kernel / plain, "ranks": a.np, "bridges": c["bridges"],
                     "line_fraction": f_line, "bulk_triangles": c.get("bulk_triangles", float("nan")),

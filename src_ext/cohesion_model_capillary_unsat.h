@@ -92,15 +92,19 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   //   [rupture_lian on|off]: rupture at Lian et al.'s (1993) gap
   //     (1 + theta/2) V^(1/3) (default on) or at the toroidal existence
   //     limit (off); docs/model.md, "Rupture"
-  //   [resolve_gap g]: between exact neck solves a bridge follows the line
-  //     through its last solves while the gap moved by at most g * neck
-  //     (default unsat::kDefaultResolveGap = 5e-5, chosen by accuracy;
-  //     0: solve every step), docs/performance.md
+  //   [resolve_tol t]: between exact neck solves a bridge follows the line
+  //     through its last two solves within a window that adapts so that the
+  //     line's error stays below t (default unsat::kDefaultResolveTol =
+  //     1e-5; 0: the fixed window resolve_gap), docs/performance.md
+  //   [resolve_gap g]: the window a new bridge starts with, g * neck (the
+  //     fixed window with resolve_tol 0; default unsat::kDefaultResolveGap =
+  //     5e-5, chosen by accuracy; 0: solve every step)
   //   [bulk on|off]: off: every wet bond is meniscus water (no triangle
   //     search; for comparisons and benchmarks), default on
   void registerSettings(Settings &settings) {
     settings.registerOnOff("rupture_lian", rupture_lian_, true);
     settings.registerDoubleSetting("resolve_gap", resolve_gap_, unsat::kDefaultResolveGap);
+    settings.registerDoubleSetting("resolve_tol", resolve_tol_, unsat::kDefaultResolveTol);
     settings.registerOnOff("bulk", bulk_on_, true);
   }
   void postSettings(IContactHistorySetup *, ContactModelBase *) {}
@@ -132,6 +136,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     p.max_bonds = has_mb ? static_cast<int>(std::min(mb, 1e6)) : 32;
     p.rupture_lian = rupture_lian_;
     p.resolve_gap = resolve_gap_;
+    p.resolve_tol = resolve_tol_;
     p.bulk = bulk_on_;
     // every value checked in one place (unsat::validate_params)
     const std::string bad = unsat::validate_params(p, theta_deg);
@@ -266,13 +271,17 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * forms from their films at the next step, docs/model.md).  Done by the
    * rank that owns the atom with the smaller tag (the bond's owner). */
   void candidate(SurfacesCloseData &data, bool touching) {
+    if (!wetting_ && !touching) return;
     const int i = data.i, j = data.j;
+    double **aux = fix_aux_->array_atom;
+    // outside wetting only particles that hold film water make new bonds
+    if (!wetting_ && !(aux[i][unsat::A_W0] > 0.0 || aux[j][unsat::A_W0] > 0.0)) return;
     const int *const tag = atom->tag;
     const int a = tag[i] < tag[j] ? i : j, b = a == i ? j : i;
     if (a >= atom->nlocal) return;  // the owner is a ghost here: its own rank does this
     if (!wettable_[atom->type[i]] || !wettable_[atom->type[j]]) return;
-    const double h = std::sqrt(data.rsq) - data.radsum;
     if (wetting_) {
+      const double h = std::sqrt(data.rsq) - data.radsum;
       if (!(h <= state_.params.formation_gap) || fix_bonds_->find(a, tag[b]) >= 0) return;
       unsat::Bond nb;
       nb.partner = tag[b];
@@ -283,9 +292,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       if (wet) insert_bond(a, nb);
       return;
     }
-    if (!touching) return;
-    double **aux = fix_aux_->array_atom;
-    if (!(aux[a][unsat::A_W0] > 0.0 || aux[b][unsat::A_W0] > 0.0) || fix_bonds_->find(a, tag[b]) >= 0) return;
+    if (fix_bonds_->find(a, tag[b]) >= 0) return;
     unsat::Bond nb;
     nb.partner = tag[b];
     nb.h.state = unsat::BOND_PENDING;
@@ -844,7 +851,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   bool is_wall_;
   bool active_ = false;        // this pass computes (not a read-only pass)
   bool rupture_lian_ = true;
-  double resolve_gap_ = unsat::kDefaultResolveGap;  // line between solves while |h - h0| <= this * neck [-]
+  double resolve_gap_ = unsat::kDefaultResolveGap;  // starting (or fixed) window of the line, x neck [-]
+  double resolve_tol_ = unsat::kDefaultResolveTol;  // accuracy the adaptive window keeps [-] (0: fixed)
   bool bulk_on_ = true;        // classify bulk water (off: all meniscus)
   bool range_capped_ = false;  // unsatContactRangeFactor below the worst-case factor
   bool wetting_ = false;

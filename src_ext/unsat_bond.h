@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <type_traits>
 
@@ -49,7 +50,8 @@ struct BondParams {
   double bridge_volume = 0.0;  // V at wetting [m^3] (0: neck-ratio mode)
   double formation_gap = 0.0;  // surface gap below which wetting forms a bridge [m]
   bool rupture_lian = true;    // rupture at Lian et al.'s gap [L93] eq. 24 (default) or the toroidal limit
-  double resolve_gap = kDefaultResolveGap;  // the line stands in for a solve while |h - h0| <= this * neck [-]
+  double resolve_gap = kDefaultResolveGap;  // window of the line [-]: fixed (resolve_tol 0) or starting, x neck
+  double resolve_tol = kDefaultResolveTol;  // accuracy the adaptive window keeps [-] (0: fixed window)
   bool bulk = true;            // classify bulk water (off: all meniscus)
   int max_bonds = 32;          // wet bonds a particle may hold [-]
   double range_factor = 1.0;   // bond range: a bridge ruptures at the latest at
@@ -60,6 +62,27 @@ struct BondParams {
  *  which every bridge has ruptured and the range the partners are kept at. */
 constexpr double kRangeMargin = 1.05;
 
+/** Adaptive window of the line (resolve_tol > 0).  A line through solves
+ *  at hp and h0 errs at h by about c |h - h0| |h - hp|, c = |Q''| / 2
+ *  (BridgeLine).  At each exact solve at h, c is estimated twice: from the
+ *  three solves hp, h0, h (unsat::line_curvature) and from the old line's
+ *  error there, e / (|h - h0| |h - hp|); the larger stands.  The new line
+ *  (spacing d = |h - h0|) then keeps kWindowSafety tol out to the window r
+ *  with c r (r + d) = kWindowSafety tol.  The window grows at most by
+ *  kWindowGrow per solve and is never wider than kWindowMaxNeck neck radii
+ *  (so that a change of state -- saturation, the toroidal limit -- is found
+ *  within that). */
+constexpr double kWindowSafety = 0.5;
+constexpr double kWindowGrow = 2.0;
+constexpr double kWindowMaxNeck = 1e-2;
+
+/** The window r [m] at which a line of spacing d [m] errs by target, for
+ *  the error constant c (error / m^2), as above; c = 0: unbounded. */
+inline double window_for(double c, double d, double target) {
+  if (!(c > 0.0)) return std::numeric_limits<double>::infinity();
+  const double q = target / c;  // r (r + d) = q
+  return 2.0 * q / (d + std::sqrt(d * d + 4.0 * q));
+}
 /** An empty string if p is valid, else the message naming the keyword and
  *  what it expects (the adapter passes it to LIGGGHTS' error->all). */
 inline std::string validate_params(const BondParams &p, double theta_deg) {
@@ -82,6 +105,8 @@ inline std::string validate_params(const BondParams &p, double theta_deg) {
   if (!(p.formation_gap >= 0.0)) return bad("unsatFormationGap", "a surface gap >= 0 in m", p.formation_gap);
   if (!(p.resolve_gap >= 0.0 && p.resolve_gap <= 1e-2))
     return bad("resolve_gap", "a gap change per neck radius 0 <= g <= 0.01 (0: solve every step)", p.resolve_gap);
+  if (!(p.resolve_tol >= 0.0 && p.resolve_tol <= 1e-2))
+    return bad("resolve_tol", "a relative accuracy 0 <= t <= 0.01 (0: the fixed window resolve_gap)", p.resolve_tol);
   if (!(p.max_bonds >= 4 && p.max_bonds <= 1000))
     return bad("unsatMaxBondsPerParticle", "a whole number of wet bonds per particle from 4 to 1000", p.max_bonds);
   return std::string();
@@ -102,6 +127,7 @@ struct BondHistory {
   Bridge now;            // the bridge this step (sphere 1: the larger; ties: the owner)
   BridgeLine line;       // the line through the last exact solve(s)
   int64_t line_ok = 0;   // 1: the line may stand in for a solve
+  double reach = 0.0;    // window of the line: it stands in while |h - line.h0| <= reach [m]
   int64_t owner_is_1 = 1;  // the owner is the kernel's sphere 1
   double alpha_a() const { return owner_is_1 ? now.alpha1 : now.alpha2; }  // on the owner [rad]
   double alpha_b() const { return owner_is_1 ? now.alpha2 : now.alpha1; }  // on the partner [rad]
@@ -144,9 +170,12 @@ inline Bridge solve_counted(const BondGeometry &g, double V, double y_guess, con
   return ns.bridge;
 }
 
-/** Store an exact or line bridge in the bond; an exact one ("fresh") also
- *  renews the line: through the previous solve if the bond kept its state
- *  and both solves lie within 4 resolve_gap necks, else a flat start. */
+/** Store an exact or line bridge in the bond.  An exact one ("fresh") also
+ *  renews the line, through the previous solve if the bond kept its state
+ *  on the same side of contact, else from a flat start, and the window:
+ *  fixed, resolve_gap necks (resolve_tol 0; the line is used only if both
+ *  solves lie within 4 windows), or adapted to the error the old line made
+ *  at this gap (kWindowSafety, kWindowGrow, kWindowShrink, kWindowMaxNeck). */
 inline void record(BondHistory &b, const Bridge &br, bool fresh, int entry_state, const BondGeometry &g,
                    const BondParams &p) {
   b.now = br;
@@ -154,15 +183,30 @@ inline void record(BondHistory &b, const Bridge &br, bool fresh, int entry_state
   b.pstep = 0;
   if (!(fresh && p.resolve_gap > 0.0)) return;
   const double y0 = b.line.b0.neck, h0 = b.line.h0;
-  if (y0 > 0.0 && b.state == entry_state && g.h != h0) {
-    b.line = bridge_line(h0, b.line.b0, g.h, br);
-    b.line_ok = line_reaches(g.h, h0, 4.0 * p.resolve_gap * y0) ? 1 : 0;
-  } else {
+  const bool along = y0 > 0.0 && b.state == entry_state && g.h != h0 && same_side_of_contact(g.h, h0);
+  if (!along) {
     b.line = BridgeLine();
-    b.line.h0 = g.h;
+    b.line.h0 = b.line.hp = g.h;
     b.line.b0 = br;
     b.line_ok = 0;
+    b.reach = p.resolve_gap * br.neck;  // a new start: the window grows again from resolve_gap
+    return;
   }
+  const BridgeLine nw = bridge_line(h0, b.line.b0, g.h, br);
+  if (!(p.resolve_tol > 0.0)) {
+    b.reach = p.resolve_gap * br.neck;
+    b.line_ok = line_reaches(g.h, h0, 4.0 * b.reach) ? 1 : 0;
+  } else {
+    if (b.line_ok) {  // an old line through two solves: its curvature and its error here
+      const double d = std::fabs(g.h - h0), dp = std::fabs(g.h - b.line.hp);
+      const double e = bridge_error(bridge_on_line(b.line, g.h), br, p.liquid);
+      const double c = std::fmax(line_curvature(b.line, nw, p.liquid), e / (d * std::fmax(dp, 1e-3 * d)));
+      b.reach = std::fmin(std::fmin(window_for(c, d, kWindowSafety * p.resolve_tol), kWindowGrow * b.reach),
+                          kWindowMaxNeck * br.neck);
+    }
+    b.line_ok = 1;
+  }
+  b.line = nw;
 }
 
 /** Existence after a solve or the line: bridge, saturated, or none. */
@@ -212,16 +256,20 @@ inline void rupture_to_films(BondHistory &b, const BondGeometry &g, BondStep &st
  *  neck gives its volume (the toroidal limit), and at the latest at the
  *  bond range; its water then goes to the films (st.water_a, water_b). */
 inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams &p, BondStep &st) {
+  const bool intact = !(p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p));
+  if (intact && b.line_ok && line_reaches(g.h, b.line.h0, b.reach)) {
+    // on the line (the common case): same state, same owner convention
+    b.now = bridge_on_line(b.line, g.h);
+    st.on_line = true;
+    return;
+  }
   const int entry = b.state;
   const double V = b.volume;
   Bridge br;  // "no bridge" unless found below
   bool fresh = false;
-  if (!(p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p))) {
+  if (intact) {
     const double y0 = b.line.b0.neck, h0 = b.line.h0;
-    if (b.line_ok && line_reaches(g.h, h0, p.resolve_gap * y0)) {
-      br = bridge_on_line(b.line, g.h);
-      st.on_line = true;
-    } else {
+    {
       // warm start: the line's neck at h (the last two solves), else the last neck
       const double yl = y0 + (g.h - h0) * b.line.d_neck;
       br = detail::solve_counted(g, V, y0 > 0.0 && yl > 0.0 ? yl : b.now.neck, p.liquid, st);

@@ -477,6 +477,7 @@ inline double rupture_gap(double R1, double R2, double V, const Liquid &L, doubl
  *  The boundary force is the mean of the two contact lines' forces. */
 struct BridgeLine {
   double h0 = 0.0;               // gap of the last exact solve [m]
+  double hp = 0.0;               // gap of the solve before it [m] (= h0: a flat start)
   Bridge b0;                     // the exact bridge at h0
   double d_neck = 0.0, d_suction = 0.0, d_alpha1 = 0.0, d_alpha2 = 0.0;  // d/dh [-], [Pa/m], [rad/m]
   double d_force_gorge = 0.0, d_force_boundary = 0.0;                     // d/dh [N/m]
@@ -484,12 +485,39 @@ struct BridgeLine {
 
 /** Default window of the line, resolve_gap [-]: the line stands in for an
  *  exact solve while the gap is within this many neck radii of the last
- *  solve.  Chosen by accuracy: the widest window (to a factor 2) whose worst
- *  error over the grid of tests/kernel/test_bridge.cpp
+ *  solve (a fixed window with resolve_tol 0; the starting window of a new
+ *  bond otherwise).  Chosen by accuracy: the widest fixed window (to a
+ *  factor 2) whose worst error over the grid of tests/kernel/test_bridge.cpp
  *  (DefaultLineWindowWithinAccuracyTarget: radius ratios, neck ratios,
  *  contact angles, gaps) stays within 1e-5 of the exact solve for forces,
  *  suction and half-filling angles (measured 6.8e-6). */
 constexpr double kDefaultResolveGap = 5e-5;
+
+/** Default accuracy of the line, resolve_tol [-]: each bond's window grows
+ *  or shrinks so that the line's error (bridge_error) at the window's edge,
+ *  measured at every exact solve, stays below this (docs/performance.md,
+ *  "Adaptive window").  1e-5: 2,500 times below the toroidal model's own
+ *  error against Young-Laplace (2.5 % or more in the gorge force,
+ *  shared/reference/physics.md). */
+constexpr double kDefaultResolveTol = 1e-5;
+
+/** The accuracy measure of an approximate bridge a against the exact one
+ *  ex at the same gap and volume [-], the largest of: the gorge force
+ *  relative to itself; the boundary force (mean of the two contact lines)
+ *  relative to the larger of itself and the gorge force (it crosses zero
+ *  near Lian's gap); the suction relative to gamma (1/R_a + 1/Y_b), the size
+ *  of its two curvature terms (it crosses zero where the meridian turns
+ *  convex); the neck and the half-filling angles relative to themselves. */
+inline double bridge_error(const Bridge &a, const Bridge &ex, const Liquid &L) {
+  const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
+  const double fa = 0.5 * (a.force_boundary1 + a.force_boundary2);
+  double e = std::fabs(a.force_gorge / ex.force_gorge - 1.0);
+  e = std::fmax(e, std::fabs(fa - fb) / std::fmax(std::fabs(fb), ex.force_gorge));
+  e = std::fmax(e, std::fabs(a.suction - ex.suction) / (L.gamma * (1.0 / ex.Ra + 1.0 / ex.neck)));
+  e = std::fmax(e, std::fabs(a.neck / ex.neck - 1.0));
+  e = std::fmax(e, std::fabs(a.alpha1 / ex.alpha1 - 1.0));
+  return std::fmax(e, std::fabs(a.alpha2 / ex.alpha2 - 1.0));
+}
 
 /** Gaps a and b [m] on the same side of contact (both separated, h >= 0,
  *  or both overlapping): the condition for a line between them. */
@@ -507,6 +535,7 @@ inline bool line_reaches(double h, double h0, double reach) {
 inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridge &b) {
   BridgeLine ln;
   ln.h0 = h;
+  ln.hp = hp;
   ln.b0 = b;
   const double inv = 1.0 / (h - hp);
   ln.d_neck = (b.neck - bp.neck) * inv;
@@ -516,6 +545,25 @@ inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridg
   ln.d_force_gorge = (b.force_gorge - bp.force_gorge) * inv;
   ln.d_force_boundary = 0.5 * ((b.force_boundary1 + b.force_boundary2) - (bp.force_boundary1 + bp.force_boundary2)) * inv;
   return ln;
+}
+
+/** Half the second derivative of the bridge in the gap, c = |Q''| / 2, from
+ *  two successive lines (old through solves at hp and h0, nw through h0 and
+ *  h): the second divided difference (Q[h0, h] - Q[hp, h0]) / (h - hp) of
+ *  each quantity, in the scales of bridge_error, the largest [1/m^2].  A
+ *  line of spacing d then errs by about c r (r + d) at distance r beyond
+ *  its last solve. */
+inline double line_curvature(const BridgeLine &old, const BridgeLine &nw, const Liquid &L) {
+  const Bridge &b = nw.b0;
+  const double inv = 1.0 / std::fabs(nw.h0 - old.hp);
+  const double fb = 0.5 * (b.force_boundary1 + b.force_boundary2);
+  double c = std::fabs(nw.d_force_gorge - old.d_force_gorge) / b.force_gorge;
+  c = std::fmax(c, std::fabs(nw.d_force_boundary - old.d_force_boundary) / std::fmax(std::fabs(fb), b.force_gorge));
+  c = std::fmax(c, std::fabs(nw.d_suction - old.d_suction) / (L.gamma * (1.0 / b.Ra + 1.0 / b.neck)));
+  c = std::fmax(c, std::fabs(nw.d_neck - old.d_neck) / b.neck);
+  c = std::fmax(c, std::fabs(nw.d_alpha1 - old.d_alpha1) / b.alpha1);
+  c = std::fmax(c, std::fabs(nw.d_alpha2 - old.d_alpha2) / b.alpha2);
+  return c * inv;
 }
 
 /** The bridge on the line at gap h (same volume and existence as b0). */

@@ -96,6 +96,8 @@ CASES = [
     ("fix_sr_voxel_zero", dict(fix="fix water all unsat/water sr_region block 0 1 0 1 0 1 sr_voxel 0"), "sr_voxel"),
     ("resolve_gap_negative", dict(cohesion=" cohesion capillary/unsat resolve_gap -1e-5"), "resolve_gap"),
     ("resolve_gap_large", dict(cohesion=" cohesion capillary/unsat resolve_gap 0.5"), "resolve_gap"),
+    ("resolve_tol_negative", dict(cohesion=" cohesion capillary/unsat resolve_tol -1e-5"), "resolve_tol"),
+    ("resolve_tol_large", dict(cohesion=" cohesion capillary/unsat resolve_tol 0.5"), "resolve_tol"),
     ("bulk_value", dict(cohesion=" cohesion capillary/unsat bulk maybe"), "bulk"),
     ("range_factor_too_small", dict(props={"unsatContactRangeFactor": "1.0", "unsatFormationGap": "1e-4"}),
      "unsatContactRangeFactor"),

@@ -2,9 +2,10 @@
 
 Reference numbers come from the kernel through build/unsat-bridge, a
 separate program: the force LIGGGHTS applies at each printed gap must be the
-kernel's gorge force for the bridge's volume at that gap (1e-10 relative),
-and the bridge must rupture at the kernel's rupture gap, within one step's
-travel.  Particle 1 is held (fix setforce reports the force on it before
+kernel's gorge force for the bridge's volume at that gap (1e-10 relative,
+with the neck solved every step: resolve_gap 0; within resolve_tol = 1e-5
+with the default line between solves), and the bridge must rupture at the
+kernel's rupture gap, within one step's travel.  Particle 1 is held (fix setforce reports the force on it before
 zeroing it); particle 2 moves at constant speed.
 """
 from __future__ import annotations
@@ -25,12 +26,12 @@ DT = 1.0e-6
 GAMMA = 0.0728
 
 
-def run_case(tmp_path, name, np_ranks):
+def run_case(tmp_path, name, np_ranks, rg=0.0):
     c = CASES[name]
-    work = tmp_path / f"{name}_np{np_ranks}"
+    work = tmp_path / f"{name}_np{np_ranks}_rg{rg:g}"
     run_lmp(INPUTS / "two_particles.in", work, np_ranks,
             dict(R=c["R"], R2=c["R2"], N=c["N"], theta=c["theta"], speed=c["speed"], nsteps=c["nsteps"],
-                 dt=DT, every=1, out=work))
+                 dt=DT, every=1, rg=rg, out=work))
     return read_table(work / "two_particles.txt")
 
 
@@ -38,6 +39,26 @@ def run_case(tmp_path, name, np_ranks):
 def runs(tmp_path_factory, built):
     tmp = tmp_path_factory.mktemp("two")
     return {(n, np_): run_case(tmp, n, np_) for n in CASES for np_ in (1, 2)}
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_line_within_resolve_tol(tmp_path, built, name):
+    """The default: between exact solves the bridge follows its line, whose
+    adaptive window keeps the force within resolve_tol (1e-5, relative) of
+    the kernel's exact bridge at every printed gap; rupture and volume as
+    with exact solves."""
+    c = CASES[name]
+    t, exact = run_case(tmp_path, name, 1, rg=5e-5), None
+    wet = np.flatnonzero(t["bridges"] == 1)
+    V = t["bridge_water_m3"][0]
+    worst = 0.0
+    for k in np.unique(np.concatenate([wet[:: max(1, len(wet) // 120)], wet[-5:]])):
+        ref = bridge(c["R"], c["R2"], t["gap_m"][k], volume=V, theta_deg=c["theta"], gamma=GAMMA)
+        worst = max(worst, abs(t["force_on_1_N"][k] / ref["force_gorge"] - 1.0))
+    assert worst <= 1e-5, worst
+    assert worst > 1e-10  # the line stood in (else this test would not test it)
+    exact = run_case(tmp_path, name, 1)
+    np.testing.assert_array_equal(t["bridges"], exact["bridges"])  # ruptures at the same step
 
 
 @pytest.mark.parametrize("name", list(CASES))
@@ -119,10 +140,10 @@ def test_rupture_lian_option(tmp_path, built):
     """pair_style ... cohesion capillary/unsat rupture_lian on: the bridge
     ruptures at Lian et al.'s gap (1 + theta/2) V^(1/3) (unsat-bridge's
     rupture_gap_lian), within one step's travel; before that the force is
-    the kernel's as without the option."""
+    the kernel's as without the option (neck solved every step)."""
     speed = 0.02
     run_lmp(INPUTS / "two_particles.in", tmp_path, 1,
-            dict(lian="on", speed=speed, nsteps=15000, dt=DT, every=1, out=tmp_path))
+            dict(lian="on", speed=speed, nsteps=15000, dt=DT, every=1, rg=0, out=tmp_path))
     t = read_table(tmp_path / "two_particles.txt")
     V = t["bridge_water_m3"][0]
     k = int(np.flatnonzero(t["bridges"] == 0)[0])

@@ -63,6 +63,7 @@ TEST(Bond, ValidateParamsNamesKeyword) {
       {"unsatBridgeVolume", [](BondParams &q, double &) { q.neck_ratio = 0.0; q.bridge_volume = -1.0; }},
       {"unsatFormationGap", [](BondParams &q, double &) { q.formation_gap = -1e-6; }},
       {"resolve_gap", [](BondParams &q, double &) { q.resolve_gap = 0.5; }},
+      {"resolve_tol", [](BondParams &q, double &) { q.resolve_tol = -1e-5; }},
       {"unsatMaxBondsPerParticle", [](BondParams &q, double &) { q.max_bonds = 2; }},
   };
   for (const Case &c : cases) {
@@ -113,9 +114,8 @@ TEST(Bond, WetBondIsTheKernelsBridge) {
 
 // [P] step 4: at each new gap the bond keeps its volume; the bridge it
 // carries is the exact solve at that gap to the secant's tolerance (1e-9 of
-// the neck: the solve converges to 1e-12), or, on its line, within 1e-6 of
-// the gorge force (the line's error at resolve_gap 2e-5 is below 3e-8,
-// test_bridge.cpp LineBetweenSolvesIsSecondOrder).
+// the neck: the solve converges to 1e-12), or, on its line, within
+// resolve_tol (1e-5) of it in the accuracy measure unsat::bridge_error.
 TEST(Bond, FollowKeepsVolume) {
   const BondParams p = params();
   const double Ra = 0.8e-3, Rb = 1e-3;
@@ -123,14 +123,14 @@ TEST(Bond, FollowKeepsVolume) {
   const double V = b.volume;
   int lines = 0, solves = 0;
   for (int k = 1; k <= 400; ++k) {
-    const double h = 5e-6 + 2e-9 * k;  // pulled apart, 2 nm per step (the line's reach: 2e-5 necks, 5 nm)
+    const double h = 5e-6 + 2e-9 * k;  // pulled apart, 2 nm per step
     BondStep st;
     follow_bond(b, BondGeometry{Ra, Rb, h}, p, st);
     ASSERT_TRUE(b.wet()) << "h " << h;
     EXPECT_EQ(b.volume, V);
     const NeckSolve ex = neck_from_volume(1e-3, 0.8e-3, h, V, p.liquid);
     ASSERT_TRUE(ex.bridge.exists());
-    EXPECT_NEAR(b.now.force_gorge, ex.bridge.force_gorge, 1e-6 * ex.bridge.force_gorge);
+    EXPECT_LE(bridge_error(b.now, ex.bridge, p.liquid), p.resolve_tol);
     if (st.on_line) ++lines;
     else {
       ++solves;
@@ -139,6 +139,72 @@ TEST(Bond, FollowKeepsVolume) {
   }
   EXPECT_GT(solves, 0);
   EXPECT_GT(lines, 0);  // the line stood in for some steps
+}
+
+// The adaptive window keeps its accuracy target (issue: forces and suction
+// within 1e-5 relative of the exact secant solve at the same gap) along
+// whole trajectories through follow_bond itself, over a grid of radius
+// ratios R2/R1 (1, 0.5, 0.2), neck ratios at wetting (0.05 ... 0.9), contact
+// angles (0, 20, 40 deg), starting gaps (a slight overlap, just off contact,
+// mid-range), speeds per step (1e-6 to 3e-3 of the neck radius, both ways)
+// and a vibration (amplitude 1e-3 neck, period 40 steps): at every step the
+// bond's bridge against the exact constant-volume solve there, in the
+// measure unsat::bridge_error.  Asserted: worst error <= resolve_tol
+// (measured 5.0e-6), no more exact solves than the fixed window
+// resolve_gap 5e-5 (measured 89,000 against 139,000; at 1e-3 neck per step
+// and faster both solve nearly every step), and at the quasi-static speeds
+// (1e-6 and 3e-5 neck per step) at most a third of them (measured 6,600
+// against 37,300).
+TEST(Bond, AdaptiveWindowKeepsAccuracyTarget) {
+  double worst[2] = {0, 0};
+  long solves[2] = {0, 0}, slow[2] = {0, 0}, steps = 0;
+  const double R1 = 1e-3;
+  for (double ratio : {1.0, 0.5, 0.2})
+    for (double N : {0.05, 0.1, 0.3, 0.6, 0.9})
+      for (double th : {0.0, 20.0, 40.0}) {
+        BondParams p = params();
+        p.liquid = make_liquid(0.0728, deg2rad(th));
+        const double R2 = R1 * ratio;
+        const Bridge b0 = bridge_from_neck_ratio(R1, R2, 0.0, N, p.liquid);
+        if (!b0.exists()) continue;
+        const double V = b0.volume, Y = b0.neck;
+        const double hr = std::min(rupture_gap_lian(V, p.liquid), rupture_gap(R1, R2, V, p.liquid, 1e-6));
+        for (double start : {-0.002 * R2, 0.0005 * hr, 0.3 * hr})
+          for (double v : {1e-6, -1e-6, 3e-5, -3e-5, 1e-3, -1e-3, 3e-3, -3e-3, 0.0}) {
+            for (int mode = 0; mode < 2; ++mode) {  // 0: adaptive (the default), 1: fixed window
+              BondParams q = p;
+              if (mode == 1) q.resolve_tol = 0.0;
+              BondHistory b;
+              b.volume = V;
+              b.h_lian = rupture_gap_lian(V, q.liquid);
+              b.state = BOND_BRIDGE;
+              const Bridge bs = neck_from_volume(R1, R2, start, V, q.liquid).bridge;
+              if (!bs.exists()) break;
+              detail::record(b, bs, true, BOND_NONE, BondGeometry{R1, R2, start}, q);
+              double yprev = bs.neck;
+              for (int k = 1; k <= 300; ++k) {
+                const double h = start + (v != 0.0 ? v * Y * k : 1e-3 * Y * std::sin(2 * kPi * k / 40.0));
+                if (!same_side_of_contact(h, start) || h > 0.97 * hr) break;
+                BondStep st;
+                follow_bond(b, BondGeometry{R1, R2, h}, q, st);
+                if (!b.wet()) break;
+                const Bridge ex = neck_from_volume(R1, R2, h, V, q.liquid, yprev).bridge;
+                // the reference must hold the volume (not a bridge at its contact-line limit)
+                if (!ex.exists() || std::fabs(ex.volume / V - 1.0) > 1e-9) break;
+                yprev = ex.neck;
+                worst[mode] = std::max(worst[mode], bridge_error(b.now, ex, q.liquid));
+                solves[mode] += st.solves;
+                if (v != 0.0 && std::fabs(v) <= 3e-5) slow[mode] += st.solves;
+                steps += mode == 0;
+              }
+            }
+          }
+      }
+  std::printf("adaptive window: worst error %.3e, %ld solves in %ld steps (%ld at the slow speeds); fixed window %g: "
+              "%.3e, %ld solves (%ld)\n", worst[0], solves[0], steps, slow[0], kDefaultResolveGap, worst[1], solves[1], slow[1]);
+  EXPECT_LE(worst[0], kDefaultResolveTol);
+  EXPECT_LE(solves[0], solves[1]);
+  EXPECT_LE(3 * slow[0], slow[1]);  // the quasi-static regime (3e-5 neck per step and slower)
 }
 
 // Rupture (default): at Lian et al.'s gap (1 + theta/2) V^(1/3) [L93] eq. 24,
