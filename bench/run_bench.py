@@ -405,7 +405,7 @@ def plot(rows: List[Dict[str, object]], path: Path) -> None:
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.5))
-    cost_rows = [r for r in rows if r["benchmark"] == "cost"]
+    cost_rows = [r for r in rows if r["benchmark"] == "cost" and "ratio_to_plain" in r]
     ax[0].barh([str(r["case"]).replace(" [ms/step]", "") for r in cost_rows],
                [float(r["ratio_to_plain"]) for r in cost_rows], color="tab:blue")
     ax[0].axvline(1.3, color="tab:red", ls="--", label="target 1.3")
