@@ -101,10 +101,12 @@ def test_stretched_bulk_bond_never_pushes(tmp_path, built):
     force floored at zero (unsat::bulk_water_force): equal to the kernel's
     value while positive, zero after, never repulsive.  Water is conserved.
     Reference: the kernel through build/unsat-bridge at each dumped gap, with
-    the wetting volume (N = 0.62 at 2 um); tolerance 1e-6 relative (the line
-    between solves is within 2e-8), 1e-12 N absolute at the zero crossing.
+    the wetting volume (N = 0.62 at 2 um); tolerance 1e-6 relative, 1e-12 N
+    absolute at the zero crossing, with the neck solved every step
+    (resolve_gap 0: the default line keeps 1e-5 of the larger of the boundary
+    and gorge forces, which is not 1e-6 of a boundary force crossing zero).
     Rupture at the toroidal limit (rupture_lian off), the regime this guards."""
-    water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=22000, dumpevery=2000, vy=0.1, lian="off")
+    water, snaps = run(tmp_path, TRIANGLE, [1, 2], [3], nsteps=22000, dumpevery=2000, vy=0.1, lian="off", rg=0)
     assert np.all(water["bridges"] == 3) and np.all(water["bulk"] == 3)
     np.testing.assert_array_equal(water["total_water"], water["total_water"][0])
     v0 = KERNEL["volume"]
