@@ -10,7 +10,8 @@
  *   wet_bond       [P] Sec. 2.2 step 1: the bridge of a wetting pass
  *   follow_bond    [P] Sec. 2.2 step 4, Fig. 3: constant volume, neck
  *                  re-solved by secant (between solves: the line through
- *                  the last two, unsat::BridgeLine), rupture to the films
+ *                  the last two, unsat::BridgeLine, inside the bond's
+ *                  adaptive window, record), rupture to the films
  *   form_from_films a new bridge from the particles' films at a new contact
  *   bond_force     [P] Sec. 2.2 step 3: gorge force (meniscus water) or the
  *                  boundary method [H74] (bulk water)
