@@ -241,9 +241,12 @@ def main(argv: Optional[List[str]] = None) -> int:
                 settled_plain = base_med
             record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
                    {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
+            # the complete model's settled configuration, for plain Hertz on its contacts (below)
+            wet = (OUT / "work" / "settled_wet.data").resolve()
             for model in (2, 3, 4):
                 for lian in ((True, False) if model >= 3 else (True,)):
-                    vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
+                    save = wet if regime == "settled" and model == 4 and lian else None
+                    vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian, save=save), a.repeat)
                     name = MODELS[model] + ("" if lian else " (toroidal rupture)")
                     extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
                     for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
@@ -258,9 +261,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                 # contacts of the dry one): plain Hertz on the complete model's
                 # settled configuration has the same contacts, so the ratio to it
                 # is the water model's own cost
-                wet = OUT / "work" / "settled_wet.data"
-                cost(a.n, 4, a.np, 1, settle, save=wet.resolve())
-                vals, last = repeat(lambda: cost(a.n, 1, a.np, a.steps, 1, start=wet.resolve()), a.repeat)
+                vals, last = repeat(lambda: cost(a.n, 1, a.np, a.steps, 1, start=wet), a.repeat)
                 on_wet = statistics.median(vals)
                 record("cost", f"{regime}: {MODELS[1]} on the complete model's contacts [ms/step]",
                        [1e3 * v for v in vals], {"ratio_to_plain": on_wet / base_med, "ranks": a.np, "atoms": last["atoms"]})
@@ -305,14 +306,14 @@ def main(argv: Optional[List[str]] = None) -> int:
         # with the bridge counts and line shares of the settled complete-model
         # runs of this harness run (cost and resolve benchmarks)
         plain = settled_plain
-        for rg_name, c in (settled_complete.items() if plain is not None else ()):
+        for rt_name, c in (settled_complete.items() if plain is not None else ()):
             if "bridges" not in c:
                 continue
             per_rank = c["bridges"] / a.np
             f_line = c["line_fraction"]
             kernel = (per_rank * (f_line * t_line + (1.0 - f_line) * t_solve)
                       + c.get("bulk_triangles", 0.0) / a.np * t_tri)
-            record("floor", f"settled, resolve_tol {rg_name}: plain Hertz + the kernel's work alone [ms/step]",
+            record("floor", f"settled, resolve_tol {rt_name}: plain Hertz + the kernel's work alone [ms/step]",
                    [1e3 * (plain + kernel)],
                    {"ratio_to_plain": 1.0 + kernel / plain, "ranks": a.np, "bridges": c["bridges"],
                     "line_fraction": f_line, "bulk_triangles": c.get("bulk_triangles", float("nan")),

@@ -349,9 +349,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
     // the partners' images of the last pass hold while no atom moved between
-    // ranks or in memory (no neighbour build) and no bond was added since
-    const bool reuse = !graph_changed_ && neighbor->ncalls == partner_ncalls_;
-    partner_ncalls_ = neighbor->ncalls;
+    // ranks or in memory (no neighbour build since the last graph refresh)
+    // and no bond was added here since
+    const bool reuse = !graph_changed_ && neighbor->ncalls == graph_ncalls_;
     partner_prev_.swap(partner_of_);
     partner_of_.clear();
     size_t old = 0;
@@ -384,7 +384,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         tally_solves(st);
         if (st.ruptured) state_.pass.n_ruptured += 1.0;
         if (st.formed) state_.pass.n_formed += 1.0;
-        if (st.ruptured || st.formed) graph_changed_ = true;
+        if (st.formed) graph_changed_ = true;  // a pending bond became wet: a new row (a rupture is erased below)
         w[i] += st.water_a;
         if (j < nlocal) w[j] += st.water_b;
         else fix_bonds_->acc(j)[FixUnsatBonds::ACC_WATER] += st.water_b;
@@ -833,7 +833,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
   std::vector<int> partner_of_;             // per owned bond (in order): its partner's closest image this pass
   std::vector<int> partner_prev_;           // the same for the last pass
-  bigint partner_ncalls_ = -1;              // neighbour build of partner_of_
   std::vector<unsat::WetEnd> ends_;
   // A candidate bulk triangle of an owned wet bond (i, j): the third
   // particle c (its image closest to i, its tag) and where in the rows the
@@ -846,8 +845,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   };
   std::vector<int> tri_off_;     // per owned bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
-  bool graph_changed_ = true;    // a bond was added or removed here since the last graph build
-  bigint graph_ncalls_ = -1;     // neighbour build of the ends and triangles
+  bool graph_changed_ = true;    // a bond was added, removed or became wet here since the last graph refresh
+  bigint graph_ncalls_ = -1;     // neighbour build of the ends, triangles and partner images
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels
   std::vector<unsat::Ball> balls_;
   std::vector<unsigned char> voxel_marks_;  // scratch for compute_voxels

@@ -84,6 +84,7 @@ inline double window_for(double c, double d, double target) {
   const double q = target / c;  // r (r + d) = q
   return 2.0 * q / (d + std::sqrt(d * d + 4.0 * q));
 }
+
 /** An empty string if p is valid, else the message naming the keyword and
  *  what it expects (the adapter passes it to LIGGGHTS' error->all). */
 inline std::string validate_params(const BondParams &p, double theta_deg) {
@@ -171,18 +172,18 @@ inline Bridge solve_counted(const BondGeometry &g, double V, double y_guess, con
   return ns.bridge;
 }
 
-/** Store an exact or line bridge in the bond.  An exact one ("fresh") also
- *  renews the line, through the previous solve if the bond kept its state
+/** Store an exact bridge in the bond (a bridge on the line is stored by
+ *  follow_bond itself).  It renews the line, through the previous solve if
+ *  the bond kept its state
  *  on the same side of contact, else from a flat start, and the window:
  *  fixed, resolve_gap necks (resolve_tol 0; the line is used only if both
- *  solves lie within 4 windows), or adapted to the error the old line made
- *  at this gap (kWindowSafety, kWindowGrow, kWindowShrink, kWindowMaxNeck). */
-inline void record(BondHistory &b, const Bridge &br, bool fresh, int entry_state, const BondGeometry &g,
-                   const BondParams &p) {
+ *  solves lie within 4 windows), or adapted to the curvature and the error
+ *  of the old line at this gap (kWindowSafety, kWindowGrow, kWindowMaxNeck). */
+inline void record(BondHistory &b, const Bridge &br, int entry_state, const BondGeometry &g, const BondParams &p) {
   b.now = br;
   b.owner_is_1 = g.owner_is_1() ? 1 : 0;
   b.pstep = 0;
-  if (!(fresh && p.resolve_gap > 0.0)) return;
+  if (!(p.resolve_gap > 0.0)) return;
   const double y0 = b.line.b0.neck, h0 = b.line.h0;
   const bool along = y0 > 0.0 && b.state == entry_state && g.h != h0 && same_side_of_contact(g.h, h0);
   if (!along) {
@@ -237,7 +238,7 @@ inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const Bond
   b.volume = br.volume;
   b.h_lian = rupture_gap_lian(b.volume, p.liquid);
   b.pass = pass;
-  detail::record(b, br, true, BOND_NONE, g, p);
+  detail::record(b, br, BOND_NONE, g, p);
   b.state = BOND_BRIDGE;
   return true;
 }
@@ -265,17 +266,11 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
     return;
   }
   const int entry = b.state;
-  const double V = b.volume;
-  Bridge br;  // "no bridge" unless found below
-  bool fresh = false;
+  Bridge br;  // "no bridge" unless solved below
   if (intact) {
-    const double y0 = b.line.b0.neck, h0 = b.line.h0;
-    {
-      // warm start: the line's neck at h (the last two solves), else the last neck
-      const double yl = y0 + (g.h - h0) * b.line.d_neck;
-      br = detail::solve_counted(g, V, y0 > 0.0 && yl > 0.0 ? yl : b.now.neck, p.liquid, st);
-      fresh = true;
-    }
+    // warm start: the line's neck at h (the last two solves), else the last neck
+    const double y0 = b.line.b0.neck, yl = y0 + (g.h - b.line.h0) * b.line.d_neck;
+    br = detail::solve_counted(g, b.volume, y0 > 0.0 && yl > 0.0 ? yl : b.now.neck, p.liquid, st);
   }
   const int s = detail::state_of(br);
   if (s == BOND_NONE) {
@@ -283,7 +278,7 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
     return;
   }
   b.state = s;
-  detail::record(b, br, fresh, entry, g, p);
+  detail::record(b, br, entry, g, p);
 }
 
 /** The particles' films at the start of the pass [m^3] and the number of
@@ -321,7 +316,7 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
   st.formed = true;
   b.volume = V;
   b.h_lian = rupture_gap_lian(V, p.liquid);
-  detail::record(b, nb, true, BOND_NONE, g, p);
+  detail::record(b, nb, BOND_NONE, g, p);
   b.state = s;
 }
 

@@ -501,22 +501,32 @@ constexpr double kDefaultResolveGap = 5e-5;
  *  shared/reference/physics.md). */
 constexpr double kDefaultResolveTol = 1e-5;
 
+/** The largest of six changes of a bridge's quantities, each over its
+ *  scale at the reference bridge ref [-]: the gorge force over itself; the
+ *  boundary force (mean of the two contact lines) over the larger of itself
+ *  and the gorge force (it crosses zero near Lian's gap); the suction over
+ *  gamma (1/R_a + 1/Y_b), the size of its two curvature terms (it crosses
+ *  zero where the meridian turns convex); the neck and the half-filling
+ *  angles over themselves.  The scales of bridge_error and line_curvature. */
+inline double scaled_max(const Bridge &ref, const Liquid &L, double d_gorge, double d_boundary, double d_suction,
+                         double d_neck, double d_alpha1, double d_alpha2) {
+  const double fb = 0.5 * (ref.force_boundary1 + ref.force_boundary2);
+  double e = std::fabs(d_gorge) / ref.force_gorge;
+  e = std::fmax(e, std::fabs(d_boundary) / std::fmax(std::fabs(fb), ref.force_gorge));
+  e = std::fmax(e, std::fabs(d_suction) / (L.gamma * (1.0 / ref.Ra + 1.0 / ref.neck)));
+  e = std::fmax(e, std::fabs(d_neck) / ref.neck);
+  e = std::fmax(e, std::fabs(d_alpha1) / ref.alpha1);
+  return std::fmax(e, std::fabs(d_alpha2) / ref.alpha2);
+}
+
 /** The accuracy measure of an approximate bridge a against the exact one
- *  ex at the same gap and volume [-], the largest of: the gorge force
- *  relative to itself; the boundary force (mean of the two contact lines)
- *  relative to the larger of itself and the gorge force (it crosses zero
- *  near Lian's gap); the suction relative to gamma (1/R_a + 1/Y_b), the size
- *  of its two curvature terms (it crosses zero where the meridian turns
- *  convex); the neck and the half-filling angles relative to themselves. */
+ *  ex at the same gap and volume [-]: their differences in the scales of
+ *  scaled_max at ex. */
 inline double bridge_error(const Bridge &a, const Bridge &ex, const Liquid &L) {
-  const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
   const double fa = 0.5 * (a.force_boundary1 + a.force_boundary2);
-  double e = std::fabs(a.force_gorge / ex.force_gorge - 1.0);
-  e = std::fmax(e, std::fabs(fa - fb) / std::fmax(std::fabs(fb), ex.force_gorge));
-  e = std::fmax(e, std::fabs(a.suction - ex.suction) / (L.gamma * (1.0 / ex.Ra + 1.0 / ex.neck)));
-  e = std::fmax(e, std::fabs(a.neck / ex.neck - 1.0));
-  e = std::fmax(e, std::fabs(a.alpha1 / ex.alpha1 - 1.0));
-  return std::fmax(e, std::fabs(a.alpha2 / ex.alpha2 - 1.0));
+  const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
+  return scaled_max(ex, L, a.force_gorge - ex.force_gorge, fa - fb, a.suction - ex.suction, a.neck - ex.neck,
+                    a.alpha1 - ex.alpha1, a.alpha2 - ex.alpha2);
 }
 
 /** Gaps a and b [m] on the same side of contact (both separated, h >= 0,
@@ -550,20 +560,14 @@ inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridg
 /** Half the second derivative of the bridge in the gap, c = |Q''| / 2, from
  *  two successive lines (old through solves at hp and h0, nw through h0 and
  *  h): the second divided difference (Q[h0, h] - Q[hp, h0]) / (h - hp) of
- *  each quantity, in the scales of bridge_error, the largest [1/m^2].  A
+ *  each quantity, in the scales of scaled_max, the largest [1/m^2].  A
  *  line of spacing d then errs by about c r (r + d) at distance r beyond
  *  its last solve. */
 inline double line_curvature(const BridgeLine &old, const BridgeLine &nw, const Liquid &L) {
-  const Bridge &b = nw.b0;
-  const double inv = 1.0 / std::fabs(nw.h0 - old.hp);
-  const double fb = 0.5 * (b.force_boundary1 + b.force_boundary2);
-  double c = std::fabs(nw.d_force_gorge - old.d_force_gorge) / b.force_gorge;
-  c = std::fmax(c, std::fabs(nw.d_force_boundary - old.d_force_boundary) / std::fmax(std::fabs(fb), b.force_gorge));
-  c = std::fmax(c, std::fabs(nw.d_suction - old.d_suction) / (L.gamma * (1.0 / b.Ra + 1.0 / b.neck)));
-  c = std::fmax(c, std::fabs(nw.d_neck - old.d_neck) / b.neck);
-  c = std::fmax(c, std::fabs(nw.d_alpha1 - old.d_alpha1) / b.alpha1);
-  c = std::fmax(c, std::fabs(nw.d_alpha2 - old.d_alpha2) / b.alpha2);
-  return c * inv;
+  return scaled_max(nw.b0, L, nw.d_force_gorge - old.d_force_gorge, nw.d_force_boundary - old.d_force_boundary,
+                    nw.d_suction - old.d_suction, nw.d_neck - old.d_neck, nw.d_alpha1 - old.d_alpha1,
+                    nw.d_alpha2 - old.d_alpha2) /
+         std::fabs(nw.h0 - old.hp);
 }
 
 /** The bridge on the line at gap h (same volume and existence as b0). */

@@ -48,7 +48,7 @@ def test_line_within_resolve_tol(tmp_path, built, name):
     the kernel's exact bridge at every printed gap; rupture and volume as
     with exact solves."""
     c = CASES[name]
-    t, exact = run_case(tmp_path, name, 1, rg=5e-5), None
+    t = run_case(tmp_path, name, 1, rg=5e-5)
     wet = np.flatnonzero(t["bridges"] == 1)
     V = t["bridge_water_m3"][0]
     worst = 0.0

@@ -180,7 +180,7 @@ TEST(Bond, AdaptiveWindowKeepsAccuracyTarget) {
               b.state = BOND_BRIDGE;
               const Bridge bs = neck_from_volume(R1, R2, start, V, q.liquid).bridge;
               if (!bs.exists()) break;
-              detail::record(b, bs, true, BOND_NONE, BondGeometry{R1, R2, start}, q);
+              detail::record(b, bs, BOND_NONE, BondGeometry{R1, R2, start}, q);
               double yprev = bs.neck;
               for (int k = 1; k <= 300; ++k) {
                 const double h = start + (v != 0.0 ? v * Y * k : 1e-3 * Y * std::sin(2 * kPi * k / 40.0));

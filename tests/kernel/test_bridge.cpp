@@ -489,11 +489,8 @@ TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
 // gaps (a slight overlap, then 0.05 % to 95 % of the rupture gap): the line
 // through exact solves at h0 - 4 delta and h0, used at h0 +- delta, delta =
 // resolve_gap * neck, against the exact constant-volume solve at that gap.
-// Errors: gorge force relative to itself; boundary force relative to the
-// larger of itself and the gorge force (it crosses zero near Lian's gap);
-// suction relative to gamma (1/R_a + 1/Y_b), the size of its two curvature
-// terms (it crosses zero where the meridian turns convex); half-filling
-// angles relative to themselves.  Measured worst (the smallest bridges just
+// Errors: unsat::bridge_error (forces, suction, neck and half-filling
+// angles, each in its scale).  Measured worst (the smallest bridges just
 // off contact): 1.0e-6 at 2e-5, 6.8e-6 at 5e-5, 2.6e-5 at 1e-4, 2.7e-3 at
 // 1e-3 -- second order, so 5e-5 is the widest round window within 1e-5.
 double line_window_error(double rg) {
@@ -522,12 +519,7 @@ double line_window_error(double rg) {
             if (!same_side_of_contact(h, h0)) continue;
             const Bridge ex = neck_from_volume(R1, R2, h, V, L, b.neck).bridge;
             if (!ex.exists()) continue;
-            const Bridge on = bridge_on_line(ln, h);
-            const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
-            worst = std::max({worst, std::fabs(on.force_gorge / ex.force_gorge - 1.0),
-                              std::fabs(on.force_boundary1 - fb) / std::max(std::fabs(fb), ex.force_gorge),
-                              std::fabs(on.suction - ex.suction) / (L.gamma * (1.0 / ex.Ra + 1.0 / ex.neck)),
-                              std::fabs(on.alpha1 / ex.alpha1 - 1.0), std::fabs(on.alpha2 / ex.alpha2 - 1.0)});
+            worst = std::max(worst, bridge_error(bridge_on_line(ln, h), ex, L));
           }
         }
       }
