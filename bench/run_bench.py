@@ -34,8 +34,10 @@ bench/cache/):
    ``make specimens``: the Mr deck on it, wet and dry, one T307 sequence-8
    cycle at a short time scale; the cost per step of the loading chunks
    times the steps of one cycle at time scales 0.1 and 1 gives the time per
-   cycle), and plain Hertz on the same grains without the rig
-   (bench/specimen_plain.in): the rig's own cost.
+   cycle), and plain Hertz on the same grains without the rig, let go
+   (bench/specimen_plain.in: they lose most of their contacts) and held by
+   rigid walls where the rig holds them (bench/specimen_walls.in: contacts
+   kept): the rig's own cost.
 
 Usage: ``python bench/run_bench.py [--quick] [--repeat 3] [--np 2]``.
 """
@@ -167,11 +169,13 @@ def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str,
             "atoms": atoms, "bytes_per_particle": (float(mem[-1]) * np_ranks * 1e6 / atoms) if mem else float("nan")}
 
 
-def specimen_plain_cost(specimen: Path, np_ranks: int, steps: int) -> Dict[str, float]:
-    """Plain Hertz on the specimen's grains without the rig
-    (bench/specimen_plain.in): seconds per step and atoms."""
-    out = lmp(ROOT / "bench" / "specimen_plain.in", np_ranks, {"specimen": specimen.resolve(), "steps": steps},
-              OUT / "work" / "specimen_plain")
+def specimen_plain_cost(specimen: Path, np_ranks: int, steps: int, walls: bool = False) -> Dict[str, float]:
+    """Plain Hertz on the specimen's grains without the rig: let go
+    (bench/specimen_plain.in) or held by rigid walls where the rig holds
+    them (walls, bench/specimen_walls.in).  Seconds per step and atoms."""
+    deck = "specimen_walls" if walls else "specimen_plain"
+    out = lmp(ROOT / "bench" / f"{deck}.in", np_ranks, {"specimen": specimen.resolve(), "steps": steps},
+              OUT / "work" / deck)
     t, _, nsteps, atoms = _LOOP.findall(out)[-1]
     return {"s_per_step": float(t) / int(nsteps), "atoms": int(atoms)}
 
@@ -353,6 +357,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             plain = specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5)
             record("cycle", "plain Hertz on the specimen's grains, no rig [ms/step]", [1e3 * plain["s_per_step"]],
                    {"ranks": a.np, "atoms": plain["atoms"]})
+            walls = specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5, walls=True)
+            record("cycle", "plain Hertz on the specimen's grains held by rigid walls, no rig [ms/step]",
+                   [1e3 * walls["s_per_step"]], {"ranks": a.np, "atoms": walls["atoms"]})
             per_step = {}
             for sr in (0.0, a.cycle_sr):
                 c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, sr)
@@ -361,7 +368,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                 base = {"ranks": a.np, "atoms": c["atoms"], "steps_per_cycle_at_ts": c["steps_per_cycle"],
                         "time_scale": a.cycle_ts, "Sr": sr, "bytes_per_particle": c["bytes_per_particle"]}
                 extra = dict(base, ratio_to_dry=c["s_per_step"] / per_step[0.0],
-                             ratio_to_plain_specimen=c["s_per_step"] / plain["s_per_step"])
+                             ratio_to_plain_specimen=c["s_per_step"] / plain["s_per_step"],
+                             ratio_to_walls_specimen=c["s_per_step"] / walls["s_per_step"])
                 record("cycle", f"{label}: loading cost [ms/step]", [1e3 * c["s_per_step"]], extra)
                 for ts in (0.1, 1.0):
                     per = c["s_per_step"] * c["steps_per_cycle"] * ts / a.cycle_ts

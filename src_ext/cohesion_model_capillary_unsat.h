@@ -255,8 +255,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {
     if (is_wall_ || !active_) return;
     advance_bonds();
-    fix_bonds_->forward_rows();
-    refresh_graph();
+    refresh_graph(fix_bonds_->forward_rows(graph_changed_ || neighbor->ncalls != graph_ncalls_ ? 1 : 0));
     classify_and_apply();
     finish_pass();
     if (wetting_) {
@@ -457,11 +456,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * the ghosts are rebuilt.  Then, on every rank, the wet ends are gathered
    * again and the candidate triangles of every owned wet bond listed
    * (build_triangles); otherwise both stand, and the ends' values are read
-   * from the new rows.  One allreduce per pass: a bond formed on one rank
-   * moves the rows its ghosts have on the others. */
-  void refresh_graph() {
-    int changed = graph_changed_ || neighbor->ncalls != graph_ncalls_ ? 1 : 0;
-    MPI_Allreduce(MPI_IN_PLACE, &changed, 1, MPI_INT, MPI_MAX, world);
+   * from the new rows.  changed: whether that happened on any rank (the
+   * rows' allreduce carries it): a bond formed on one rank moves the rows
+   * its ghosts have on the others. */
+  void refresh_graph(int changed) {
     graph_changed_ = false;
     if (!changed) return;
     graph_ncalls_ = neighbor->ncalls;
@@ -626,24 +624,28 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     for (int a = 0; a < nlocal; ++a) {
       const unsat::WetEnd *e = ends(a);
       const int n = n_ends(a);
+      // a's bridges and wet neighbours, each shaped once; each bridge in
+      // turn is moved to the end and tested against the n - 1 before it
+      // (union_weight_half only counts and tests them: their order does not matter)
+      shapes_.clear();
+      balls_.clear();
+      for (int k = 0; k < n; ++k) {
+        const int kk = domain->closest_image(a, atom->map(static_cast<int>(e[k].tag)));
+        shapes_.push_back(shape(a, kk, end_value(e[k], FixUnsatBonds::ROW_NECK)));
+        unsat::Ball ball;
+        for (int c = 0; c < 3; ++c) ball.x[c] = x[kk][c];
+        ball.r = rad[kk];
+        balls_.push_back(ball);
+      }
       for (int s = 0; s < n; ++s) {
-        const int other = domain->closest_image(a, atom->map(static_cast<int>(e[s].tag)));
-        const unsat::BridgeShape self = shape(a, other, end_value(e[s], FixUnsatBonds::ROW_NECK));
-        shapes_.clear();
-        balls_.clear();
-        for (int k = 0; k < n; ++k) {
-          if (k == s) continue;
-          const int kk = domain->closest_image(a, atom->map(static_cast<int>(e[k].tag)));
-          shapes_.push_back(shape(a, kk, end_value(e[k], FixUnsatBonds::ROW_NECK)));
-          unsat::Ball ball;
-          for (int c = 0; c < 3; ++c) ball.x[c] = x[kk][c];
-          ball.r = rad[kk];
-          balls_.push_back(ball);
-        }
+        std::swap(shapes_[s], shapes_[n - 1]);
+        std::swap(balls_[s], balls_[n - 1]);
+        const unsat::BridgeShape &self = shapes_[n - 1];
         // is a the shape's sphere 1 (same rule as shape())?
         const bool a_is_1 = self.c1[0] == x[a][0] && self.c1[1] == x[a][1] && self.c1[2] == x[a][2];
-        const double wgt = unsat::union_weight_half(self, a_is_1, shapes_.data(), static_cast<int>(shapes_.size()),
-                                                    balls_.data(), static_cast<int>(balls_.size()), samples);
+        const double wgt = unsat::union_weight_half(self, a_is_1, shapes_.data(), n - 1, balls_.data(), n - 1, samples);
+        std::swap(shapes_[s], shapes_[n - 1]);
+        std::swap(balls_[s], balls_[n - 1]);
         const double vol = end_value(e[s], FixUnsatBonds::ROW_VOLUME);
         state_.union_share[a] += vol * wgt;
         state_.union_bridge.add(vol * wgt);

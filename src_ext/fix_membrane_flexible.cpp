@@ -16,6 +16,7 @@
 #include "group.h"
 #include "input.h"
 #include "modify.h"
+#include "neighbor.h"
 #include "update.h"
 #include "variable.h"
 
@@ -33,7 +34,8 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     : Fix(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
       pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
-      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), cached_step_(-1) {
+      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), balls_ncalls_(-1), balls_nlocal_(-1), balls_nall_(-1),
+      cached_step_(-1) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool have_cyl = false, have_p = false, have_k = false;
@@ -220,6 +222,43 @@ int FixMembraneFlexible::ball_index(int i) const {
   return (k >= 0 && k < grid_.nt * grid_.nz) ? k : -1;
 }
 
+void FixMembraneFlexible::refresh_balls() {
+  const int nall = atom->nlocal + atom->nghost;
+  if (neighbor->ncalls == balls_ncalls_ && atom->nlocal == balls_nlocal_ && nall == balls_nall_) return;
+  balls_ncalls_ = neighbor->ncalls;
+  balls_nlocal_ = atom->nlocal;
+  balls_nall_ = nall;
+  balls_.clear();
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const int k = ball_index(i);
+    if (k < 0) continue;
+    Ball b;
+    b.i = i;
+    b.k = k;
+    b.ring = k / grid_.nt;
+    const std::array<int, 6> nb = grid_.neighbours(k % grid_.nt, b.ring);
+    for (int q = 0; q < 6; ++q) {
+      b.nb[q] = -1;
+      if (nb[q] < 0 || b.ring == 0 || b.ring == grid_.nz - 1) continue;  // end rings take no forces of their own
+      const int loc = atom->map(tag0_ + 1 + nb[q]);
+      if (loc < 0) {
+        char m[256];
+        snprintf(m, sizeof m,
+                 "%s: membrane ball %d's neighbour %d is on no rank nearby (membrane torn, or the ghost cut-off "
+                 "(neighbor skin) is below the ball spacing)",
+                 kStyle, tag0_ + 1 + k, tag0_ + 1 + nb[q]);
+        fprintf(stderr, "ERROR on proc %d: %s\n", comm->me, m);  // error->one's screen text can be lost in MPI_Abort
+        fflush(stderr);
+        error->one(FLERR, m);
+      }
+      b.nb[q] = loc;
+    }
+    balls_.push_back(b);
+  }
+  carried_fn_.assign(balls_.size(), 0.0);
+  carried_area_.assign(balls_.size(), 0.0);
+}
+
 void FixMembraneFlexible::init() {
   dtv_ = update->dt;
   dtf_ = 0.5 * update->dt;
@@ -272,13 +311,19 @@ void FixMembraneFlexible::step_collective(double &dz_bottom, double &dz_top) {
   unsat::ExactSum s[6];
   const int bb = ig_bot_ >= 0 ? group->bitmask[ig_bot_] : 0, bt = ig_top_ >= 0 ? group->bitmask[ig_top_] : 0;
   double **x = atom->x;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    if (atom->mask[i] & bb) { s[0].add(x[i][2]); s[1].add(1.0); }
-    if (atom->mask[i] & bt) { s[2].add(x[i][2]); s[3].add(1.0); }
-    if (envelope_ && ball_index(i) >= 0) {
-      s[4].add(std::sqrt((x[i][0] - xc_) * (x[i][0] - xc_) + (x[i][1] - yc_) * (x[i][1] - yc_)));
-      s[5].add(1.0);
+  const int *mask = atom->mask;
+  if (bb || bt)
+    for (int i = 0; i < atom->nlocal; ++i) {
+      if (mask[i] & bb) { s[0].add(x[i][2]); s[1].add(1.0); }
+      if (mask[i] & bt) { s[2].add(x[i][2]); s[3].add(1.0); }
     }
+  if (envelope_) {
+    refresh_balls();
+    for (const Ball &b : balls_) {
+      const int i = b.i;
+      s[4].add(std::sqrt((x[i][0] - xc_) * (x[i][0] - xc_) + (x[i][1] - yc_) * (x[i][1] - yc_)));
+    }
+    s[5].add(static_cast<double>(balls_.size()));
   }
   if (bb || bt || envelope_) unsat::sum_exact({&s[0], &s[1], &s[2], &s[3], &s[4], &s[5]}, world);
   const double zb = s[1].value() > 0 ? s[0].value() / s[1].value() : 0.0;
@@ -318,11 +363,10 @@ void FixMembraneFlexible::setup(int vflag) {
 void FixMembraneFlexible::initial_integrate(int) {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const double *m = atom->rmass;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    const int k = ball_index(i);
-    if (k < 0) continue;
-    const int j = k / grid_.nt;
-    if (j == 0 || j == grid_.nz - 1) continue;  // end rings: post_integrate
+  refresh_balls();
+  for (const Ball &b : balls_) {
+    const int i = b.i;
+    if (b.ring == 0 || b.ring == grid_.nz - 1) continue;  // end rings: post_integrate
     for (int c = 0; c < 3; ++c) {
       v[i][c] += dtf_ * f[i][c] / m[i];
       x[i][c] += dtv_ * v[i][c];
@@ -345,10 +389,9 @@ void FixMembraneFlexible::post_integrate() {
   const double step = 2.0 * unsat::rig::kPiRig / grid_.nt;
   wall_lo_ = zlo_ + dzb + 0.5 * d_;
   wall_hi_ = zhi_ + dzt - 0.5 * d_;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    const int k = ball_index(i);
-    if (k < 0) continue;
-    const int j = k / grid_.nt, ii = k % grid_.nt;
+  refresh_balls();
+  for (const Ball &b : balls_) {
+    const int i = b.i, j = b.ring, ii = b.k % grid_.nt;
     if (j != 0 && j != grid_.nz - 1) {
       if (!end_walls_) continue;
       double &z = atom->x[i][2], &vz = atom->v[i][2];
@@ -373,57 +416,37 @@ void FixMembraneFlexible::post_integrate() {
 
 void FixMembraneFlexible::post_force(int) {
   p_now_ = pressure_now();
-  double **x = atom->x, **v = atom->v, **f = atom->f;
-  carried_fn_.clear();
-  carried_area_.clear();
+  double **x = atom->x, **v = atom->v, **f = atom->f, **torque = atom->torque;
+  refresh_balls();
   on_wall_ = 0;
   const double c = envelope_factor_;  // from this step's post_integrate (or setup)
-  for (int i = 0; i < atom->nlocal; ++i) {
-    const int k = ball_index(i);
-    if (k < 0) continue;
-    const int j = k / grid_.nt, ii = k % grid_.nt;
-    if (j == 0 || j == grid_.nz - 1) {  // clamped to a platen: no forces of its own
+  for (size_t e = 0; e < balls_.size(); ++e) {
+    const Ball &b = balls_[e];
+    const int i = b.i;
+    carried_fn_[e] = carried_area_[e] = 0.0;
+    if (b.ring == 0 || b.ring == grid_.nz - 1) {  // clamped to a platen: no forces of its own
       f[i][0] = f[i][1] = f[i][2] = 0.0;
       continue;
     }
-    const std::array<int, 6> nb = grid_.neighbours(ii, j);
     Vec3 ring[6];
-    bool present[6];
-    for (int q = 0; q < 6; ++q) {
-      present[q] = nb[q] >= 0;
-      ring[q] = Vec3{0.0, 0.0, 0.0};
-      if (!present[q]) continue;
-      const int loc = atom->map(tag0_ + 1 + nb[q]);
-      if (loc < 0) {
-        char m[256];
-        snprintf(m, sizeof m,
-                 "%s: membrane ball %d's neighbour %d is on no rank nearby (membrane torn, or the ghost cut-off "
-                 "(neighbor skin) is below the ball spacing)",
-                 kStyle, tag0_ + 1 + k, tag0_ + 1 + nb[q]);
-        fprintf(stderr, "ERROR on proc %d: %s\n", comm->me, m);  // error->one's screen text can be lost in MPI_Abort
-        fflush(stderr);
-        error->one(FLERR, m);
-      }
-      ring[q] = Vec3{x[loc][0], x[loc][1], x[loc][2]};
-    }
+    for (int q = 0; q < 6; ++q) ring[q] = Vec3{x[b.nb[q]][0], x[b.nb[q]][1], x[b.nb[q]][2]};
     const Vec3 xi{x[i][0], x[i][1], x[i][2]};
-    // [L17]: vector area of the ball's share of the surface
-    const Vec3 A = unsat::rig::vertex_area_from_ring(xi, ring, present);
+    // [L17]: vector area of the ball's share of the surface (all six neighbours present off the end rings)
+    const Vec3 A = unsat::rig::vertex_area_from_ring(xi, ring);
     // carried confining stress: radial contact force over the radial part of
     // the specimen-side (inner envelope) area
     const double rx = xi[0] - xc_, ry = xi[1] - yc_, rr = std::sqrt(rx * rx + ry * ry);
     if (rr > 0.0) {
-      carried_fn_.add((f[i][0] * rx + f[i][1] * ry) / rr);
-      carried_area_.add(c * (A[0] * rx + A[1] * ry) / rr);
+      carried_fn_[e] = (f[i][0] * rx + f[i][1] * ry) / rr;
+      carried_area_[e] = c * (A[0] * rx + A[1] * ry) / rr;
     }
     const double pc = p_now_ * c;
     double F[3] = {-pc * A[0], -pc * A[1], -pc * A[2]};  // pressure pushes inwards
     for (int q = 0; q < 6; ++q) {
-      if (!present[q]) continue;
       const double Lnom = (q == 0 || q == 3) ? L_ring_ : L_diag_;  // E, W: along the ring; else diagonal
       const double L0 = Lnom * (1.0 + slack_), Lstop = Lnom * stop_ratio_;
       const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_, Lstop, k_stop_);
-      for (int c = 0; c < 3; ++c) F[c] += fl[c];
+      for (int d = 0; d < 3; ++d) F[d] += fl[d];
     }
     if (end_walls_) {  // an end wall takes the force into it (frictionless: the normal part only)
       const double ftot = f[i][2] + F[2];
@@ -432,24 +455,23 @@ void FixMembraneFlexible::post_force(int) {
         ++on_wall_;
       }
     }
-    for (int c = 0; c < 3; ++c) {
-      double fc = f[i][c] + F[c];
+    for (int d = 0; d < 3; ++d) {
+      double fc = f[i][d] + F[d];
       // local (non-viscous) damping, PFC style: -alpha |F| sign(v)
-      if (v[i][c] != 0.0) fc -= damping_ * std::fabs(fc) * (v[i][c] > 0.0 ? 1.0 : -1.0);
-      f[i][c] = fc;
+      if (v[i][d] != 0.0) fc -= damping_ * std::fabs(fc) * (v[i][d] > 0.0 ? 1.0 : -1.0);
+      f[i][d] = fc;
     }
-    atom->torque[i][0] = atom->torque[i][1] = atom->torque[i][2] = 0.0;
+    torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
   }
 }
 
 void FixMembraneFlexible::final_integrate() {
   double **v = atom->v, **f = atom->f;
   const double *m = atom->rmass;
-  for (int i = 0; i < atom->nlocal; ++i) {
-    const int k = ball_index(i);
-    if (k < 0) continue;
-    const int j = k / grid_.nt;
-    if (j == 0 || j == grid_.nz - 1) continue;
+  refresh_balls();
+  for (const Ball &b : balls_) {
+    const int i = b.i;
+    if (b.ring == 0 || b.ring == grid_.nz - 1) continue;
     for (int c = 0; c < 3; ++c) v[i][c] += dtf_ * f[i][c] / m[i];
   }
 }
@@ -508,7 +530,11 @@ double FixMembraneFlexible::compute_vector(int index) {
         rsum += std::sqrt((p[0] - xc_) * (p[0] - xc_) + (p[1] - yc_) * (p[1] - yc_));
         ++nfree;
       }
-    unsat::ExactSum fn = carried_fn_, ar = carried_area_;
+    unsat::ExactSum fn, ar;  // exact sums: the same on any number of ranks
+    for (size_t e = 0; e < carried_fn_.size(); ++e) {
+      fn.add(carried_fn_[e]);
+      ar.add(carried_area_[e]);
+    }
     unsat::sum_exact({&fn, &ar}, world);
     int walls = on_wall_;
     MPI_Allreduce(MPI_IN_PLACE, &walls, 1, MPI_INT, MPI_SUM, world);

@@ -81,6 +81,17 @@ class FixMembraneFlexible : public Fix {
   double pressure_now();
   void step_collective(double &dz_bottom, double &dz_top);
   void gather_positions(std::vector<unsat::rig::Vec3> &x);
+  void refresh_balls();  // the local balls and their neighbours' local indices, after a neighbour build
+
+  /** A local ball of this rank: its local index, grid index and ring, and
+   *  the local indices of its six neighbours (-1 beyond an end ring).
+   *  Local indices change only when LIGGGHTS rebuilds its neighbour lists
+   *  (exchange, sort, borders), so the list is rebuilt then and read by
+   *  every pass in between. */
+  struct Ball {
+    int i, k, ring;
+    int nb[6];
+  };
 
   unsat::rig::MembraneGrid grid_;
   double xc_, yc_, R_, zlo_, zhi_;  // specimen surface and ends [m]
@@ -112,7 +123,11 @@ class FixMembraneFlexible : public Fix {
   bool end_walls_;                 // platen faces are walls for the free balls
   double wall_lo_, wall_hi_;       // this step's limits of the free balls' centres [m]
   int on_wall_;                    // free balls pressed on an end wall this step (rank-local)
-  unsat::ExactSum carried_fn_, carried_area_;  // this step, rank-local; summed at output
+  std::vector<Ball> balls_;        // this rank's balls, by local index
+  bigint balls_ncalls_;            // neighbour build the list was made after
+  int balls_nlocal_, balls_nall_;  // atom counts it was made with
+  std::vector<double> carried_fn_, carried_area_;  // per entry of balls_: this step's radial contact force [N]
+                                                   // and radial inner-envelope area [m^2], summed at output
   bigint cached_step_;
   double out_[NOUT];
 };

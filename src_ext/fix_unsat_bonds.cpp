@@ -21,7 +21,7 @@ FixUnsatBonds::FixUnsatBonds(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg,
   restart_peratom = 1;
   create_attribute = 1;
   comm_reverse = ACC_COUNT;
-  comm_forward = 1 + ROW_COUNT * max_bonds_;
+  comm_forward = 1 + ROW_COUNT * kRowChunk;
   grow_arrays(atom->nmax);
   atom->add_callback(0);  // grow, copy, exchange
   atom->add_callback(1);  // restart
@@ -32,10 +32,7 @@ FixUnsatBonds::~FixUnsatBonds() {
   atom->delete_callback(id, 1);
 }
 
-void FixUnsatBonds::set_max_bonds(int m) {
-  max_bonds_ = m;
-  comm_forward = 1 + ROW_COUNT * max_bonds_;
-}
+void FixUnsatBonds::set_max_bonds(int m) { max_bonds_ = m; }
 
 void FixUnsatBonds::init() {
   // one atom's bonds must fit the exchange buffer's reserve
@@ -110,7 +107,7 @@ int FixUnsatBonds::maxsize_restart() {
 
 /* ---- rows --------------------------------------------------------------- */
 
-void FixUnsatBonds::forward_rows() {
+int FixUnsatBonds::forward_rows(int flag) {
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   if (row_off_.size() < static_cast<size_t>(atom->nmax)) {
     row_off_.resize(atom->nmax);
@@ -121,6 +118,7 @@ void FixUnsatBonds::forward_rows() {
     for (const unsat::Bond &b : bonds_[i]) n += b.h.wet();
   row_data_.resize(n * ROW_COUNT);  // the ghosts' rows are appended by unpack_comm
   double *r = row_data_.data();
+  int longest[2] = {flag, 0};  // the caller's flag and the longest row, over all ranks
   for (int i = 0; i < nlocal; ++i) {
     row_off_[i] = static_cast<int>(r - row_data_.data());
     int m = 0;
@@ -135,31 +133,48 @@ void FixUnsatBonds::forward_rows() {
       ++m;
     }
     row_n_[i] = m;
+    longest[1] = std::max(longest[1], m);
   }
   for (int i = nlocal; i < nall; ++i) row_n_[i] = 0;
-  comm->forward_comm_variable_fix(this);
+  MPI_Allreduce(MPI_IN_PLACE, longest, 2, MPI_INT, MPI_MAX, world);
+  // in chunks of kRowChunk entries per atom: the communication buffers are
+  // sized by the largest message per atom, not by unsatMaxBondsPerParticle
+  const int passes = std::max(1, (longest[1] + kRowChunk - 1) / kRowChunk);
+  for (pass_ = 0; pass_ < passes; ++pass_) comm->forward_comm_variable_fix(this);
+  return longest[0];
 }
 
+/* Pass p sends entries [p K, (p + 1) K) of each row (K = kRowChunk), the
+ * first pass also the row's length; a ghost's row is reserved whole when
+ * its length arrives, so a ghost sent on in a later swap of the same pass
+ * has that pass's entries already. */
 int FixUnsatBonds::pack_comm(int n, int *list, double *buf, int, int *) {
   int m = 0;
+  const int e0 = pass_ * kRowChunk;
   for (int k = 0; k < n; ++k) {
     const int i = list[k];
-    buf[m++] = row_n_[i];
+    if (pass_ == 0) buf[m++] = row_n_[i];
+    const int e1 = std::min(row_n_[i], e0 + kRowChunk);
     const double *r = row(i);
-    for (int e = 0; e < row_n_[i] * ROW_COUNT; ++e) buf[m++] = r[e];
+    for (int e = e0 * ROW_COUNT; e < e1 * ROW_COUNT; ++e) buf[m++] = r[e];
   }
   return m;
 }
 
 void FixUnsatBonds::unpack_comm(int n, int first, double *buf) {
   int m = 0;
+  const int e0 = pass_ * kRowChunk;
   for (int k = 0; k < n; ++k) {
     const int i = first + k;
-    const int cnt = static_cast<int>(buf[m++]);
-    row_off_[i] = static_cast<int>(row_data_.size());
-    row_n_[i] = cnt;
-    row_data_.insert(row_data_.end(), buf + m, buf + m + cnt * ROW_COUNT);
-    m += cnt * ROW_COUNT;
+    if (pass_ == 0) {
+      row_n_[i] = static_cast<int>(buf[m++]);
+      row_off_[i] = static_cast<int>(row_data_.size());
+      row_data_.resize(row_data_.size() + static_cast<size_t>(row_n_[i]) * ROW_COUNT);
+    }
+    const int e1 = std::min(row_n_[i], e0 + kRowChunk);
+    if (e1 <= e0) continue;
+    std::memcpy(&row_data_[row_off_[i] + e0 * ROW_COUNT], buf + m, sizeof(double) * (e1 - e0) * ROW_COUNT);
+    m += (e1 - e0) * ROW_COUNT;
   }
 }
 

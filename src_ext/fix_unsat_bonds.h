@@ -14,7 +14,11 @@
  * Two communications per pass, both driven by the cohesion model:
  *  - forward, variable size: each atom's row of owned wet bonds (partner,
  *    half-filling angles, neck, volume) to its ghost copies, for the
- *    bulk/meniscus classification and the water counted once;
+ *    bulk/meniscus classification and the water counted once, in chunks of
+ *    kRowChunk entries per atom (as many forward communications as the
+ *    longest row needs: LIGGGHTS sizes its buffers by the largest message
+ *    per atom times the atoms sent, which unsatMaxBondsPerParticle entries
+ *    would make tens of MB per rank);
  *  - reverse, fixed size: what the owner's bonds did to a ghost partner
  *    (capillary force, water to or from its film, pending marks) back to
  *    the partner's owner.
@@ -73,9 +77,12 @@ class FixUnsatBonds : public Fix {
   int max_bonds() const { return max_bonds_; }
 
   /** Rows: filled for the local atoms from their bonds, then sent to the
-   *  ghosts (forward_rows).  row(i) points at row_size(i) entries of
-   *  ROW_COUNT doubles. */
-  void forward_rows();
+   *  ghosts (forward_rows), kRowChunk entries per atom per forward
+   *  communication.  row(i) points at row_size(i) entries of ROW_COUNT
+   *  doubles.  flag: the caller's flag, returned as its maximum over all
+   *  ranks (the rows' allreduce carries it). */
+  int forward_rows(int flag);
+  static constexpr int kRowChunk = 16;  // row entries per atom per forward communication
   const double *row(int i) const { return &row_data_[row_off_[i]]; }
   int row_size(int i) const { return row_n_[i]; }
   /** All rows, and where atom i's row starts in them: the layout is the
@@ -94,6 +101,7 @@ class FixUnsatBonds : public Fix {
   std::vector<std::vector<unsat::Bond>> bonds_;  // per local atom (nmax slots)
   int max_bonds_ = 32;
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
+  int pass_ = 0;                      // chunk of the rows the forward communication carries
   std::vector<double> row_data_;
   std::vector<double> acc_;           // nmax x ACC_COUNT
 };

@@ -31,17 +31,25 @@ class ExactSum {
   void clear() { std::memset(limb, 0, sizeof limb); lost = 0; }
 
   void add(double x) {
-    if (x == 0.0 || !std::isfinite(x)) { if (x != 0.0) ++lost; return; }
-    int e;
-    const double m = std::frexp(std::fabs(x), &e);        // |x| = m 2^e, m in [0.5, 1)
-    // integer mantissa M = m 2^53, |x| = M 2^(e-53)
-    const uint64_t M = static_cast<uint64_t>(std::ldexp(m, 53));
-    int shift = e - 53 - EMIN;                              // bit position of M's lsb
-    if (shift < 0 || e - EMIN > 32 * (NLIMB - 1)) { ++lost; return; }
+    // |x| = M 2^p with the integer mantissa M and the exponent p of its lsb,
+    // read off the IEEE-754 binary64 fields (what frexp and ldexp give, at
+    // a fraction of their cost: the sums run over every bond and ball)
+    uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    const int be = static_cast<int>((bits >> 52) & 0x7ff);  // biased exponent
+    const uint64_t frac = bits & ((uint64_t(1) << 52) - 1);
+    if (be == 0x7ff) { ++lost; return; }                    // inf, nan
+    if (be == 0) {                                          // zero, subnormal (< 2^-1022: below the range)
+      if (frac != 0) ++lost;
+      return;
+    }
+    const uint64_t M = frac | (uint64_t(1) << 52);          // 53-bit integer mantissa
+    const int shift = be - 1075 - EMIN;                      // bit position of M's lsb
+    if (shift < 0 || shift + 53 > 32 * (NLIMB - 1)) { ++lost; return; }
     const int k = shift / 32, b = shift % 32;
     // M << b spans at most 53 + 31 = 84 bits: three 32-bit chunks
     const unsigned __int128 P = static_cast<unsigned __int128>(M) << b;
-    const int64_t sgn = x < 0 ? -1 : 1;
+    const int64_t sgn = (bits >> 63) ? -1 : 1;
     limb[k] += sgn * static_cast<int64_t>(static_cast<uint64_t>(P) & 0xffffffffULL);
     if (k + 1 < NLIMB) limb[k + 1] += sgn * static_cast<int64_t>(static_cast<uint64_t>(P >> 32) & 0xffffffffULL);
     if (k + 2 < NLIMB) limb[k + 2] += sgn * static_cast<int64_t>(static_cast<uint64_t>(P >> 64) & 0xffffffffULL);
