@@ -1,6 +1,11 @@
-/* LIGGGHTS-Unsat -- adaptive Gauss-Kronrod (7-15) quadrature.
- * Used by unsat_region_volume.h and by the unit tests' independent checks.
- * Nodes and weights: Piessens et al., QUADPACK (1983), routine qk15. */
+/* LIGGGHTS-Unsat -- quadrature.
+ *  - integrate_de: tanh-sinh (double exponential) quadrature, Takahasi &
+ *    Mori (1974), Publ. RIMS Kyoto Univ. 9, 721-741; used by
+ *    unsat_region_volume.h, whose slice areas have square-root kinks at the
+ *    ends of every piece, where the rule's points crowd;
+ *  - integrate_gk: adaptive Gauss-Kronrod (7-15), nodes and weights of
+ *    Piessens et al., QUADPACK (1983), routine qk15; the unit tests'
+ *    independent checks. */
 #ifndef LIGGGHTS_UNSAT_QUADRATURE_H
 #define LIGGGHTS_UNSAT_QUADRATURE_H
 
@@ -41,6 +46,39 @@ double integrate_gk(const F &f, double a, double b, double tol, int depth = 0) {
   if (err <= tol || depth >= 16) return v;
   const double m = 0.5 * (a + b);
   return integrate_gk(f, a, m, 0.5 * tol, depth + 1) + integrate_gk(f, m, b, 0.5 * tol, depth + 1);
+}
+
+/** Tanh-sinh quadrature of f over [a, b] to an absolute tolerance:
+ *  x = c + h tanh(pi/2 sinh t), t = k s for |t| <= 3.5, the step s halved
+ *  (reusing the points) until two estimates differ by at most tol; the
+ *  error of the last is then far below tol (it falls doubly exponentially
+ *  with the level).  Points near an end are placed by their distance from
+ *  it, 2 h / (exp(2u) + 1), so that none is rounded onto the end. */
+template <class F>
+double integrate_de(const F &f, double a, double b, double tol) {
+  if (!(b > a)) return 0.0;
+  const double c = 0.5 * (a + b), h = 0.5 * (b - a), hpi = 1.5707963267948966;
+  const double tmax = 3.5;
+  // the sum over t = k s of w(t) (f(x(t)) + f(x(-t))), w = h pi/2 cosh t / cosh^2(pi/2 sinh t)
+  auto pair = [&](double t) {
+    const double u = hpi * std::sinh(t), e = std::exp(2.0 * u);
+    const double delta = 2.0 * h / (e + 1.0);                // distance of x(t) from b, and of x(-t) from a
+    const double ch = std::cosh(u);
+    const double w = h * hpi * std::cosh(t) / (ch * ch);
+    return w * (f(b - delta) + f(a + delta));
+  };
+  double s = 1.0;
+  double sum = h * hpi * f(c);  // t = 0
+  for (double t = s; t <= tmax; t += s) sum += pair(t);
+  double prev = s * sum;
+  for (int level = 1; level <= 10; ++level) {
+    s *= 0.5;
+    for (double t = s; t <= tmax; t += 2.0 * s) sum += pair(t);  // the new (odd) points
+    const double est = s * sum;
+    if (level >= 3 && std::fabs(est - prev) <= tol) return est;
+    prev = est;
+  }
+  return prev;
 }
 
 }  // namespace unsat

@@ -88,7 +88,7 @@ double integrate_slices(const F &area, double za, double zb, std::vector<double>
   double v = 0.0;
   for (size_t k = 0; k + 1 < kinks.size(); ++k) {
     const double a = std::max(za, kinks[k]), b = std::min(zb, kinks[k + 1]);
-    if (b > a) v += integrate_gk(area, a, b, tol);
+    if (b > a) v += integrate_de(area, a, b, tol);
   }
   return v;
 }

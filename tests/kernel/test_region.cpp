@@ -3,7 +3,9 @@
 // cylindrical hole, (4/3) pi (r^2 - a^2)^(3/2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <random>
 
 #include "unsat_region_volume.h"
@@ -74,6 +76,36 @@ TEST(Region, CylinderClosedForms) {
   EXPECT_EQ(sphere_in_zcylinder(c, r, 3.0, 0, 1.5, -5, 5), 0.0);
   // a large cylinder whose wall passes through the centre takes about half the sphere
   EXPECT_NEAR(sphere_in_zcylinder(c, r, 100, 0, 100, -5, 5) / full(r), 0.5, 2e-3);  // curvature 1/100
+}
+
+// Spheres across a specimen's lateral wall and its end plane, the cases the
+// Sr region meets: the tanh-sinh volumes against the same slice integrals by
+// adaptive Gauss-Kronrod at 1e-15 (unsat_quadrature.h; an independent rule),
+// within 1e-12 of the sphere's volume (the region's tolerance is 1e-13 per piece).
+TEST(Region, CylinderWallMatchesGaussKronrod) {
+  using namespace unsat::region_detail;
+  const double R = 5e-3;
+  double worst = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const double r = 0.2e-3 + 0.7e-3 * (k % 97) / 97.0, d = R - r + 2 * r * ((k * 37) % 101) / 101.0;
+    const double zlo = (k % 5 == 0) ? -0.5 * r : -1.0, c[3] = {d, 0, 0};
+    const double za = std::max(zlo, -r), zb = r;
+    auto area = [&](double z) { return disc_disc_area(std::sqrt(std::max(r * r - z * z, 0.0)), R, d); };
+    std::vector<double> cuts = {za, zb};
+    for (double rho : {std::fabs(R - d), R + d})
+      if (rho < r) {
+        cuts.push_back(-std::sqrt(r * r - rho * rho));
+        cuts.push_back(std::sqrt(r * r - rho * rho));
+      }
+    std::sort(cuts.begin(), cuts.end());
+    double ref = 0.0;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+      const double a = std::max(za, cuts[i]), b = std::min(zb, cuts[i + 1]);
+      if (b > a) ref += integrate_gk(area, a, b, 1e-15 * full(r));
+    }
+    worst = std::max(worst, std::fabs(sphere_in_zcylinder(c, r, 0, 0, R, zlo, 1.0) - ref) / full(r));
+  }
+  EXPECT_LT(worst, 1e-12);
 }
 
 TEST(Region, SrRegion) {
