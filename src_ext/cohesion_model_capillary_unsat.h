@@ -255,7 +255,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {
     if (is_wall_ || !active_) return;
     advance_bonds();
-    refresh_graph(fix_bonds_->forward_rows(graph_changed_ || neighbor->ncalls != graph_ncalls_ ? 1 : 0));
+    refresh_graph(fix_bonds_->forward_rows(graph_stale() ? 1 : 0));
     classify_and_apply();
     finish_pass();
     if (wetting_) {
@@ -350,7 +350,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // the partners' images of the last pass hold while no atom moved between
     // ranks or in memory (no neighbour build since the last graph refresh)
     // and no bond was added here since
-    const bool reuse = !graph_changed_ && neighbor->ncalls == graph_ncalls_;
+    const bool reuse = !graph_stale();
     partner_prev_.swap(partner_of_);
     partner_of_.clear();
     size_t old = 0;
@@ -459,6 +459,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * from the new rows.  changed: whether that happened on any rank (the
    * rows' allreduce carries it): a bond formed on one rank moves the rows
    * its ghosts have on the others. */
+  /* Has this rank's part of the bond graph changed since its last refresh? */
+  bool graph_stale() const { return graph_changed_ || neighbor->ncalls != graph_ncalls_; }
+
   void refresh_graph(int changed) {
     graph_changed_ = false;
     if (!changed) return;

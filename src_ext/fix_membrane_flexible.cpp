@@ -236,10 +236,11 @@ void FixMembraneFlexible::refresh_balls() {
     b.i = i;
     b.k = k;
     b.ring = k / grid_.nt;
+    b.clamped = b.ring == 0 || b.ring == grid_.nz - 1;
     const std::array<int, 6> nb = grid_.neighbours(k % grid_.nt, b.ring);
     for (int q = 0; q < 6; ++q) {
       b.nb[q] = -1;
-      if (nb[q] < 0 || b.ring == 0 || b.ring == grid_.nz - 1) continue;  // end rings take no forces of their own
+      if (nb[q] < 0 || b.clamped) continue;  // end rings take no forces of their own
       const int loc = atom->map(tag0_ + 1 + nb[q]);
       if (loc < 0) {
         char m[256];
@@ -366,7 +367,7 @@ void FixMembraneFlexible::initial_integrate(int) {
   refresh_balls();
   for (const Ball &b : balls_) {
     const int i = b.i;
-    if (b.ring == 0 || b.ring == grid_.nz - 1) continue;  // end rings: post_integrate
+    if (b.clamped) continue;  // end rings: post_integrate
     for (int c = 0; c < 3; ++c) {
       v[i][c] += dtf_ * f[i][c] / m[i];
       x[i][c] += dtv_ * v[i][c];
@@ -392,7 +393,7 @@ void FixMembraneFlexible::post_integrate() {
   refresh_balls();
   for (const Ball &b : balls_) {
     const int i = b.i, j = b.ring, ii = b.k % grid_.nt;
-    if (j != 0 && j != grid_.nz - 1) {
+    if (!b.clamped) {
       if (!end_walls_) continue;
       double &z = atom->x[i][2], &vz = atom->v[i][2];
       if (z > wall_hi_) {
@@ -424,7 +425,7 @@ void FixMembraneFlexible::post_force(int) {
     const Ball &b = balls_[e];
     const int i = b.i;
     carried_fn_[e] = carried_area_[e] = 0.0;
-    if (b.ring == 0 || b.ring == grid_.nz - 1) {  // clamped to a platen: no forces of its own
+    if (b.clamped) {  // clamped to a platen: no forces of its own
       f[i][0] = f[i][1] = f[i][2] = 0.0;
       continue;
     }
@@ -471,7 +472,7 @@ void FixMembraneFlexible::final_integrate() {
   refresh_balls();
   for (const Ball &b : balls_) {
     const int i = b.i;
-    if (b.ring == 0 || b.ring == grid_.nz - 1) continue;
+    if (b.clamped) continue;
     for (int c = 0; c < 3; ++c) v[i][c] += dtf_ * f[i][c] / m[i];
   }
 }

@@ -83,13 +83,16 @@ class FixMembraneFlexible : public Fix {
   void gather_positions(std::vector<unsat::rig::Vec3> &x);
   void refresh_balls();  // the local balls and their neighbours' local indices, after a neighbour build
 
-  /** A local ball of this rank: its local index, grid index and ring, and
-   *  the local indices of its six neighbours (-1 beyond an end ring).
+  /** A local ball of this rank: its local index, grid index and ring,
+   *  whether it is on an end ring (clamped to a platen), and the local
+   *  indices of its six neighbours (all -1 on an end ring, which takes no
+   *  forces of its own).
    *  Local indices change only when LIGGGHTS rebuilds its neighbour lists
    *  (exchange, sort, borders), so the list is rebuilt then and read by
    *  every pass in between. */
   struct Ball {
     int i, k, ring;
+    bool clamped;
     int nb[6];
   };
 
