@@ -320,7 +320,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     std::vector<unsat::Bond>::iterator it = v.begin();
     while (it != v.end() && it->partner < nb.partner) ++it;
     v.insert(it, nb);
-    graph_changed_ = true;
+    // a pending bond has no row and no triangle: the bond graph stands
+    if (nb.h.wet()) graph_changed_ = true;
   }
 
   /* The partner of a bond of local atom i: its image closest to i. */
@@ -347,20 +348,31 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const double *rad = atom->radius;
     double *w = fix_water_->vector_atom;
     double **aux = fix_aux_->array_atom;
-    // the partners' images of the last pass hold while no atom moved between
-    // ranks or in memory (no neighbour build since the last graph refresh)
-    // and no bond was added here since
+    // the wet bonds' partner images of the last pass hold while no atom
+    // moved between ranks or in memory (no reneighbouring since the last
+    // graph refresh) and no wet bond was added or removed here since; the
+    // few pending bonds look theirs up
     const bool reuse = !graph_stale();
-    partner_prev_.swap(partner_of_);
+    wet_partner_prev_.swap(wet_partner_);
+    wet_partner_.clear();
     partner_of_.clear();
     size_t old = 0;
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
       for (size_t k = 0; k < v.size();) {
         unsat::BondHistory &b = v[k].h;
-        const int j = reuse ? partner_prev_[old++] : partner_index(i, v[k].partner);
+        const bool was_wet = b.wet() && b.pass != pass_;
+        int j;
+        if (reuse && was_wet) {
+          if (old >= wet_partner_prev_.size())
+            error->one(FLERR, "cohesion model capillary/unsat: internal error, wet bonds out of step with the last pass");
+          j = wet_partner_prev_[old++];
+        } else {
+          j = partner_index(i, v[k].partner);
+        }
         if (b.pass == pass_) {  // made in this pass: not advanced again
           partner_of_.push_back(j);
+          if (b.wet()) wet_partner_.push_back(j);
           ++k;
           count_pending(b);
           continue;
@@ -389,10 +401,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         else fix_bonds_->acc(j)[FixUnsatBonds::ACC_WATER] += st.water_b;
         if (b.state == unsat::BOND_NONE) {
           v.erase(v.begin() + k);
-          graph_changed_ = true;
+          if (was_wet) graph_changed_ = true;  // a pending bond that lapsed had no row
           continue;
         }
         partner_of_.push_back(j);
+        if (b.wet()) wet_partner_.push_back(j);
         count_pending(b);
         ++k;
       }
@@ -449,23 +462,27 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   int n_ends(int x) const { return end_off_[x + 1] - end_off_[x]; }
   // an end's values, from the rows of this pass
   int alpha_at(const unsat::WetEnd &e) const { return e.entry + e.alpha_col; }
+  // the angle at the bond's other particle (the entry's other angle column)
+  int other_alpha_at(const unsat::WetEnd &e) const {
+    return e.entry + (FixUnsatBonds::ROW_ALPHA_A + FixUnsatBonds::ROW_ALPHA_B - e.alpha_col);
+  }
   double end_value(const unsat::WetEnd &e, int col) const { return fix_bonds_->rows()[e.entry + col]; }
 
   /* 2c. The bond graph (which pairs hold wet bonds, and where their rows
-   * and atoms are) changes only when a bond forms or ruptures somewhere or
-   * the ghosts are rebuilt.  Then, on every rank, the wet ends are gathered
+   * and atoms are) changes only when a wet bond forms or ruptures somewhere
+   * or the atoms are reneighboured (exchanged, sorted, ghosts rebuilt).  Then, on every rank, the wet ends are gathered
    * again and the candidate triangles of every owned wet bond listed
    * (build_triangles); otherwise both stand, and the ends' values are read
    * from the new rows.  changed: whether that happened on any rank (the
    * rows' allreduce carries it): a bond formed on one rank moves the rows
    * its ghosts have on the others. */
   /* Has this rank's part of the bond graph changed since its last refresh? */
-  bool graph_stale() const { return graph_changed_ || neighbor->ncalls != graph_ncalls_; }
+  bool graph_stale() const { return graph_changed_ || fix_bonds_->reneighbors() != graph_reneighbors_; }
 
   void refresh_graph(int changed) {
     graph_changed_ = false;
     if (!changed) return;
-    graph_ncalls_ = neighbor->ncalls;
+    graph_reneighbors_ = fix_bonds_->reneighbors();
     build_ends();
     build_triangles();
     state_.graph_builds += 1.0;
@@ -482,7 +499,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     tris_.clear();
     if (!state_.params.bulk) return;
     const int nlocal = atom->nlocal;
-    const int *const tag = atom->tag;
     for (int i = 0; i < nlocal; ++i) {
       const std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
       for (size_t k = 0; k < v.size(); ++k) {
@@ -494,17 +510,16 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           while (p < ni && q < nj) {
             if (ei[p].tag < ej[q].tag) { ++p; continue; }
             if (ej[q].tag < ei[p].tag) { ++q; continue; }
+            // bonds (i, c) and (j, c) are one row entry each: c's angles are
+            // the other column of the entries i's and j's ends point at
             const int cm = atom->map(static_cast<int>(ei[p].tag));
-            const unsat::WetEnd *ec = ends(cm);
-            const int ci = find_end(ec, n_ends(cm), tag[i]), cj = find_end(ec, n_ends(cm), tag[jm]);
-            if (ci >= 0 && cj >= 0)
-              tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), alpha_at(ec[ci]),
-                                       alpha_at(ec[cj]), static_cast<int64_t>(ei[p].tag)});
+            tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), other_alpha_at(ei[p]),
+                                     other_alpha_at(ej[q]), static_cast<int64_t>(ei[p].tag)});
             ++p;
             ++q;
           }
+          tri_off_.push_back(static_cast<int>(tris_.size()));
         }
-        tri_off_.push_back(static_cast<int>(tris_.size()));
       }
     }
   }
@@ -522,10 +537,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const bool tally = pg && pg->evflag;
     const bool want_tri = state_.collect_triangles;
     const bool classify = state_.params.bulk;
-    if (classify && tri_off_.size() != partner_of_.size() + 1)
+    if (classify && tri_off_.size() != wet_partner_.size() + 1)
       error->one(FLERR, "cohesion model capillary/unsat: internal error, triangle list out of step with the bonds");
     const double *R = fix_bonds_->rows();
     size_t n = 0;  // the bonds in advance_bonds' order: their partners' images there
+    size_t w = 0;  // the wet ones: their candidate triangles
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
       for (size_t k = 0; k < v.size(); ++k, ++n) {
@@ -535,7 +551,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         bool bulk = false;
         if (classify) {
           // candidates c in tag order: bulk if the water overlaps at all three corners
-          for (int t = tri_off_[n]; t < tri_off_[n + 1] && (!bulk || want_tri); ++t) {
+          for (int t = tri_off_[w]; t < tri_off_[w + 1] && (!bulk || want_tri); ++t) {
             const Triangle &T = tris_[t];
             if (unsat::bulk_triangle(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
                                      R[T.alpha_ci], R[T.alpha_cj])) {
@@ -553,6 +569,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         b.type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
         b.force = F;
         if (!bulk) b.cluster = 0.0;
+        ++w;
         if (want_tri) {
           state_.bond_hist.push_back(&b);
           state_.bond_key.push_back(unsat::bond_key(tag[i], v[k].partner));
@@ -837,7 +854,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   unsat::WaterState state_;
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
   std::vector<int> partner_of_;             // per owned bond (in order): its partner's closest image this pass
-  std::vector<int> partner_prev_;           // the same for the last pass
+  std::vector<int> wet_partner_;            // the same for the owned wet bonds (in order) at the end of this pass
+  std::vector<int> wet_partner_prev_;       // and of the last pass
   std::vector<unsat::WetEnd> ends_;
   // A candidate bulk triangle of an owned wet bond (i, j): the third
   // particle c (its image closest to i, its tag) and where in the rows the
@@ -848,10 +866,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
     int64_t tag_c;
   };
-  std::vector<int> tri_off_;     // per owned bond (in order): its candidates in tris_
+  std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
-  bool graph_changed_ = true;    // a bond was added, removed or became wet here since the last graph refresh
-  bigint graph_ncalls_ = -1;     // neighbour build of the ends, triangles and partner images
+  bool graph_changed_ = true;    // a wet bond was added or removed here since the last graph refresh
+  bigint graph_reneighbors_ = -1;  // reneighbouring of the ends, triangles and partner images (FixUnsatBonds::reneighbors)
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels
   std::vector<unsat::Ball> balls_;
   std::vector<unsigned char> voxel_marks_;  // scratch for compute_voxels

@@ -63,6 +63,11 @@ class FixMembraneFlexible : public Fix {
   FixMembraneFlexible(class LAMMPS *, int, char **);
   int setmask();
   void post_create();
+  // local indices change only at a reneighbouring (FixUnsatBonds::setmask)
+  void setup_pre_neighbor() { ++reneighbors_; }
+  void pre_neighbor() { ++reneighbors_; }
+  void min_setup_pre_neighbor() { ++reneighbors_; }
+  void min_pre_neighbor() { ++reneighbors_; }
   void init();
   void setup(int);
   void initial_integrate(int);
@@ -81,7 +86,7 @@ class FixMembraneFlexible : public Fix {
   double pressure_now();
   void step_collective(double &dz_bottom, double &dz_top);
   void gather_positions(std::vector<unsat::rig::Vec3> &x);
-  void refresh_balls();  // the local balls and their neighbours' local indices, after a neighbour build
+  void refresh_balls();  // the local balls and their neighbours' local indices, after a reneighbouring
 
   /** A local ball of this rank: its local index, grid index and ring,
    *  whether it is on an end ring (clamped to a platen), and the local
@@ -127,7 +132,8 @@ class FixMembraneFlexible : public Fix {
   double wall_lo_, wall_hi_;       // this step's limits of the free balls' centres [m]
   int on_wall_;                    // free balls pressed on an end wall this step (rank-local)
   std::vector<Ball> balls_;        // this rank's balls, by local index
-  bigint balls_ncalls_;            // neighbour build the list was made after
+  bigint reneighbors_ = 0;          // exchanges, sorts and ghost rebuilds so far
+  bigint balls_reneighbors_;       // the reneighbouring the list was made after
   int balls_nlocal_, balls_nall_;  // atom counts it was made with
   std::vector<double> carried_fn_, carried_area_;  // per entry of balls_: this step's radial contact force [N]
                                                    // and radial inner-envelope area [m^2], summed at output

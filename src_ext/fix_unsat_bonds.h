@@ -50,7 +50,18 @@ class FixUnsatBonds : public Fix {
 
   FixUnsatBonds(class LAMMPS *, int, char **);
   ~FixUnsatBonds();
-  int setmask() { return 0; }
+  /* Local and ghost indices change only when atoms are exchanged, sorted
+   * and their ghosts rebuilt, which LIGGGHTS does right before a neighbour
+   * build: at a run's setup and when the lists are rebuilt during it (for
+   * dynamics and minimisation).  Neighbor::ncalls does not count them:
+   * the setup resets it to 0.  reneighbors() does, so a cache of local
+   * indices is valid while it is unchanged. */
+  int setmask() { return FixConst::PRE_NEIGHBOR | FixConst::MIN_PRE_NEIGHBOR; }
+  void setup_pre_neighbor() { ++reneighbors_; }
+  void pre_neighbor() { ++reneighbors_; }
+  void min_setup_pre_neighbor() { ++reneighbors_; }
+  void min_pre_neighbor() { ++reneighbors_; }
+  bigint reneighbors() const { return reneighbors_; }
   void init();
   double memory_usage();
 
@@ -100,6 +111,7 @@ class FixUnsatBonds : public Fix {
  private:
   std::vector<std::vector<unsat::Bond>> bonds_;  // per local atom (nmax slots)
   int max_bonds_ = 32;
+  bigint reneighbors_ = 0;  // exchanges, sorts and ghost rebuilds so far (see setmask)
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
   int pass_ = 0;                      // chunk of the rows the forward communication carries
   std::vector<double> row_data_;

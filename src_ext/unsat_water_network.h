@@ -63,17 +63,6 @@ struct WetEnd {
   int32_t alpha_col;  // column of this particle's half-filling angle in it
 };
 
-/** Index of partner tag t among n ends sorted by tag, or -1 (binary search). */
-inline int find_end(const WetEnd *e, int n, double t) {
-  int lo = 0, hi = n - 1;
-  while (lo <= hi) {
-    const int mid = (lo + hi) / 2;
-    if (e[mid].tag == t) return mid;
-    if (e[mid].tag < t) lo = mid + 1; else hi = mid - 1;
-  }
-  return -1;
-}
-
 /** Key of the bond between two particle tags, independent of their order. */
 inline int64_t bond_key(int64_t ta, int64_t tb) {
   return ta < tb ? ((ta << 32) | tb) : ((tb << 32) | ta);

@@ -30,17 +30,6 @@ TEST(Network, BulkTriangle) {
   EXPECT_FALSE(bulk_triangle(a, b, c, 31 * d, 31 * d, 31 * d, 31 * d, 29 * d, 30 * d));
 }
 
-TEST(Network, FindEnd) {
-  const std::vector<WetEnd> e = {{3, 0, 1}, {5, 5, 1}, {7, 10, 2}, {9, 15, 1}};
-  EXPECT_EQ(find_end(e.data(), 4, 3), 0);
-  EXPECT_EQ(find_end(e.data(), 4, 9), 3);
-  EXPECT_EQ(find_end(e.data(), 4, 5), 1);
-  EXPECT_EQ(e[find_end(e.data(), 4, 7)].entry, 10);
-  EXPECT_EQ(find_end(e.data(), 4, 4), -1);
-  EXPECT_EQ(find_end(e.data(), 4, 10), -1);
-  EXPECT_EQ(find_end(e.data(), 0, 3), -1);
-}
-
 // Clusters: triangles sharing a bond join; numbering by smallest bond key,
 // independent of the input order.
 TEST(Network, Clusters) {
