@@ -25,8 +25,8 @@
  *   endPass     1. every owned bond follows its gap (unsat::follow_bond,
  *                  form_from_films); 2. rows of wet bonds to the ghosts,
  *                  and the bond graph (wet ends, candidate triangles)
- *                  rebuilt if a bond formed or ruptured anywhere or the
- *                  neighbour lists were rebuilt; 3. bulk/meniscus
+ *                  rebuilt if a wet bond formed or ruptured anywhere or
+ *                  the atoms were reneighboured; 3. bulk/meniscus
  *                  classification (the candidates re-tested) and forces;
  *               4. what reached ghost partners back to their owners.
  * Walls are dry: the model does nothing for particle-wall contacts.
