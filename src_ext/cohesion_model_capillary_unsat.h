@@ -355,7 +355,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const bool reuse = !graph_stale();
     wet_partner_prev_.swap(wet_partner_);
     wet_partner_.clear();
-    partner_of_.clear();
     size_t old = 0;
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
@@ -371,7 +370,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           j = partner_index(i, v[k].partner);
         }
         if (b.pass == pass_) {  // made in this pass: not advanced again
-          partner_of_.push_back(j);
           if (b.wet()) wet_partner_.push_back(j);
           ++k;
           count_pending(b);
@@ -404,7 +402,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           if (was_wet) graph_changed_ = true;  // a pending bond that lapsed had no row
           continue;
         }
-        partner_of_.push_back(j);
         if (b.wet()) wet_partner_.push_back(j);
         count_pending(b);
         ++k;
@@ -470,8 +467,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   /* 2c. The bond graph (which pairs hold wet bonds, and where their rows
    * and atoms are) changes only when a wet bond forms or ruptures somewhere
-   * or the atoms are reneighboured (exchanged, sorted, ghosts rebuilt).  Then, on every rank, the wet ends are gathered
-   * again and the candidate triangles of every owned wet bond listed
+   * or the atoms are reneighboured (exchanged, sorted, ghosts rebuilt).
+   * Then, on every rank, the wet ends are gathered again and the candidate
+   * triangles of every owned wet bond listed
    * (build_triangles); otherwise both stand, and the ends' values are read
    * from the new rows.  changed: whether that happened on any rank (the
    * rows' allreduce carries it): a bond formed on one rank moves the rows
@@ -540,18 +538,18 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (classify && tri_off_.size() != wet_partner_.size() + 1)
       error->one(FLERR, "cohesion model capillary/unsat: internal error, triangle list out of step with the bonds");
     const double *R = fix_bonds_->rows();
-    size_t n = 0;  // the bonds in advance_bonds' order: their partners' images there
-    size_t w = 0;  // the wet ones: their candidate triangles
+    size_t w = 0;  // the wet bonds in advance_bonds' order: their partners' images and candidate triangles
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
-      for (size_t k = 0; k < v.size(); ++k, ++n) {
+      for (size_t k = 0; k < v.size(); ++k) {
         unsat::BondHistory &b = v[k].h;
-        const int j = partner_of_[n];
         if (!b.wet()) continue;
+        const size_t wb = w++;
+        const int j = wet_partner_[wb];
         bool bulk = false;
         if (classify) {
           // candidates c in tag order: bulk if the water overlaps at all three corners
-          for (int t = tri_off_[w]; t < tri_off_[w + 1] && (!bulk || want_tri); ++t) {
+          for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
             const Triangle &T = tris_[t];
             if (unsat::bulk_triangle(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
                                      R[T.alpha_ci], R[T.alpha_cj])) {
@@ -569,7 +567,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         b.type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
         b.force = F;
         if (!bulk) b.cluster = 0.0;
-        ++w;
         if (want_tri) {
           state_.bond_hist.push_back(&b);
           state_.bond_key.push_back(unsat::bond_key(tag[i], v[k].partner));
@@ -853,9 +850,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   unsat::WaterState state_;
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
-  std::vector<int> partner_of_;             // per owned bond (in order): its partner's closest image this pass
-  std::vector<int> wet_partner_;            // the same for the owned wet bonds (in order) at the end of this pass
-  std::vector<int> wet_partner_prev_;       // and of the last pass
+  std::vector<int> wet_partner_;            // per owned wet bond (in order): its partner's closest image this pass
+  std::vector<int> wet_partner_prev_;       // the same for the last pass
   std::vector<unsat::WetEnd> ends_;
   // A candidate bulk triangle of an owned wet bond (i, j): the third
   // particle c (its image closest to i, its tag) and where in the rows the

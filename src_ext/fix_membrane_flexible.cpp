@@ -16,7 +16,6 @@
 #include "group.h"
 #include "input.h"
 #include "modify.h"
-#include "neighbor.h"
 #include "update.h"
 #include "variable.h"
 
@@ -31,7 +30,7 @@ const char *kStyle = "fix membrane/flexible";
 }
 
 FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
-    : Fix(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
+    : FixCountingReneighbors(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(0),
       pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
       p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), balls_reneighbors_(-1), balls_nlocal_(-1), balls_nall_(-1),
@@ -124,7 +123,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
 }
 
 int FixMembraneFlexible::setmask() {
-  return INITIAL_INTEGRATE | POST_INTEGRATE | PRE_NEIGHBOR | MIN_PRE_NEIGHBOR | POST_FORCE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | POST_INTEGRATE | kReneighborMask | POST_FORCE | FINAL_INTEGRATE;
 }
 
 /* After a restart the balls exist (restart() has run): build only once. */
@@ -224,8 +223,8 @@ int FixMembraneFlexible::ball_index(int i) const {
 
 void FixMembraneFlexible::refresh_balls() {
   const int nall = atom->nlocal + atom->nghost;
-  if (reneighbors_ == balls_reneighbors_ && atom->nlocal == balls_nlocal_ && nall == balls_nall_) return;
-  balls_reneighbors_ = reneighbors_;
+  if (reneighbors() == balls_reneighbors_ && atom->nlocal == balls_nlocal_ && nall == balls_nall_) return;
+  balls_reneighbors_ = reneighbors();
   balls_nlocal_ = atom->nlocal;
   balls_nall_ = nall;
   balls_.clear();

@@ -52,22 +52,17 @@ FixStyle(membrane/flexible,FixMembraneFlexible)
 #include <string>
 #include <vector>
 
-#include "fix.h"
 #include "unsat_exact_sum.h"
+#include "unsat_lmp_util.h"
 #include "unsat_rig.h"
 
 namespace LAMMPS_NS {
 
-class FixMembraneFlexible : public Fix {
+class FixMembraneFlexible : public unsat::FixCountingReneighbors {
  public:
   FixMembraneFlexible(class LAMMPS *, int, char **);
   int setmask();
   void post_create();
-  // local indices change only at a reneighbouring (FixUnsatBonds::setmask)
-  void setup_pre_neighbor() { ++reneighbors_; }
-  void pre_neighbor() { ++reneighbors_; }
-  void min_setup_pre_neighbor() { ++reneighbors_; }
-  void min_pre_neighbor() { ++reneighbors_; }
   void init();
   void setup(int);
   void initial_integrate(int);
@@ -132,8 +127,7 @@ class FixMembraneFlexible : public Fix {
   double wall_lo_, wall_hi_;       // this step's limits of the free balls' centres [m]
   int on_wall_;                    // free balls pressed on an end wall this step (rank-local)
   std::vector<Ball> balls_;        // this rank's balls, by local index
-  bigint reneighbors_ = 0;          // exchanges, sorts and ghost rebuilds so far
-  bigint balls_reneighbors_;       // the reneighbouring the list was made after
+  bigint balls_reneighbors_;       // reneighbors() the list was made at
   int balls_nlocal_, balls_nall_;  // atom counts it was made with
   std::vector<double> carried_fn_, carried_area_;  // per entry of balls_: this step's radial contact force [N]
                                                    // and radial inner-envelope area [m^2], summed at output

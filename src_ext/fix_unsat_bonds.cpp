@@ -16,7 +16,7 @@ inline void put_bond(const unsat::Bond &b, double *buf) { std::memcpy(buf, &b, s
 inline void get_bond(unsat::Bond &b, const double *buf) { std::memcpy(static_cast<void *>(&b), buf, sizeof(unsat::Bond)); }
 }  // namespace
 
-FixUnsatBonds::FixUnsatBonds(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+FixUnsatBonds::FixUnsatBonds(LAMMPS *lmp, int narg, char **arg) : FixCountingReneighbors(lmp, narg, arg) {
   if (narg != 3) error->all(FLERR, "fix unsat/bonds takes no arguments (it is created by cohesion model capillary/unsat)");
   restart_peratom = 1;
   create_attribute = 1;

@@ -33,12 +33,12 @@ FixStyle(unsat/bonds,FixUnsatBonds)
 
 #include <vector>
 
-#include "fix.h"
 #include "unsat_bond.h"
+#include "unsat_lmp_util.h"
 
 namespace LAMMPS_NS {
 
-class FixUnsatBonds : public Fix {
+class FixUnsatBonds : public unsat::FixCountingReneighbors {
  public:
   /** The ID cohesion model capillary/unsat gives this fix (restart files
    *  match per-atom data by it). */
@@ -50,18 +50,8 @@ class FixUnsatBonds : public Fix {
 
   FixUnsatBonds(class LAMMPS *, int, char **);
   ~FixUnsatBonds();
-  /* Local and ghost indices change only when atoms are exchanged, sorted
-   * and their ghosts rebuilt, which LIGGGHTS does right before a neighbour
-   * build: at a run's setup and when the lists are rebuilt during it (for
-   * dynamics and minimisation).  Neighbor::ncalls does not count them:
-   * the setup resets it to 0.  reneighbors() does, so a cache of local
-   * indices is valid while it is unchanged. */
-  int setmask() { return FixConst::PRE_NEIGHBOR | FixConst::MIN_PRE_NEIGHBOR; }
-  void setup_pre_neighbor() { ++reneighbors_; }
-  void pre_neighbor() { ++reneighbors_; }
-  void min_setup_pre_neighbor() { ++reneighbors_; }
-  void min_pre_neighbor() { ++reneighbors_; }
-  bigint reneighbors() const { return reneighbors_; }
+  // reneighbors(): the bond graph's cache of local indices keys on it
+  int setmask() { return kReneighborMask; }
   void init();
   double memory_usage();
 
@@ -111,7 +101,6 @@ class FixUnsatBonds : public Fix {
  private:
   std::vector<std::vector<unsat::Bond>> bonds_;  // per local atom (nmax slots)
   int max_bonds_ = 32;
-  bigint reneighbors_ = 0;  // exchanges, sorts and ghost rebuilds so far (see setmask)
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
   int pass_ = 0;                      // chunk of the rows the forward communication carries
   std::vector<double> row_data_;

@@ -1,6 +1,7 @@
 /* LIGGGHTS-Unsat -- small LIGGGHTS-side helpers shared by the project's fixes:
  * keyword parsing that stops with error->all naming the keyword and what was
- * expected, and exact (rank-independent) sums over MPI ranks.
+ * expected, exact (rank-independent) sums over MPI ranks, and a fix base
+ * that counts reneighbourings (for caches of local indices).
  * GPL-2.0-or-later.
  */
 #ifndef LIGGGHTS_UNSAT_LMP_UTIL_H
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "error.h"
+#include "fix.h"
 #include "unsat_exact_sum.h"
 
 namespace unsat {
@@ -117,6 +119,27 @@ inline void sum_exact(std::vector<ExactSum> &sums, MPI_Comm world) {
   for (size_t k = 0; k < sums.size(); ++k) p[k] = &sums[k];
   sum_exact(p.data(), p.size(), world);
 }
+
+/** A fix that counts reneighbourings.  Local and ghost indices change only
+ *  when LIGGGHTS exchanges, sorts and re-images the atoms and rebuilds
+ *  their ghosts, which it does right before each neighbour build: at every
+ *  run's setup and when the lists are rebuilt during a run (dynamics and
+ *  minimisation).  Neighbor::ncalls does not count them: the setup resets
+ *  it to 0.  A cache of local indices made at reneighbors() == n is valid
+ *  while the count is n.  A derived fix ORs kReneighborMask into setmask(). */
+class FixCountingReneighbors : public LAMMPS_NS::Fix {
+ public:
+  FixCountingReneighbors(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) : LAMMPS_NS::Fix(lmp, narg, arg) {}
+  static constexpr int kReneighborMask = LAMMPS_NS::FixConst::PRE_NEIGHBOR | LAMMPS_NS::FixConst::MIN_PRE_NEIGHBOR;
+  void setup_pre_neighbor() override { ++reneighbors_; }
+  void pre_neighbor() override { ++reneighbors_; }
+  void min_setup_pre_neighbor() override { ++reneighbors_; }
+  void min_pre_neighbor() override { ++reneighbors_; }
+  LAMMPS_NS::bigint reneighbors() const { return reneighbors_; }
+
+ private:
+  LAMMPS_NS::bigint reneighbors_ = 0;
+};
 
 }  // namespace unsat
 

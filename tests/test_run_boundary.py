@@ -26,15 +26,26 @@ DECK = ROOT / "tests" / "decks" / "run_boundary.in"
 # [7] drift, [8] ruptures, [14] bulk bonds, ke
 BRIDGES, WATER, RUPTURES, BULK = 1, 2, 4, 5
 
+MEMBRANE_DECK = ROOT / "tests" / "decks" / "membrane_run_boundary.in"
+# thermo columns: step, f_mem[2] carried confining stress, [3] volume, [6] mean radius, ke
+CARRIED, VOLUME, RADIUS = 1, 2, 3
 
-def run(tmp_path, every, np_ranks):
+
+def run(deck, done, tmp_path, every, np_ranks):
+    """One run of deck (every = 1: lists rebuilt every step): its log text,
+    thermo blocks and final per-atom forces (columns fx, fy, fz by id)."""
     wd = tmp_path / f"every{every}_np{np_ranks}"
-    proc = run_lmp(DECK, wd, np_ranks=np_ranks, variables={"every": every})
-    assert "RUN_BOUNDARY_DONE" in proc.stdout
+    proc = run_lmp(deck, wd, np_ranks=np_ranks, variables={"every": every})
+    assert done in proc.stdout
     log = (wd / "log.liggghts").read_text()
     blocks = [b.data for b in read_thermo(wd / "log.liggghts")]
-    forces = read_dump_custom(wd / "final.dump")[-1][1]
-    return log, blocks, forces
+    dump = read_dump_custom(wd / "final.dump")[-1][1]
+    return log, blocks, dump["id"], np.column_stack([dump[c] for c in ("fx", "fy", "fz")])
+
+
+def assert_same_forces(ids, f, ref_ids, fr):
+    np.testing.assert_array_equal(ids, ref_ids)
+    assert np.max(np.abs(f - fr)) <= 1e-12 * np.max(np.abs(fr))
 
 
 @pytest.mark.parametrize("np_ranks", [0, 2])
@@ -43,8 +54,8 @@ def test_bonds_survive_a_run_without_neighbour_builds(tmp_path, np_ranks):
     row, and the final forces, against the every-step-lists reference:
     counts exactly, water and forces to 1e-12 (they differ only in the
     order of force sums)."""
-    log, blocks, forces = run(tmp_path, 0, np_ranks)
-    _, ref_blocks, ref_forces = run(tmp_path, 1, np_ranks)
+    log, blocks, ids, f = run(DECK, "RUN_BOUNDARY_DONE", tmp_path, 0, np_ranks)
+    _, ref_blocks, ref_ids, fr = run(DECK, "RUN_BOUNDARY_DONE", tmp_path, 1, np_ranks)
     # the case is exercised: the first timed run built no neighbour lists
     assert log.count("Neighbor list builds = 0") >= 2
     assert len(blocks) == len(ref_blocks) == 3
@@ -54,15 +65,7 @@ def test_bonds_survive_a_run_without_neighbour_builds(tmp_path, np_ranks):
         np.testing.assert_array_equal(b[:, BULK], r[:, BULK])
         np.testing.assert_allclose(b[:, WATER], r[:, WATER], rtol=1e-12, atol=0)
     assert blocks[-1][-1, BRIDGES] > 600
-    f = np.column_stack([forces[c] for c in ("fx", "fy", "fz")])
-    fr = np.column_stack([ref_forces[c] for c in ("fx", "fy", "fz")])
-    np.testing.assert_array_equal(forces["id"], ref_forces["id"])
-    assert np.max(np.abs(f - fr)) <= 1e-12 * np.max(np.abs(fr))
-
-
-MEMBRANE_DECK = ROOT / "tests" / "decks" / "membrane_run_boundary.in"
-# thermo columns: step, f_mem[2] carried confining stress, [3] volume, [6] mean radius, ke
-CARRIED, VOLUME, RADIUS = 1, 2, 3
+    assert_same_forces(ids, f, ref_ids, fr)
 
 
 def test_membrane_survives_a_run_without_neighbour_builds(tmp_path):
@@ -75,23 +78,12 @@ def test_membrane_survives_a_run_without_neighbour_builds(tmp_path):
     cache also compares, stay the same across the turn (on several ranks
     the turn moves atoms between ranks, and the deck's turn of 30 degrees
     snaps the clamped end rings hard enough to tear the net across ranks)."""
-    np_ranks = 0
-    out = {}
-    for every in (0, 1):
-        wd = tmp_path / f"every{every}_np{np_ranks}"
-        proc = run_lmp(MEMBRANE_DECK, wd, np_ranks=np_ranks, variables={"every": every})
-        assert "MEMBRANE_RUN_BOUNDARY_DONE" in proc.stdout
-        out[every] = ((wd / "log.liggghts").read_text(), [b.data for b in read_thermo(wd / "log.liggghts")],
-                      read_dump_custom(wd / "final.dump")[-1][1])
-    log, blocks, forces = out[0]
-    _, ref_blocks, ref_forces = out[1]
+    log, blocks, ids, f = run(MEMBRANE_DECK, "MEMBRANE_RUN_BOUNDARY_DONE", tmp_path, 0, 0)
+    _, ref_blocks, ref_ids, fr = run(MEMBRANE_DECK, "MEMBRANE_RUN_BOUNDARY_DONE", tmp_path, 1, 0)
     assert "Neighbor list builds = 0" in log  # the first run built no lists
     assert len(blocks) == len(ref_blocks) == 2
     for b, r in zip(blocks, ref_blocks):
         for c in (CARRIED, VOLUME, RADIUS):
             np.testing.assert_allclose(b[:, c], r[:, c], rtol=1e-12, atol=1e-9 if c == CARRIED else 0)
     assert blocks[-1][-1, CARRIED] > 0  # the membrane presses on the column by the end
-    np.testing.assert_array_equal(forces["id"], ref_forces["id"])
-    f = np.column_stack([forces[c] for c in ("fx", "fy", "fz")])
-    fr = np.column_stack([ref_forces[c] for c in ("fx", "fy", "fz")])
-    assert np.max(np.abs(f - fr)) <= 1e-12 * np.max(np.abs(fr))
+    assert_same_forces(ids, f, ref_ids, fr)
