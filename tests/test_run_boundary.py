@@ -24,7 +24,7 @@ from unsatpost.readers import read_dump_custom, read_thermo
 DECK = ROOT / "tests" / "decks" / "run_boundary.in"
 # thermo columns of the deck: step, f_water[1] bridges, [4] total water,
 # [7] drift, [8] ruptures, [14] bulk bonds, ke
-BRIDGES, WATER, RUPTURES, BULK = 1, 2, 4, 5
+BRIDGES, WATER, DRIFT, RUPTURES, BULK = 1, 2, 3, 4, 5
 
 MEMBRANE_DECK = ROOT / "tests" / "decks" / "membrane_run_boundary.in"
 # thermo columns: step, f_mem[2] carried confining stress, [3] volume, [6] mean radius, ke
@@ -48,12 +48,13 @@ def assert_same_forces(ids, f, ref_ids, fr):
     assert np.max(np.abs(f - fr)) <= 1e-12 * np.max(np.abs(fr))
 
 
-@pytest.mark.parametrize("np_ranks", [0, 2])
+@pytest.mark.parametrize("np_ranks", [0, 2, 4])
 def test_bonds_survive_a_run_without_neighbour_builds(tmp_path, np_ranks):
     """Bridge count, ruptures, bulk bonds and total water at every thermo
     row, and the final forces, against the every-step-lists reference:
     counts exactly, water and forces to 1e-12 (they differ only in the
-    order of force sums)."""
+    order of force sums); the water's drift from the wetting below 1e-15
+    (fix unsat/water's own W against W0: none is lost)."""
     log, blocks, ids, f = run(DECK, "RUN_BOUNDARY_DONE", tmp_path, 0, np_ranks)
     _, ref_blocks, ref_ids, fr = run(DECK, "RUN_BOUNDARY_DONE", tmp_path, 1, np_ranks)
     # the case is exercised: the first timed run built no neighbour lists
@@ -64,6 +65,7 @@ def test_bonds_survive_a_run_without_neighbour_builds(tmp_path, np_ranks):
         np.testing.assert_array_equal(b[:, RUPTURES], 0.0)
         np.testing.assert_array_equal(b[:, BULK], r[:, BULK])
         np.testing.assert_allclose(b[:, WATER], r[:, WATER], rtol=1e-12, atol=0)
+        assert np.all(np.abs(b[:, DRIFT]) < 1e-15)
     assert blocks[-1][-1, BRIDGES] > 600
     assert_same_forces(ids, f, ref_ids, fr)
 
