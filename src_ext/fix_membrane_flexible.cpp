@@ -169,7 +169,7 @@ void FixMembraneFlexible::build() {
   tag0_ = maxtag;
 
   const double *lo = domain->sublo, *hi = domain->subhi;
-  const double r = 0.5 * d_, mass = rho_ * 4.0 / 3.0 * unsat::rig::kPiRig * r * r * r;
+  const double r = 0.5 * d_, mass = rho_ * 4.0 / 3.0 * unsat::kPi * r * r * r;
   const int n = grid_.nt * grid_.nz;
   int mine = 0;
   for (int k = 0; k < n; ++k) {
@@ -274,7 +274,7 @@ void FixMembraneFlexible::init() {
     error->all(FLERR, (std::string(kStyle) + ": an attach group no longer exists").c_str());
   // explicit integration of the links: dt well below the period of one ball on its links
   // (a ball on six links k has the period 2 pi sqrt(m / 6k); tcrit = 2 sqrt(m / 6k))
-  const double m = rho_ * 4.0 / 3.0 * unsat::rig::kPiRig * std::pow(0.5 * d_, 3);
+  const double m = rho_ * 4.0 / 3.0 * unsat::kPi * std::pow(0.5 * d_, 3);
   const double dt = update->dt;
   const double tcrit = 2.0 * std::sqrt(m / (6.0 * k_link_));
   if (comm->me == 0 && dt > 0.2 * tcrit) {
@@ -386,7 +386,7 @@ void FixMembraneFlexible::post_integrate() {
   double dzb = 0.0, dzt = 0.0;
   step_collective(dzb, dzt);
   const double rm = R_ + 0.5 * d_;
-  const double step = 2.0 * unsat::rig::kPiRig / grid_.nt;
+  const double step = 2.0 * unsat::kPi / grid_.nt;
   wall_lo_ = zlo_ + dzb + 0.5 * d_;
   wall_hi_ = zhi_ + dzt - 0.5 * d_;
   refresh_balls();

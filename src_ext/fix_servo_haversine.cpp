@@ -223,7 +223,7 @@ void FixServoHaversine::specimen_scale() {
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & bit) {
       s[0].add(2.0 * atom->radius[i]);
-      s[1].add(atom->rmass[i] / (4.0 / 3.0 * unsat::rig::kPiRig * std::pow(atom->radius[i], 3)));
+      s[1].add(atom->rmass[i] / (4.0 / 3.0 * unsat::kPi * std::pow(atom->radius[i], 3)));
       s[2].add(1.0);
       s[3].add(atom->rmass[i]);
     }

@@ -35,9 +35,9 @@
 #include <stdexcept>
 #include <string>
 
-namespace unsat {
+#include "unsat_constants.h"
 
-constexpr double kPi = 3.14159265358979323846;
+namespace unsat {
 
 /** The one place where degrees become radians. */
 inline double deg2rad(double deg) { return deg * (kPi / 180.0); }

@@ -19,13 +19,13 @@
 #include <cmath>
 #include <vector>
 
+#include "unsat_constants.h"
 #include "unsat_quadrature.h"
 
 namespace unsat {
 
 namespace region_detail {
 
-constexpr double kPiRegion = 3.14159265358979323846;
 
 /** Antiderivative of sqrt(rho^2 - x^2) on [-rho, rho]. */
 inline double G(double x, double rho) {
@@ -71,7 +71,7 @@ inline double disc_disc_area(double r1, double r2, double d) {
   if (d >= r1 + r2) return 0.0;
   if (d <= std::fabs(r1 - r2)) {
     const double r = std::min(r1, r2);
-    return kPiRegion * r * r;
+    return kPi * r * r;
   }
   const double c1 = std::max(-1.0, std::min(1.0, (d * d + r1 * r1 - r2 * r2) / (2 * d * r1)));
   const double c2 = std::max(-1.0, std::min(1.0, (d * d + r2 * r2 - r1 * r1) / (2 * d * r2)));
@@ -98,13 +98,13 @@ double integrate_slices(const F &area, double za, double zb, std::vector<double>
 /** Volume [m^3] of the sphere (centre c, radius r) inside the box lo..hi. */
 inline double sphere_in_block(const double *c, double r, const double *lo, const double *hi) {
   using namespace region_detail;
-  const double full = 4.0 / 3.0 * kPiRegion * r * r * r;
+  const double full = 4.0 / 3.0 * kPi * r * r * r;
   const double x1 = lo[0] - c[0], x2 = hi[0] - c[0], y1 = lo[1] - c[1], y2 = hi[1] - c[1];
   const double za = std::max(lo[2] - c[2], -r), zb = std::min(hi[2] - c[2], r);
   if (!(zb > za)) return 0.0;
   if (x1 <= -r && x2 >= r && y1 <= -r && y2 >= r) {
     // not cut sideways: a slab of the sphere, in closed form
-    auto cap_int = [&](double z) { return kPiRegion * (r * r * z - z * z * z / 3.0); };
+    auto cap_int = [&](double z) { return kPi * (r * r * z - z * z * z / 3.0); };
     return std::min(full, cap_int(zb) - cap_int(za));
   }
   auto area = [&](double z) { return disc_rect_area(std::sqrt(std::max(r * r - z * z, 0.0)), x1, x2, y1, y2); };
@@ -129,12 +129,12 @@ inline double sphere_in_block(const double *c, double r, const double *lo, const
  *  axis along z through (xc, yc), radius R, between zlo and zhi. */
 inline double sphere_in_zcylinder(const double *c, double r, double xc, double yc, double R, double zlo, double zhi) {
   using namespace region_detail;
-  const double full = 4.0 / 3.0 * kPiRegion * r * r * r;
+  const double full = 4.0 / 3.0 * kPi * r * r * r;
   const double d = std::hypot(c[0] - xc, c[1] - yc);
   const double za = std::max(zlo - c[2], -r), zb = std::min(zhi - c[2], r);
   if (!(zb > za) || d >= R + r) return 0.0;
   if (d + r <= R) {
-    auto cap_int = [&](double z) { return kPiRegion * (r * r * z - z * z * z / 3.0); };
+    auto cap_int = [&](double z) { return kPi * (r * r * z - z * z * z / 3.0); };
     return std::min(full, cap_int(zb) - cap_int(za));
   }
   auto area = [&](double z) { return disc_disc_area(std::sqrt(std::max(r * r - z * z, 0.0)), R, d); };
@@ -161,7 +161,7 @@ struct SrRegion {
   }
   double volume() const {
     if (kind == BLOCK) return (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
-    if (kind == ZCYLINDER) return region_detail::kPiRegion * R * R * (zhi - zlo);
+    if (kind == ZCYLINDER) return kPi * R * R * (zhi - zlo);
     return 0.0;
   }
   double solid(const double *c, double r) const {

@@ -23,6 +23,7 @@
 
 #include "cohesion_model_capillary_unsat.h"
 #include "fix_membrane_flexible.h"
+#include "normal_model_hooke_pfc.h"
 #include "fix_servo_haversine.h"
 #include "fix_unsat_bonds.h"
 #include "fix_unsat_water.h"
@@ -61,9 +62,9 @@ Walls::IGranularWall *wall_creator(LAMMPS *lmp, FixWallGran *parent, const int64
   return new T(lmp, parent, hash);
 }
 
-template <int NORMAL, int TANGENTIAL, int ROLLING>
+template <int NORMAL, int TANGENTIAL, int ROLLING, int COHESION = COHESION_CAPILLARY_UNSAT>
 void add_variant() {
-  typedef GranStyle<NORMAL, TANGENTIAL, COHESION_CAPILLARY_UNSAT, ROLLING, SURFACE_DEFAULT> Style;
+  typedef GranStyle<NORMAL, TANGENTIAL, COHESION, ROLLING, SURFACE_DEFAULT> Style;
   typedef ContactModel<Style> CModel;
   PairStyles::Factory::instance().addStyle("gran", Style::HASHCODE, &pair_creator<PairStyles::Granular<CModel> >);
   Walls::Factory::instance().addStyle("gran", Style::HASHCODE, &wall_creator<Walls::Granular<CModel> >);
@@ -88,6 +89,12 @@ void register_granular_styles() {
   add_variant<HOOKE_STIFFNESS, TANGENTIAL_HISTORY, ROLLING_OFF>();
   add_variant<HERTZ, TANGENTIAL_HISTORY, ROLLING_EPSD2>();
   add_variant<HERTZ, TANGENTIAL_HISTORY, ROLLING_CDT>();
+  // the paper's contact law (normal_model_hooke_pfc.h), wet and dry
+  ContactModels::Factory::instance().addNormalModel("hooke/pfc", HOOKE_PFC);
+  add_variant<HOOKE_PFC, TANGENTIAL_HISTORY, ROLLING_OFF>();
+  add_variant<HOOKE_PFC, TANGENTIAL_NO_HISTORY, ROLLING_OFF>();
+  add_variant<HOOKE_PFC, TANGENTIAL_HISTORY, ROLLING_OFF, COHESION_OFF>();
+  add_variant<HOOKE_PFC, TANGENTIAL_NO_HISTORY, ROLLING_OFF, COHESION_OFF>();
 }
 
 void register_fix_styles(LAMMPS *lmp) {
@@ -127,6 +134,10 @@ void print_styles(FILE *out) {
                "    with model hertz|hooke|hertz/stiffness|hooke/stiffness,\n"
                "    tangential history|no_history (hertz, hooke),\n"
                "    rolling_friction off|epsd2|cdt (hertz + history)\n"
+               "* Normal models for pair gran / fix wall/gran:\n"
+               "  hooke/pfc              the paper's linear law (PFC3D's, deformability method):\n"
+               "    kn = E* pi min(R1,R2)^2 / (R1+R2), ks = kn / (kn/ks); with tangential\n"
+               "    history|no_history, dry or with cohesion capillary/unsat\n"
                "* Fix styles:\n"
                "  unsat/water            wetting and water budget (bridges, particles, Sr)\n"
                "  unsat/bonds            the wet bonds, stored with their atoms (internal: made by capillary/unsat)\n"

@@ -22,10 +22,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "unsat_constants.h"
+
 namespace unsat {
 namespace rig {
 
-constexpr double kPiRig = 3.14159265358979323846;
 constexpr double kKPa = 1000.0;  // Pa per kPa
 
 /** One T307 loading sequence ([T307] Table 1, subgrade soils; [PH] Sec. 3). */
@@ -70,7 +71,7 @@ inline double haversine_stress(double t, double t_load, double t_rest, double co
   double tau = std::fmod(t, period);
   if (tau < 0.0) tau += period;
   if (tau >= t_load) return contact;
-  return contact + cyclic * 0.5 * (1.0 - std::cos(2.0 * kPiRig * tau / t_load));
+  return contact + cyclic * 0.5 * (1.0 - std::cos(2.0 * kPi * tau / t_load));
 }
 
 /** Where a loading programme is at time t: a hold at the contact stress
@@ -107,8 +108,8 @@ struct Programme {
       if (t < t0 + hold) {  // hold: ramp from prev to the new contact stress
         const double th = 0.5 * hold, tau = t - t0;
         if (tau < th) {
-          p.target = prev + (c - prev) * 0.5 * (1.0 - std::cos(kPiRig * tau / th));
-          p.rate = (c - prev) * 0.5 * kPiRig / th * std::sin(kPiRig * tau / th);
+          p.target = prev + (c - prev) * 0.5 * (1.0 - std::cos(kPi * tau / th));
+          p.rate = (c - prev) * 0.5 * kPi / th * std::sin(kPi * tau / th);
         } else {
           p.target = c;
         }
@@ -121,7 +122,7 @@ struct Programme {
         const double tau = (t - t0) - n * period;
         p.cycle = n + 1;
         p.target = haversine_stress(tau, t_load, t_rest, c, cy);
-        p.rate = tau < t_load ? cy * 0.5 * (2.0 * kPiRig / t_load) * std::sin(2.0 * kPiRig * tau / t_load) : 0.0;
+        p.rate = tau < t_load ? cy * 0.5 * (2.0 * kPi / t_load) * std::sin(2.0 * kPi * tau / t_load) : 0.0;
         return p;
       }
       t0 = tend;
@@ -315,7 +316,7 @@ struct MembraneGrid {
    *  from z0 to z1 (nz >= 2), followed by the two cap centres. */
   std::vector<Vec3> positions(double xc, double yc, double r, double z0, double z1) const {
     std::vector<Vec3> x(nt * nz + 2);
-    const double step = 2.0 * kPiRig / nt, dz = (z1 - z0) / (nz - 1);
+    const double step = 2.0 * kPi / nt, dz = (z1 - z0) / (nz - 1);
     for (int j = 0; j < nz; ++j)
       for (int i = 0; i < nt; ++i) {
         const double a = phase(i, j) * step;
@@ -332,7 +333,7 @@ struct MembraneGrid {
    *  z0 and z1. */
   static MembraneGrid for_cylinder(double r, double z0, double z1, double d) {
     MembraneGrid g;
-    g.nt = std::max(6, static_cast<int>(std::lround(2.0 * kPiRig * r / d)));
+    g.nt = std::max(6, static_cast<int>(std::lround(2.0 * kPi * r / d)));
     g.nz = std::max(2, static_cast<int>(std::lround((z1 - z0) / (d * std::sqrt(3.0) / 2.0))) + 1);
     return g;
   }

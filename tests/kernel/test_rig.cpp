@@ -9,6 +9,7 @@
 #include "unsat_rig.h"
 
 using namespace unsat::rig;
+using unsat::kPi;
 
 TEST(Rig, T307Table) {
   const Sequence c = t307_sequence(0);
@@ -103,7 +104,7 @@ TEST(Rig, MembraneGeometry) {
 // link is seen from both ends, and the closed surface is oriented outwards.
 TEST(Rig, MembraneGridTopology) {
   const MembraneGrid g = MembraneGrid::for_cylinder(5.15e-3, 0.0, 20e-3, 0.3e-3);
-  EXPECT_EQ(g.nt, static_cast<int>(std::lround(2 * kPiRig * 5.15e-3 / 0.3e-3)));
+  EXPECT_EQ(g.nt, static_cast<int>(std::lround(2 * kPi * 5.15e-3 / 0.3e-3)));
   for (int j = 0; j < g.nz; ++j)
     for (int i = 0; i < g.nt; ++i) {
       const std::array<int, 6> n = g.neighbours(i, j);
@@ -134,13 +135,13 @@ TEST(Rig, MembraneVolumeOnPerfectCylinder) {
   const MembraneGrid g = MembraneGrid::for_cylinder(r, z0, z1, 0.3e-3);
   const std::vector<Vec3> x = g.positions(xc, yc, r, z0, z1);
   const double V = enclosed_volume(x, g.closed());
-  const double d = 2 * kPiRig / g.nt, h = (z1 - z0) / (g.nz - 1);
+  const double d = 2 * kPi / g.nt, h = (z1 - z0) / (g.nz - 1);
   const double a_ring = 0.5 * g.nt * r * r * std::sin(d);
   const double a_mid = g.nt * std::pow(r * std::cos(d / 4), 2) * std::sin(d / 2);
   const double Vref = (g.nz - 1) * h / 6 * (2 * a_ring + 4 * a_mid);
   EXPECT_NEAR(V / Vref - 1, 0.0, 1e-12);
   // and it is the cylinder's volume to the polygon's discretisation error
-  EXPECT_NEAR(V / (kPiRig * r * r * (z1 - z0)) - 1, 0.0, 2 * d * d);
+  EXPECT_NEAR(V / (kPi * r * r * (z1 - z0)) - 1, 0.0, 2 * d * d);
   // vertex vector areas: the closed surface's sum vanishes, the tube's
   // balls point outwards, and the tube's magnitudes sum to the lateral area
   const std::vector<Vec3> A = vertex_vector_areas(x, g.closed());
@@ -155,7 +156,7 @@ TEST(Rig, MembraneVolumeOnPerfectCylinder) {
     }
   const std::vector<Vec3> At = vertex_vector_areas(x, g.tube());
   const double lateral = vector_area_magnitude_sum(At, static_cast<size_t>(g.nt * g.nz));
-  EXPECT_NEAR(lateral / (2 * kPiRig * r * (z1 - z0)) - 1, 0.0, 2 * d * d);
+  EXPECT_NEAR(lateral / (2 * kPi * r * (z1 - z0)) - 1, 0.0, 2 * d * d);
 }
 
 // The per-ball formula the fix uses equals the surface's vertex share at
@@ -164,7 +165,7 @@ TEST(Rig, VertexAreaFromRingMatchesSurface) {
   const MembraneGrid g = MembraneGrid::for_cylinder(2e-3, 0.0, 4e-3, 0.4e-3);
   std::vector<Vec3> x = g.positions(0.0, 0.0, 2e-3, 0.0, 4e-3);
   for (size_t k = 0; k < x.size(); ++k) {  // bulge and twist
-    const double z = x[k][2], b = 1.0 + 0.1 * std::sin(kPiRig * z / 4e-3), t = 0.2 * z / 4e-3;
+    const double z = x[k][2], b = 1.0 + 0.1 * std::sin(kPi * z / 4e-3), t = 0.2 * z / 4e-3;
     const double X = b * x[k][0], Y = b * x[k][1];
     x[k][0] = X * std::cos(t) - Y * std::sin(t);
     x[k][1] = X * std::sin(t) + Y * std::cos(t);
@@ -230,7 +231,7 @@ TEST(Rig, Programme) {
   const LoadPoint h = p.at(0.125);  // half-way up the ramp to 1.38 kPa
   EXPECT_EQ(h.cycle, 0);
   EXPECT_NEAR(h.target, 0.5 * 1.38e3, 1e-9);
-  EXPECT_NEAR(h.rate, 1.38e3 * 0.5 * kPiRig / 0.25, 1e-6);
+  EXPECT_NEAR(h.rate, 1.38e3 * 0.5 * kPi / 0.25, 1e-6);
   EXPECT_DOUBLE_EQ(p.at(0.4).target, 1.38e3);
   const LoadPoint c = p.at(0.5 + 1.05);  // second cycle's peak
   EXPECT_EQ(c.seq, 0);

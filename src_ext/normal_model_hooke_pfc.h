@@ -1,0 +1,150 @@
+/* LIGGGHTS-Unsat -- normal model hooke/pfc: the paper's contact law, PFC3D's
+ * linear contact model with its stiffnesses from the deformability method
+ * (the physics: src_ext/unsat_contact_linear.h; docs/contact_law.md).
+ *
+ *   pair_style gran model hooke/pfc tangential history [cohesion capillary/unsat ...]
+ *     [tangential_damping on|off]  shear dashpot, beta of the pair (default on)
+ *     [limitForce on|off]          no attractive normal contact force (default off)
+ *   fix ID all property/global effectiveModulus peratomtypepair n  E*_11 ... [Pa]
+ *   fix ID all property/global stiffnessRatio   peratomtypepair n  kn/ks ... [-] (0: no shear stiffness)
+ *   fix ID all property/global dampingRatio     peratomtypepair n  beta ... [-]
+ *   fix ID all property/global coefficientFriction peratomtypepair n  mu ... (the tangential model's)
+ *
+ * Per contact: kn = E* pi min(R1,R2)^2 / (R1 + R2) (at a wall E* pi R1),
+ * ks = kn / (kn/ks), dashpots 2 beta sqrt(m_c k) on the normal and (with
+ * tangential_damping) the shear relative velocity.  The tangential model
+ * (history: incremental shear spring, Coulomb limit) reads ks and c_s from
+ * this model.  GPL-2.0-or-later, like LIGGGHTS.
+ */
+#ifdef NORMAL_MODEL
+// id 21: unused by LIGGGHTS-PUBLIC 3.8 (it uses 0-4, 8-12)
+NORMAL_MODEL(HOOKE_PFC,hooke/pfc,21)
+#else
+
+#ifndef NORMAL_MODEL_HOOKE_PFC_H_
+#define NORMAL_MODEL_HOOKE_PFC_H_
+
+#include <string>
+#include <vector>
+
+#include "atom.h"
+#include "contact_models.h"
+#include "error.h"
+#include "fix_property_global.h"
+#include "force.h"
+#include "modify.h"
+#include "normal_model_base.h"
+
+#include "unsat_contact_linear.h"
+
+namespace LIGGGHTS {
+namespace ContactModels {
+
+template <>
+class NormalModel<HOOKE_PFC> : public NormalModelBase {
+ public:
+  NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
+      : NormalModelBase(lmp, hsetup, c), ntypes_(0), tangential_damping_(true), limit_force_(false) {}
+
+  void registerSettings(Settings &settings) {
+    settings.registerOnOff("tangential_damping", tangential_damping_, true);
+    settings.registerOnOff("limitForce", limit_force_, false);
+  }
+  void postSettings(IContactHistorySetup *, ContactModelBase *) {}
+
+  // the three per-type-pair tables, each value checked (unsat::contact::validate_pair)
+  void connectToProperties(PropertyRegistry &) {
+    static const char *who = "model hooke/pfc";
+    ntypes_ = atom->ntypes;
+    const int n = ntypes_;
+    FixPropertyGlobal *fe = table("effectiveModulus", who);
+    FixPropertyGlobal *fk = table("stiffnessRatio", who);
+    FixPropertyGlobal *fd = table("dampingRatio", who);
+    pairs_.assign((n + 1) * (n + 1), unsat::contact::LinearPair());
+    for (int i = 1; i <= n; ++i)
+      for (int j = 1; j <= n; ++j) {
+        unsat::contact::LinearPair &p = pairs_[i * (n + 1) + j];
+        p.modulus = fe->compute_array(i - 1, j - 1);
+        p.kratio = fk->compute_array(i - 1, j - 1);
+        p.damping = fd->compute_array(i - 1, j - 1);
+        const std::string bad = unsat::contact::validate_pair(p, i, j);
+        if (!bad.empty()) error->all(FLERR, (std::string(who) + ": " + bad).c_str());
+      }
+    for (int i = 1; i <= n; ++i)
+      for (int j = i + 1; j <= n; ++j) {
+        const unsat::contact::LinearPair &a = pairs_[i * (n + 1) + j], &b = pairs_[j * (n + 1) + i];
+        if (a.modulus != b.modulus || a.kratio != b.kratio || a.damping != b.damping) {
+          char msg[256];
+          snprintf(msg, sizeof msg, "%s: effectiveModulus, stiffnessRatio and dampingRatio must be symmetric "
+                   "tables (types %d %d differ from %d %d)", who, i, j, j, i);
+          error->all(FLERR, msg);
+        }
+      }
+  }
+
+  inline double stressStrainExponent() { return 1.0; }
+
+  inline void surfacesIntersect(SurfacesIntersectData &sidata, ForceData &i_forces, ForceData &j_forces) {
+    if (sidata.contact_flags) *sidata.contact_flags |= CONTACT_NORMAL_MODEL;
+    const unsat::contact::LinearPair &p = pairs_[sidata.itype * (ntypes_ + 1) + sidata.jtype];
+    const double kn = sidata.is_wall ? unsat::contact::normal_stiffness_wall(p.modulus, sidata.radi)
+                                     : unsat::contact::normal_stiffness(p.modulus, sidata.radi, sidata.radj);
+    const double kt = unsat::contact::shear_stiffness(kn, p.kratio);
+    const double gamman = unsat::contact::dashpot(p.damping, sidata.meff, kn);
+    const double gammat = tangential_damping_ ? unsat::contact::dashpot(p.damping, sidata.meff, kt) : 0.0;
+
+    // LIGGGHTS' sign convention: vn < 0 while the surfaces approach
+    double Fn = kn * sidata.deltan - gamman * sidata.vn;
+    if (limit_force_ && Fn < 0.0) Fn = 0.0;
+    sidata.Fn = Fn;
+    sidata.kn = kn;
+    sidata.kt = kt;
+    sidata.gamman = gamman;
+    sidata.gammat = gammat;
+
+    if (sidata.is_wall) {
+      const double Fa = Fn * sidata.area_ratio;
+      i_forces.delta_F[0] += Fa * sidata.en[0];
+      i_forces.delta_F[1] += Fa * sidata.en[1];
+      i_forces.delta_F[2] += Fa * sidata.en[2];
+    } else {
+      i_forces.delta_F[0] += Fn * sidata.en[0];
+      i_forces.delta_F[1] += Fn * sidata.en[1];
+      i_forces.delta_F[2] += Fn * sidata.en[2];
+      j_forces.delta_F[0] -= Fn * sidata.en[0];
+      j_forces.delta_F[1] -= Fn * sidata.en[1];
+      j_forces.delta_F[2] -= Fn * sidata.en[2];
+    }
+  }
+
+  void surfacesClose(SurfacesCloseData &scdata, ForceData &, ForceData &) {
+    if (scdata.contact_flags) *scdata.contact_flags |= CONTACT_NORMAL_MODEL;
+  }
+  void beginPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
+  void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
+
+ private:
+  FixPropertyGlobal *table(const char *name, const char *who) {
+    Fix *f = modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes_, ntypes_, who, false);
+    if (!f) {
+      char msg[320];
+      snprintf(msg, sizeof msg, "%s needs 'fix ID all property/global %s peratomtypepair %d ...' (%s)", who, name,
+               ntypes_, std::string(name) == "effectiveModulus" ? "E* in Pa per type pair"
+               : std::string(name) == "stiffnessRatio"          ? "kn/ks per type pair, 0: no shear stiffness"
+                                                                 : "critical damping ratio per type pair");
+      error->all(FLERR, msg);
+    }
+    return static_cast<FixPropertyGlobal *>(f);
+  }
+
+  int ntypes_;
+  std::vector<unsat::contact::LinearPair> pairs_;  // [itype * (ntypes + 1) + jtype]
+  bool tangential_damping_;
+  bool limit_force_;
+};
+
+}  // namespace ContactModels
+}  // namespace LIGGGHTS
+
+#endif  // NORMAL_MODEL_HOOKE_PFC_H_
+#endif
