@@ -25,7 +25,7 @@ export OMPI_ALLOW_RUN_AS_ROOT := 1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
 
 LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_water.cpp src_ext/fix_unsat_bonds.cpp \
-            src_ext/fix_membrane_flexible.cpp src_ext/fix_servo_haversine.cpp
+            src_ext/fix_membrane_flexible.cpp src_ext/fix_servo_haversine.cpp src_ext/fix_damping_local.cpp
 LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
 KTEST_SRC := $(wildcard tests/kernel/*.cpp)
 

@@ -56,6 +56,8 @@ import time
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
+from unsatpost.pipeline import deck_variables
+
 ROOT = Path(__file__).resolve().parents[1]
 LMP = ROOT / "build" / "lmp_unsat"
 CACHE = ROOT / "bench" / "cache"
@@ -87,8 +89,8 @@ def lmp(deck: Path, np_ranks: int, variables: Dict[str, str], wd: Path) -> str:
     """Run one deck; returns its screen output (raises with the tail on failure)."""
     wd.mkdir(parents=True, exist_ok=True)
     cmd = mpirun(np_ranks) + [str(LMP), "-in", str(deck), "-log", "none"]
-    for k, v in variables.items():
-        cmd += ["-var", k, str(v)]
+    for k, v in deck_variables(deck, variables).items():
+        cmd += ["-var", k, v]
     p = subprocess.run(cmd, cwd=wd, env=env(), capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError(f"{' '.join(cmd)} failed:\n" + "\n".join((p.stdout + p.stderr).splitlines()[-20:]))

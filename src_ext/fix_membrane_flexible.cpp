@@ -456,10 +456,8 @@ void FixMembraneFlexible::post_force(int) {
       }
     }
     for (int d = 0; d < 3; ++d) {
-      double fc = f[i][d] + F[d];
       // local (non-viscous) damping, PFC style: -alpha |F| sign(v)
-      if (v[i][d] != 0.0) fc -= damping_ * std::fabs(fc) * (v[i][d] > 0.0 ? 1.0 : -1.0);
-      f[i][d] = fc;
+      f[i][d] = unsat::rig::local_damping(f[i][d] + F[d], v[i][d], damping_);
     }
     torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
   }

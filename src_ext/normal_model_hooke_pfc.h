@@ -3,16 +3,17 @@
  * (the physics: src_ext/unsat_contact_linear.h; docs/contact_law.md).
  *
  *   pair_style gran model hooke/pfc tangential history [cohesion capillary/unsat ...]
- *     [tangential_damping on|off]  shear dashpot, beta of the pair (default on)
  *     [limitForce on|off]          no attractive normal contact force (default off)
  *   fix ID all property/global effectiveModulus peratomtypepair n  E*_11 ... [Pa]
  *   fix ID all property/global stiffnessRatio   peratomtypepair n  kn/ks ... [-] (0: no shear stiffness)
- *   fix ID all property/global dampingRatio     peratomtypepair n  beta ... [-]
+ *   fix ID all property/global dampingRatio     peratomtypepair n  beta_n ... [-] (normal dashpot)
+ *  [fix ID all property/global shearDampingRatio peratomtypepair n  beta_s ... [-] (shear dashpot; absent: 0)]
  *   fix ID all property/global coefficientFriction peratomtypepair n  mu ... (the tangential model's)
  *
  * Per contact: kn = E* pi min(R1,R2)^2 / (R1 + R2) (at a wall E* pi R1),
- * ks = kn / (kn/ks), dashpots 2 beta sqrt(m_c k) on the normal and (with
- * tangential_damping) the shear relative velocity.  The tangential model
+ * ks = kn / (kn/ks), dashpots 2 beta_n sqrt(m_c kn) on the normal and
+ * 2 beta_s sqrt(m_c ks) on the shear relative velocity (PFC's dp_nratio,
+ * dp_sratio).  The tangential model
  * (history: incremental shear spring, Coulomb limit) reads ks and c_s from
  * this model.  GPL-2.0-or-later, like LIGGGHTS.
  */
@@ -44,12 +45,9 @@ template <>
 class NormalModel<HOOKE_PFC> : public NormalModelBase {
  public:
   NormalModel(LAMMPS *lmp, IContactHistorySetup *hsetup, class ContactModelBase *c)
-      : NormalModelBase(lmp, hsetup, c), ntypes_(0), tangential_damping_(true), limit_force_(false) {}
+      : NormalModelBase(lmp, hsetup, c), ntypes_(0), limit_force_(false) {}
 
-  void registerSettings(Settings &settings) {
-    settings.registerOnOff("tangential_damping", tangential_damping_, true);
-    settings.registerOnOff("limitForce", limit_force_, false);
-  }
+  void registerSettings(Settings &settings) { settings.registerOnOff("limitForce", limit_force_, false); }
   void postSettings(IContactHistorySetup *, ContactModelBase *) {}
 
   // the three per-type-pair tables, each value checked (unsat::contact::validate_pair)
@@ -60,6 +58,8 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
     FixPropertyGlobal *fe = table("effectiveModulus", who);
     FixPropertyGlobal *fk = table("stiffnessRatio", who);
     FixPropertyGlobal *fd = table("dampingRatio", who);
+    FixPropertyGlobal *fs = static_cast<FixPropertyGlobal *>(
+        modify->find_fix_property("shearDampingRatio", "property/global", "peratomtypepair", n, n, who, false));
     pairs_.assign((n + 1) * (n + 1), unsat::contact::LinearPair());
     for (int i = 1; i <= n; ++i)
       for (int j = 1; j <= n; ++j) {
@@ -67,15 +67,17 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
         p.modulus = fe->compute_array(i - 1, j - 1);
         p.kratio = fk->compute_array(i - 1, j - 1);
         p.damping = fd->compute_array(i - 1, j - 1);
+        p.shear_damping = fs ? fs->compute_array(i - 1, j - 1) : 0.0;
         const std::string bad = unsat::contact::validate_pair(p, i, j);
         if (!bad.empty()) error->all(FLERR, (std::string(who) + ": " + bad).c_str());
       }
     for (int i = 1; i <= n; ++i)
       for (int j = i + 1; j <= n; ++j) {
         const unsat::contact::LinearPair &a = pairs_[i * (n + 1) + j], &b = pairs_[j * (n + 1) + i];
-        if (a.modulus != b.modulus || a.kratio != b.kratio || a.damping != b.damping) {
+        if (a.modulus != b.modulus || a.kratio != b.kratio || a.damping != b.damping ||
+            a.shear_damping != b.shear_damping) {
           char msg[256];
-          snprintf(msg, sizeof msg, "%s: effectiveModulus, stiffnessRatio and dampingRatio must be symmetric "
+          snprintf(msg, sizeof msg, "%s: effectiveModulus, stiffnessRatio, dampingRatio and shearDampingRatio must be symmetric "
                    "tables (types %d %d differ from %d %d)", who, i, j, j, i);
           error->all(FLERR, msg);
         }
@@ -91,7 +93,7 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
                                      : unsat::contact::normal_stiffness(p.modulus, sidata.radi, sidata.radj);
     const double kt = unsat::contact::shear_stiffness(kn, p.kratio);
     const double gamman = unsat::contact::dashpot(p.damping, sidata.meff, kn);
-    const double gammat = tangential_damping_ ? unsat::contact::dashpot(p.damping, sidata.meff, kt) : 0.0;
+    const double gammat = unsat::contact::dashpot(p.shear_damping, sidata.meff, kt);
 
     // LIGGGHTS' sign convention: vn < 0 while the surfaces approach
     double Fn = kn * sidata.deltan - gamman * sidata.vn;
@@ -139,7 +141,6 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
 
   int ntypes_;
   std::vector<unsat::contact::LinearPair> pairs_;  // [itype * (ntypes + 1) + jtype]
-  bool tangential_damping_;
   bool limit_force_;
 };
 

@@ -8,9 +8,11 @@
  *   ks = kn / kappa,  kappa = kn/ks, the "normal to shear stiffness
  *        ratio"; kappa = 0 means no shear stiffness, as the paper's
  *        Table 1 writes it for the membrane and platen contacts  [PFC-D][P]
- *   Fn = kn overlap + c_n v_n,   c_n = 2 beta sqrt(m_c kn)        [PFC-L]
- *   Fs: incremental, ks, Coulomb limit mu |Fn|; c_s = 2 beta sqrt(m_c ks)
+ *   Fn = kn overlap + c_n v_n,   c_n = 2 beta_n sqrt(m_c kn)      [PFC-L]
+ *   Fs: incremental, ks, Coulomb limit mu |Fn|; c_s = 2 beta_s sqrt(m_c ks)
  *       (LIGGGHTS' tangential history model)                      [PFC-L]
+ *   beta_n, beta_s: the normal and shear critical damping ratios
+ *       (PFC's dp_nratio, dp_sratio; dp_sratio 0 by default)      [PFC-L]
  *   m_c = m1 m2 / (m1 + m2) (m1 at a wall).
  * The stiffness is fixed per contact: unlike Hertz it does not grow with the
  * overlap, so an assembly softens relative to Hertz as the stress rises.
@@ -19,6 +21,10 @@
  * a damped linear oscillator is stable for
  *   dt < (2 / omega) (sqrt(1 + beta^2) - beta),  omega = sqrt(kn / m_c)  [BLM]
  * (at beta = 0.7: dt < 1.04 / omega, half of the undamped 2 / omega).
+ * A shear dashpot also damps the balls' rotation, through the lever arm R
+ * on a moment of inertia 0.4 m R^2: its damping rate per contact is 2.5
+ * c_s / m, which with several contacts limits dt below the normal modes'
+ * step (docs/contact_law.md, "Time step").
  * The stiffest, lightest contact is that of two of the smallest balls:
  * kn / m_c = 3 E* / (4 r^2 rho) (for a pair of radii r <= R, kn / m_c falls
  * as R grows).
@@ -55,7 +61,8 @@ namespace contact {
 struct LinearPair {
   double modulus = 0.0;  // effective modulus E* [Pa] (> 0)
   double kratio = 0.0;   // kn / ks [-] (>= 0; 0: no shear stiffness)
-  double damping = 0.0;  // critical damping ratio beta of both dashpots [-] (>= 0)
+  double damping = 0.0;  // critical damping ratio beta_n of the normal dashpot [-] (>= 0)
+  double shear_damping = 0.0;  // critical damping ratio beta_s of the shear dashpot [-] (>= 0)
 };
 
 /** kn of two balls [PFC-D]: E* pi min(R1,R2)^2 / (R1 + R2) [N/m]. */
@@ -98,6 +105,8 @@ inline std::string validate_pair(const LinearPair &p, int itype, int jtype) {
     return bad("stiffnessRatio", "a normal to shear stiffness ratio kn/ks >= 0 (0: no shear stiffness)", p.kratio);
   if (!(p.damping >= 0.0 && std::isfinite(p.damping)))
     return bad("dampingRatio", "a critical damping ratio >= 0 (the paper's: 0.7)", p.damping);
+  if (!(p.shear_damping >= 0.0 && std::isfinite(p.shear_damping)))
+    return bad("shearDampingRatio", "a critical damping ratio of the shear dashpot >= 0", p.shear_damping);
   return std::string();
 }
 

@@ -22,6 +22,7 @@
 #include "modify.h"
 
 #include "cohesion_model_capillary_unsat.h"
+#include "fix_damping_local.h"
 #include "fix_membrane_flexible.h"
 #include "normal_model_hooke_pfc.h"
 #include "fix_servo_haversine.h"
@@ -103,6 +104,7 @@ void register_fix_styles(LAMMPS *lmp) {
   (*map)["unsat/bonds"] = &fix_creator<FixUnsatBonds>;
   (*map)["membrane/flexible"] = &fix_creator<FixMembraneFlexible>;
   (*map)["servo/haversine"] = &fix_creator<FixServoHaversine>;
+  (*map)["damping/local"] = &fix_creator<FixDampingLocal>;
 }
 
 }  // namespace unsat
@@ -142,7 +144,8 @@ void print_styles(FILE *out) {
                "  unsat/water            wetting and water budget (bridges, particles, Sr)\n"
                "  unsat/bonds            the wet bonds, stored with their atoms (internal: made by capillary/unsat)\n"
                "  membrane/flexible      membrane of balls holding a confining pressure\n"
-               "  servo/haversine        stress-controlled platen: T307 haversine pulses, Mr per cycle\n\n");
+               "  servo/haversine        stress-controlled platen: T307 haversine pulses, Mr per cycle\n"
+               "  damping/local          PFC's local damping of the grains' forces and torques\n\n");
 }
 
 }  // namespace unsat

@@ -1,17 +1,21 @@
 /* LIGGGHTS-Unsat -- resilient-modulus rig: pure functions (no LIGGGHTS).
  *
- * For the membrane and servo-platen fixes of issue 4 (work in progress):
+ * For the membrane, servo-platen and damping fixes:
  *   - AASHTO T307 loading: haversine pulse, subgrade sequence table;
  *   - per-cycle resilient modulus Mr = sigma_cyclic / epsilon_r (Seed et al.
  *     1962; paper Eq. 3);
  *   - membrane geometry: vector areas of a closed triangulated surface
- *     shared out to its vertices, and the enclosed volume.
+ *     shared out to its vertices, and the enclosed volume;
+ *   - PFC's local damping of a ball's force and moment.
  *
  * Units: stresses in Pa, times in s, lengths in m, strains dimensionless.
  * Sources: [T307] AASHTO T 307-99 (2017), Sec. 8 and Table 1 (subgrade);
  * [PH] shared/reference/physics.md Sec. 3; [L17] Li et al. (2017) flexible
  * membrane: pressure force on each membrane ball = p x its share of the
- * surface's vector area.
+ * surface's vector area; [C87] Cundall (1987), Distinct element models of
+ * rock and soil structure, in Analytical and Computational Methods in
+ * Engineering Rock Mechanics, Allen & Unwin, 129-163 (local damping);
+ * [PFC-LD] Itasca (2014), PFC 5.0 documentation, "Local damping".
  */
 #ifndef LIGGGHTS_UNSAT_RIG_H
 #define LIGGGHTS_UNSAT_RIG_H
@@ -395,6 +399,14 @@ inline double vector_area_magnitude_sum(const std::vector<Vec3> &A, size_t n) {
   double s = 0.0;
   for (size_t k = 0; k < n; ++k) s += std::sqrt(A[k][0] * A[k][0] + A[k][1] * A[k][1] + A[k][2] * A[k][2]);
   return s;
+}
+
+/** PFC's local (non-viscous) damping of one force or moment component
+ *  [C87][PFC-LD]: F - alpha |F| sign(v), with v the matching velocity or
+ *  angular velocity component (F unchanged where v = 0). */
+inline double local_damping(double force, double velocity, double alpha) {
+  if (velocity == 0.0) return force;
+  return force - alpha * std::fabs(force) * (velocity > 0.0 ? 1.0 : -1.0);
 }
 
 }  // namespace rig

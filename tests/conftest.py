@@ -11,6 +11,8 @@ from typing import Dict, List, Optional, Tuple
 
 import pytest
 
+from unsatpost.pipeline import deck_variables
+
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build"
 INPUTS = ROOT / "inputs"
@@ -34,8 +36,8 @@ def run_lmp(deck: Path, workdir: Path, np_ranks: int = 1, variables: Optional[Di
     # avoids mpirun's slow teardown after a failing run.
     mpi = ["mpirun", "-np", str(np_ranks), "--oversubscribe"] if np_ranks > 0 else []
     cmd: List[str] = mpi + [str(LMP), "-in", str(deck), "-log", str(workdir / "log.liggghts")]
-    for k, v in (variables or {}).items():
-        cmd += ["-var", k, str(v)]
+    for k, v in deck_variables(deck, variables).items():
+        cmd += ["-var", k, v]
     proc = subprocess.run(cmd, cwd=workdir, env=mpi_env(), capture_output=True, text=True,
                           errors="replace", timeout=timeout)
     if check and proc.returncode != 0:

@@ -4,8 +4,8 @@ tests/decks/hooke_pfc.in puts three contacts at a set overlap with set
 velocities and takes one step without an integrator; the forces LIGGGHTS
 reports are compared with PFC's linear law worked out here from the radii,
 densities and velocities of the deck (kn = E* pi min(R1,R2)^2 / (R1+R2),
-E* pi R at a wall; ks = kn / (kn/ks); dashpots 2 beta sqrt(m_c k); one shear
-increment w dt), to 1e-12 relative (round-off of a handful of operations).
+E* pi R at a wall; ks = kn / (kn/ks); dashpots 2 beta sqrt(m_c k), normal
+and shear; one shear increment w dt), to 1e-12 relative (round-off of a handful of operations).
 Bad values stop the run with an ERROR naming the property.
 """
 from __future__ import annotations
@@ -26,7 +26,8 @@ def mass(radius: float, rho: float) -> float:
     return 4.0 / 3.0 * math.pi * radius**3 * rho
 
 
-def linear(E: float, kratio: float, beta: float, r1: float, r2: float | None, m1: float, m2: float | None):
+def linear(E: float, kratio: float, beta: float, r1: float, r2: float | None, m1: float, m2: float | None,
+           beta_s: float = 0.7):
     """(normal, tangential) force magnitudes of one contact after one step:
     r2 None is a wall.  PFC 5.0 linear model, deformability method."""
     if r2 is None:
@@ -35,14 +36,14 @@ def linear(E: float, kratio: float, beta: float, r1: float, r2: float | None, m1
         kn, mc = E * math.pi * min(r1, r2) ** 2 / (r1 + r2), m1 * m2 / (m1 + m2)
     ks = kn / kratio if kratio > 0 else 0.0
     fn = kn * DELTA + 2 * beta * math.sqrt(mc * kn) * U
-    ft = ks * W * DT + 2 * beta * math.sqrt(mc * ks) * W
+    ft = ks * W * DT + 2 * beta_s * math.sqrt(mc * ks) * W
     return fn, ft
 
 
-def expected() -> np.ndarray:
-    fa = linear(6e6, 1.2, 0.7, 1e-3, 0.5e-3, mass(1e-3, 2690), mass(0.5e-3, 2690))
-    fb = linear(6e6, 0.0, 0.7, 0.5e-3, 0.5e-3, mass(0.5e-3, 2690), mass(0.5e-3, 1000))
-    fc = linear(6e6, 1.2, 0.7, 1e-3, None, mass(1e-3, 2690), None)
+def expected(beta_s: float = 0.7) -> np.ndarray:
+    fa = linear(6e6, 1.2, 0.7, 1e-3, 0.5e-3, mass(1e-3, 2690), mass(0.5e-3, 2690), beta_s)
+    fb = linear(6e6, 0.0, 0.7, 0.5e-3, 0.5e-3, mass(0.5e-3, 2690), mass(0.5e-3, 1000), beta_s)
+    fc = linear(6e6, 1.2, 0.7, 1e-3, None, mass(1e-3, 2690), None, beta_s)
     # atom 2 is pushed along +x and resists its sliding along +y; atom 4 along
     # +y, no shear force (kn/ks 0, no friction); atom 5 up, resisting +x
     return np.array([fa[0], -fa[1], 0.0, 0.0, fb[0], 0.0, -fc[1], 0.0, fc[0]])
@@ -57,6 +58,15 @@ def test_forces_match_the_linear_law(tmp_path: Path, built, ranks: int) -> None:
     np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * scale)
     # the membrane-like contact carries no shear force at all
     assert got[3] == 0.0 and got[5] == 0.0
+
+
+def test_no_shear_damping_table_means_no_shear_dashpot(tmp_path: Path, built) -> None:
+    deck = tmp_path / "in.noshear"
+    deck.write_text("\n".join(l for l in DECK.read_text().splitlines() if "shearDampingRatio" not in l) + "\n")
+    run_lmp(deck, tmp_path, np_ranks=0, variables={"out": tmp_path})
+    got = np.loadtxt(tmp_path / "forces.txt")
+    ref = expected(beta_s=0.0)
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
 
 
 def test_stiffness_does_not_grow_with_overlap(tmp_path: Path, built) -> None:
@@ -78,6 +88,8 @@ BAD = [
      "stiffnessRatio (types 1 1) expects"),
     ("negative_damping", {}, ("dampingRatio peratomtypepair 2 0.7 0.7 0.7 0.7",
                               "dampingRatio peratomtypepair 2 0.7 -0.7 -0.7 0.7"), "dampingRatio (types 1 2) expects"),
+    ("negative_shear_damping", {}, ("shearDampingRatio peratomtypepair 2 0.7 0.7 0.7 0.7",
+                                    "shearDampingRatio peratomtypepair 2 -1 0.7 0.7 0.7"), "shearDampingRatio (types 1 1)"),
     ("no_damping_table", {}, ("fix m3 all property/global dampingRatio peratomtypepair 2 0.7 0.7 0.7 0.7", ""),
      "needs 'fix ID all property/global dampingRatio peratomtypepair 2"),
     ("no_modulus_table", {}, ("fix m1 all property/global effectiveModulus", "#"),

@@ -19,6 +19,33 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
 
+CONTACT_LAW_INCLUDE = "contact_law.in"
+
+
+def deck_variables(deck: Path, variables: Optional[Dict[str, object]] = None) -> Dict[str, str]:
+    """The ``-var`` values of a run of ``deck``: ``variables``, and the path of
+    the contact-law include beside the deck (``contact_law``,
+    inputs/contact_law.in) unless given -- LIGGGHTS resolves an include
+    against the working directory, and each case runs in its own.
+
+    Parameters
+    ----------
+    deck : Path
+        The input deck.
+    variables : dict, optional
+        Name/value pairs given by the caller (they win).
+
+    Returns
+    -------
+    dict
+        Name/value pairs, values as strings.
+    """
+    out = {k: str(v) for k, v in (variables or {}).items()}
+    inc = Path(deck).resolve().parent / CONTACT_LAW_INCLUDE
+    if "contact_law" not in out and inc.is_file():
+        out["contact_law"] = str(inc)
+    return out
+
 
 class CaseFailed(RuntimeError):
     """A case's LIGGGHTS run failed.
@@ -219,8 +246,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     np_ranks = case.ranks or np_ranks
     cmd = mpirun_command(np_ranks) + [str(lmp), "-in", str(Path(case.deck).resolve()), "-log",
                                       str((wd / "log.liggghts").resolve())]
-    for k, v in list(case.variables.items()) + list(extra.items()):
-        cmd += ["-var", k, str(v)]
+    for k, v in deck_variables(case.deck, {**case.variables, **extra}).items():
+        cmd += ["-var", k, v]
     cmd += ["-var", "out", str(wd.resolve())]
     t0 = time.time()
     t_start = t0 if t_start is None else t_start

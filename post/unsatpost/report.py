@@ -405,6 +405,11 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
     L.append(f"{s['particles']} particles, void ratio {spec.get('e', float('nan')):.3f} "
              f"(e_max {spec.get('e_max', float('nan')):.3f}), {runs}.  Water conservation: largest relative change "
              f"of the total water over the Mr tests {s['water_conservation_rel_error']:.1e}.")
+    job = s.get("job") or {}
+    law = job.get("contact", "hertz") if isinstance(job, dict) else "hertz"  # jobs before the option ran Hertz
+    L.append("Contact law: " + ("the paper's, PFC3D's linear model with the deformability method (`model hooke/pfc`, "
+                                "`docs/contact_law.md`)." if law == "pfc" else
+                                "Hertz-Mindlin (`model hertz`), not the paper's (`docs/contact_law.md`)."))
     L.append("")
     if s.get("paper_comparison"):
         L.append("## Against the paper")

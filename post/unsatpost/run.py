@@ -34,6 +34,10 @@ from .pipeline import Case, run_cases
 ROOT = Path(__file__).resolve().parents[2]
 
 
+# the contact laws of inputs/contact_law.in (docs/contact_law.md)
+CONTACT_LAWS = ("pfc", "hertz")
+
+
 @dataclass
 class MainJob:
     """Parameters of the main job (SI units; Sr as fractions).
@@ -60,6 +64,7 @@ class MainJob:
     extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case
     prep_scale: float = 1.0         # specimen prepared at this length scale, then scaled back [-] (below)
+    contact: str = "pfc"            # contact law of the specimen and Mr decks: pfc (the paper's) or hertz
 
     def cases(self) -> List[Case]:
         """The cases of the job, in order: specimen, swcc, one Mr case per saturation.
@@ -73,6 +78,8 @@ class MainJob:
         """
         if not self.prep_scale > 0:
             raise ValueError(f"prep_scale must be > 0, got {self.prep_scale}")
+        if self.contact not in CONTACT_LAWS:
+            raise ValueError(f"contact must be one of {', '.join(CONTACT_LAWS)}, got {self.contact!r}")
         inputs = ROOT / "inputs"
         spec = "specimen"
         s = self.prep_scale
@@ -85,7 +92,8 @@ class MainJob:
             after = partial(prepare_scaled_back, factor=1.0 / s)
         cs = [Case(spec, inputs / "prepare_specimen.in",
                    {"grading": grading, "D": f"{self.D * s:g}", "H": f"{self.H * s:g}",
-                    "vib_max": str(self.vib_max), "vib_win": str(self.vib_max)}, chunks=0, ranks=1,
+                    "vib_max": str(self.vib_max), "vib_win": str(self.vib_max), "contact": self.contact},
+                   chunks=0, ranks=1,
                    before=before, after=after)]
         cs.append(Case("swcc", inputs / "swcc_series.in",
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
@@ -98,7 +106,8 @@ class MainJob:
                            {"specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}", "Sr": f"{sr:g}",
                             "seqs": self.seqs, "cycles": str(self.cycles), "cond": str(self.cond),
                             "ts": f"{self.ts:g}", "P": f"{self.P:g}", "hist": str(self.hist),
-                            "t_ramp": f"{0.5 * self.ts:g}", "restart_every": str(self.restart_every)},
+                            "t_ramp": f"{0.5 * self.ts:g}", "restart_every": str(self.restart_every),
+                            "contact": self.contact},
                            chunks=mr_runs(self.cond, nseq, self.cycles, hold), done_text="MR_TEST_",
                            restarts=self.restart_every > 0))
         for c in cs:

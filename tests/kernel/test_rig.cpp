@@ -283,3 +283,13 @@ TEST(Rig, ServoGainCap) {
   EXPECT_DOUBLE_EQ(servo_gain_cap(100.0, 0.02, 1600.0, 4e6), 100.0);  // below the cap: unchanged
   EXPECT_DOUBLE_EQ(servo_gain_cap(6000.0, 0.02, 0.0, 4e6), 6000.0);   // no specimen: no cap
 }
+
+// PFC local damping: the force loses alpha of its magnitude against the
+// motion and gains it with it; no velocity, no damping.
+TEST(Rig, LocalDamping) {
+  EXPECT_DOUBLE_EQ(local_damping(-10.0, -1.0, 0.7), -3.0);  // falling under gravity: (1 - alpha) m g
+  EXPECT_DOUBLE_EQ(local_damping(-10.0, 1.0, 0.7), -17.0);  // rising: (1 + alpha) m g
+  EXPECT_DOUBLE_EQ(local_damping(10.0, 1.0, 0.7), 3.0);
+  EXPECT_DOUBLE_EQ(local_damping(10.0, 0.0, 0.7), 10.0);
+  EXPECT_DOUBLE_EQ(local_damping(10.0, -1.0, 0.0), 10.0);
+}
