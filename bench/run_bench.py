@@ -150,15 +150,16 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool 
     return res
 
 
-def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float) -> Dict[str, float]:
+def cycle_cost(specimen: Path, np_ranks: int, ts: float, sr: float, contact: str = "hertz") -> Dict[str, float]:
     """The Mr deck (inputs/mr_test.in) on a specimen: wetted to ``sr``, one
     T307 sequence-8 cycle after its hold, no conditioning, at time scale
-    ``ts``.  Returns the seconds per step of the loading chunks (each one
+    ``ts``, with contact law ``contact`` (inputs/contact_law.in; hertz, the
+    law of the plain-Hertz baselines, by default).  Returns the seconds per step of the loading chunks (each one
     cycle period long: its step count is the steps per cycle), the steps per
     cycle, atoms and memory per particle."""
     wd = OUT / "work" / f"cycle_Sr{sr:g}"
     v = {"specimen": specimen.resolve(), "Sr": sr, "seqs": "8", "cycles": 1, "cond": 0, "ts": ts,
-         "t_ramp": 0.5 * ts, "hist": 1000, "maxbonds": 160, "out": wd.resolve()}
+         "t_ramp": 0.5 * ts, "hist": 1000, "maxbonds": 160, "contact": contact, "out": wd.resolve()}
     out = lmp(ROOT / "inputs" / "mr_test.in", np_ranks, v, wd)
     loops = [(float(t), int(p), int(n), int(na)) for t, p, n, na in _LOOP.findall(out)]
     if not loops:
@@ -210,6 +211,8 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="specimen data file for the time per loading cycle (skipped if missing)")
     ap.add_argument("--cycle-ts", type=float, default=0.01, help="time scale of the timed cycle")
     ap.add_argument("--cycle-sr", type=float, default=0.4, help="degree of saturation of the timed cycle")
+    ap.add_argument("--cycle-contact", default="hertz", choices=("hertz", "pfc"),
+                    help="contact law of the timed cycle (hertz: the baselines' law)")
     ap.add_argument("--only", default="", help="comma list of benchmarks to run: cost,resolve,floor,scaling,size,cycle")
     a = ap.parse_args(argv)
     if a.quick:
@@ -364,7 +367,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                    [1e3 * walls["s_per_step"]], {"ranks": a.np, "atoms": walls["atoms"]})
             per_step = {}
             for sr in (0.0, a.cycle_sr):
-                c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, sr)
+                c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, sr, a.cycle_contact)
                 per_step[sr] = c["s_per_step"]
                 label = "dry" if sr == 0 else f"wet (Sr {sr:g})"
                 base = {"ranks": a.np, "atoms": c["atoms"], "steps_per_cycle_at_ts": c["steps_per_cycle"],

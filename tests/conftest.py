@@ -20,6 +20,16 @@ LMP = BUILD / "lmp_unsat"
 BRIDGE = BUILD / "unsat-bridge"
 
 
+# the opening lines of the tests' small granular decks (SI units, fixed box)
+GRANULAR_PROLOGUE = """atom_style granular
+atom_modify map array
+boundary f f f
+newton off
+communicate single vel yes
+units si
+"""
+
+
 def mpi_env() -> Dict[str, str]:
     env = dict(os.environ)
     env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
@@ -36,7 +46,8 @@ def run_lmp(deck: Path, workdir: Path, np_ranks: int = 1, variables: Optional[Di
     # avoids mpirun's slow teardown after a failing run.
     mpi = ["mpirun", "-np", str(np_ranks), "--oversubscribe"] if np_ranks > 0 else []
     cmd: List[str] = mpi + [str(LMP), "-in", str(deck), "-log", str(workdir / "log.liggghts")]
-    for k, v in deck_variables(deck, variables).items():
+    # the rig decks' contact-law include, also for decks written elsewhere
+    for k, v in deck_variables(deck, {"contact_law": INPUTS / "contact_law.in", **(variables or {})}).items():
         cmd += ["-var", k, v]
     proc = subprocess.run(cmd, cwd=workdir, env=mpi_env(), capture_output=True, text=True,
                           errors="replace", timeout=timeout)

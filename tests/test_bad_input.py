@@ -4,16 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from conftest import LMP, run_lmp
+from conftest import GRANULAR_PROLOGUE, LMP, run_lmp
 
-BASE = """
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-region box block -4e-3 4e-3 -2e-3 2e-3 -2e-3 2e-3 units box
+BASE = GRANULAR_PROLOGUE + """region box block -4e-3 4e-3 -2e-3 2e-3 -2e-3 2e-3 units box
 create_box 1 box
 neighbor 1e-4 bin
 fix m1 all property/global youngsModulus peratomtype 5.0e7

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT, run_lmp
+from conftest import GRANULAR_PROLOGUE, ROOT, run_lmp
 
 DECK = ROOT / "tests" / "decks" / "hooke_pfc.in"
 DELTA, U, W, DT = 1e-5, 0.01, 0.02, 1e-7  # the deck's defaults
@@ -112,3 +112,42 @@ def test_bad_input_names_the_property(tmp_path: Path, built, name, variables, ed
     assert proc.returncode != 0, out[-2000:]
     assert "ERROR" in out and needle in out, out[-2000:]
     assert "Segmentation" not in out and "signal" not in out.lower()
+
+
+INCLUDE_DECK = GRANULAR_PROLOGUE + """region box block -1e-3 1e-3 -1e-3 1e-3 -1e-3 1e-3 units box
+create_box 4 box
+create_atoms 1 single -0.7e-3 -0.7e-3 0 units box
+create_atoms 2 single 0.7e-3 -0.7e-3 0 units box
+create_atoms 3 single -0.7e-3 0.7e-3 0 units box
+create_atoms 4 single 0.7e-3 0.7e-3 0 units box
+set group all diameter 0.2e-3 density 2690
+variable Estar index 6e6
+variable Estar_mem index 0.6e6
+variable kratio index 1.2
+variable beta index 0.7
+variable beta_s index 0
+variable E index 1e8
+variable nu index 0.3
+variable rest index 0.3
+variable mu index 0.5
+include ${contact_law}
+pair_style gran model ${cmodel} tangential history
+pair_coeff * *
+run 0
+print "LAW ${cmodel} ${pfc}"
+"""
+
+
+@pytest.mark.parametrize("contact,law", [("pfc", "LAW hooke/pfc 1"), ("hertz", "LAW hertz 0"), ("foo", None)])
+def test_rig_decks_contact_law_include(tmp_path: Path, built, contact: str, law: str | None) -> None:
+    """inputs/contact_law.in, which both rig decks include: each law sets a
+    complete table for the four types (the pair style runs), a bad name
+    stops the run after a line that names it and the choices."""
+    deck = tmp_path / "in.law"
+    deck.write_text(INCLUDE_DECK)
+    proc = run_lmp(deck, tmp_path, np_ranks=0, variables={"contact": contact}, check=law is not None)
+    out = proc.stdout + proc.stderr
+    if law:
+        assert law in out
+    else:
+        assert proc.returncode != 0 and "contact law: foo (expected pfc or hertz)" in out and "ERROR" in out

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from conftest import ROOT, run_lmp
+from conftest import GRANULAR_PROLOGUE, ROOT, run_lmp
 from unsatpost.readers import read_thermo
 
 
@@ -18,14 +18,7 @@ def test_wall_is_dry(tmp_path, built):
     assert np.all(block["water[7]"] == 0)
 
 
-DRY_TYPES = """
-atom_style granular
-atom_modify map array
-boundary f f f
-newton off
-communicate single vel yes
-units si
-region box block -4e-3 4e-3 -2e-3 2e-3 -2e-3 2e-3 units box
+DRY_TYPES = GRANULAR_PROLOGUE + """region box block -4e-3 4e-3 -2e-3 2e-3 -2e-3 2e-3 units box
 create_box 2 box
 neighbor 1e-4 bin
 fix m1 all property/global youngsModulus peratomtype 5.0e7 5.0e7
