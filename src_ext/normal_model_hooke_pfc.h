@@ -55,9 +55,9 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
     static const char *who = "model hooke/pfc";
     ntypes_ = atom->ntypes;
     const int n = ntypes_;
-    FixPropertyGlobal *fe = table("effectiveModulus", who);
-    FixPropertyGlobal *fk = table("stiffnessRatio", who);
-    FixPropertyGlobal *fd = table("dampingRatio", who);
+    FixPropertyGlobal *fe = table("effectiveModulus", "E* in Pa per type pair", who);
+    FixPropertyGlobal *fk = table("stiffnessRatio", "kn/ks per type pair, 0: no shear stiffness", who);
+    FixPropertyGlobal *fd = table("dampingRatio", "critical damping ratio per type pair", who);
     FixPropertyGlobal *fs = static_cast<FixPropertyGlobal *>(
         modify->find_fix_property("shearDampingRatio", "property/global", "peratomtypepair", n, n, who, false));
     pairs_.assign((n + 1) * (n + 1), unsat::contact::LinearPair());
@@ -93,7 +93,8 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
                                      : unsat::contact::normal_stiffness(p.modulus, sidata.radi, sidata.radj);
     const double kt = unsat::contact::shear_stiffness(kn, p.kratio);
     const double gamman = unsat::contact::dashpot(p.damping, sidata.meff, kn);
-    const double gammat = unsat::contact::dashpot(p.shear_damping, sidata.meff, kt);
+    // (no square root for the decks' shear dashpot of ratio 0)
+    const double gammat = p.shear_damping > 0.0 ? unsat::contact::dashpot(p.shear_damping, sidata.meff, kt) : 0.0;
 
     // LIGGGHTS' sign convention: vn < 0 while the surfaces approach
     double Fn = kn * sidata.deltan - gamman * sidata.vn;
@@ -126,14 +127,12 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
  private:
-  FixPropertyGlobal *table(const char *name, const char *who) {
+  FixPropertyGlobal *table(const char *name, const char *what, const char *who) {
     Fix *f = modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes_, ntypes_, who, false);
     if (!f) {
       char msg[320];
       snprintf(msg, sizeof msg, "%s needs 'fix ID all property/global %s peratomtypepair %d ...' (%s)", who, name,
-               ntypes_, std::string(name) == "effectiveModulus" ? "E* in Pa per type pair"
-               : std::string(name) == "stiffnessRatio"          ? "kn/ks per type pair, 0: no shear stiffness"
-                                                                 : "critical damping ratio per type pair");
+               ntypes_, what);
       error->all(FLERR, msg);
     }
     return static_cast<FixPropertyGlobal *>(f);
