@@ -249,13 +249,9 @@ void FixUnsatWater::wet_to_target() {
       if (atom->torque) atom->torque[i][k] = 0.0;
     }
   s->wet_neck_ratio = 0.0;
-  if (comm->me == 0) {
-    char msg[256];
-    snprintf(msg, sizeof msg, "fix unsat/water: wetted to Sr %.6f (target %.6f) at neck ratio N = %.8f, %d passes\n",
-             fN + target_sr_, target_sr_, N, target_iterations_);
-    if (screen) fputs(msg, screen);
-    if (logfile) fputs(msg, logfile);
-  }
+  wetted_sr_ = fN + target_sr_;
+  wetted_n_ = N;
+  tell_wetting_ = true;  // told in setup(), with Sr_once of the setup pass
 }
 
 void FixUnsatWater::pre_force(int) {
@@ -321,22 +317,22 @@ double FixUnsatWater::void_volume() {
 }
 
 /* Sr of the specimen region: water of the particles whose centres are in
-   it (their films and half of each of their bridges) over the region's
-   volume less the exact volume of the spheres inside it (cut spheres by
-   their share).  Returns Sr; sets vvoid. */
-double FixUnsatWater::region_saturation(double &vvoid) {
+   it (their films and half of each of their bridges: summed, or counted once
+   with 'once') over the region's volume less the exact volume of the spheres
+   inside it (cut spheres by their share).  Returns Sr; sets vvoid. */
+double FixUnsatWater::region_saturation(double &vvoid, bool once) {
   unsat::WaterState *s = state();
   unsat::ExactSum water, solids;
   double **x = atom->x;
   const double *r = atom->radius;
   FixPropertyAtom *fw = static_cast<FixPropertyAtom *>(
       modify->find_fix_property("unsatWater", "property/atom", "scalar", 0, 0, "fix unsat/water", false));
+  const std::vector<double> &share = once ? s->union_share : s->bridge_share;
   for (int i = 0; i < atom->nlocal; ++i) {
     if (!(atom->mask[i] & groupbit)) continue;
     solids.add(region_.solid(x[i], r[i]));
     if (region_.inside(x[i])) {
       if (fw) water.add(fw->vector_atom[i]);
-      const std::vector<double> &share = overlap_samples_ > 0 ? s->union_share : s->bridge_share;
       if (i < static_cast<int>(share.size())) water.add(share[i]);
     }
   }
@@ -350,6 +346,19 @@ void FixUnsatWater::setup(int) {
   if (bonds_every_ > 0) fill_bonds();
   cached_step_ = -1;
   gather();
+  if (tell_wetting_) {
+    tell_wetting_ = false;
+    gather_once();  // collective: every rank
+    if (comm->me == 0) {
+      char msg[320];
+      snprintf(msg, sizeof msg,
+               "fix unsat/water: wetted to Sr %.6f (target %.6f) at neck ratio N = %.8f, %d passes; "
+               "water counted once: Sr_once %.6f\n",
+               wetted_sr_, target_sr_, wetted_n_, target_iterations_, out_[27]);
+      if (screen) fputs(msg, screen);
+      if (logfile) fputs(msg, logfile);
+    }
+  }
   if (!have_w0_) {  // the wetting reference: the drift is zero now
     w0_ = out_[3];
     have_w0_ = true;
@@ -368,6 +377,7 @@ void FixUnsatWater::setup(int) {
 
 void FixUnsatWater::gather() {
   if (cached_step_ == update->ntimestep) return;
+  once_step_ = -1;
   unsat::WaterState *s = state();
   if (!s) error->all(FLERR, "fix unsat/water: the capillary/unsat pair style was removed");
   if (s->compute_tallies) s->compute_tallies();
@@ -385,38 +395,17 @@ void FixUnsatWater::gather() {
                     s->pass.n_solves,  s->pass.n_iterations, s->pass.n_meniscus, s->pass.n_bulk,      s->pass.n_line};
   double glob[10];
   MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
-  unsat::ExactSum once = vp;  // films + bridges counted once
-  if (overlap_samples_ > 0 && s->compute_union) {
-    s->compute_union(overlap_samples_);
-    unsat::ExactSum ub = s->union_bridge;
-    unsat::sum_exact({&ub}, world);
-    once.add(ub);
-  } else {
-    once.add(vb);
-  }
-  double vvoid = 0.0, sr_region = 0.0;
-  if (region_.kind != unsat::SrRegion::NONE) sr_region = region_saturation(vvoid);
+  double vvoid = 0.0, sr = 0.0;
+  if (region_.kind != unsat::SrRegion::NONE) sr = region_saturation(vvoid, false);
   else vvoid = void_volume();
-  // Sr on voxels (never above 1): wet / void voxel counts, exact integer sums
-  double sr_vox = 0.0, vox_water = 0.0, vox_void = 0.0;
-  if (voxel_h_ > 0.0) {
-    int64_t c[3] = {0, 0, 0}, cg[3];
-    if (s->compute_voxels) s->compute_voxels(region_, voxel_h_, c);
-    MPI_Allreduce(c, cg, 3, MPI_INT64_T, MPI_SUM, world);
-    const double h3 = voxel_h_ * voxel_h_ * voxel_h_;
-    vox_void = static_cast<double>(cg[0] - cg[1]) * h3;
-    vox_water = static_cast<double>(cg[2]) * h3;
-    sr_vox = cg[0] > cg[1] ? static_cast<double>(cg[2]) / static_cast<double>(cg[0] - cg[1]) : 0.0;
-  }
   const double Vb = vb.value(), W = tot.value();
   out_[0] = glob[0];
   out_[1] = Vb;
   out_[2] = vp.value();
   out_[3] = W;
   out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
-  const double Wonce = once.value();
-  out_[5] = voxel_h_ > 0.0 ? sr_vox
-            : region_.kind != unsat::SrRegion::NONE ? sr_region : (vvoid > 0.0 ? Wonce / vvoid : 0.0);
+  // Sr, the paper's (Sec. 2.2, Eq. 2): the summed water of the bridges and films over the void volume
+  out_[5] = region_.kind != unsat::SrRegion::NONE ? sr : (vvoid > 0.0 ? W / vvoid : 0.0);
   out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
   out_[7] = glob[1];
   out_[8] = glob[2];
@@ -432,10 +421,6 @@ void FixUnsatWater::gather() {
   out_[18] = largest_cluster_;
   out_[19] = vvoid;
   out_[20] = s->last_wet_neck_ratio;
-  out_[21] = Wonce;
-  out_[22] = W - Wonce;
-  out_[23] = vox_water;
-  out_[24] = vox_void;
   out_[25] = glob[0] > 0.0 ? glob[9] / glob[0] : 0.0;
   out_[26] = s->graph_builds;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
@@ -448,8 +433,50 @@ void FixUnsatWater::gather() {
   cached_step_ = update->ntimestep;
 }
 
-double FixUnsatWater::compute_vector(int n) {
+/* The water counted once, computed only when an output asks for it (its
+   cost is the union sampling or the voxel count): f_ID[22]-[25] and Sr_once,
+   f_ID[28] -- the union of the liquid regions (overlap_samples), or the
+   voxels (sr_voxel), over the same void volume as Sr. */
+void FixUnsatWater::gather_once() {
   gather();
+  if (once_step_ == update->ntimestep) return;
+  unsat::WaterState *s = state();
+  unsat::ExactSum once;  // films + bridges counted once
+  once.add(out_[2]);     // films (an exact sum already)
+  if (overlap_samples_ > 0 && s->compute_union) {
+    s->compute_union(overlap_samples_);
+    unsat::ExactSum ub = s->union_bridge;
+    unsat::sum_exact({&ub}, world);
+    once.add(ub);
+  } else {
+    once.add(out_[1]);
+  }
+  const double Wonce = once.value(), vvoid = out_[19];
+  double sr_once = vvoid > 0.0 ? Wonce / vvoid : 0.0, vox_water = 0.0, vox_void = 0.0;
+  if (region_.kind != unsat::SrRegion::NONE) {
+    double vv = 0.0;
+    sr_once = overlap_samples_ > 0 ? region_saturation(vv, true) : out_[5];
+  }
+  if (voxel_h_ > 0.0) {  // Sr on voxels (never above 1): wet / void voxel counts, exact integer sums
+    int64_t c[3] = {0, 0, 0}, cg[3];
+    if (s->compute_voxels) s->compute_voxels(region_, voxel_h_, c);
+    MPI_Allreduce(c, cg, 3, MPI_INT64_T, MPI_SUM, world);
+    const double h3 = voxel_h_ * voxel_h_ * voxel_h_;
+    vox_void = static_cast<double>(cg[0] - cg[1]) * h3;
+    vox_water = static_cast<double>(cg[2]) * h3;
+    sr_once = cg[0] > cg[1] ? static_cast<double>(cg[2]) / static_cast<double>(cg[0] - cg[1]) : 0.0;
+  }
+  out_[21] = Wonce;
+  out_[22] = out_[3] - Wonce;
+  out_[23] = vox_water;
+  out_[24] = vox_void;
+  out_[27] = sr_once;
+  once_step_ = update->ntimestep;
+}
+
+double FixUnsatWater::compute_vector(int n) {
+  if ((n >= 21 && n <= 24) || n == 27) gather_once();
+  else gather();
   return out_[n];
 }
 

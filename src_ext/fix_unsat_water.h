@@ -12,7 +12,7 @@
  *   f_ID[3]  particle-held water [m^3]      f_ID[9]  bridges formed from films [-]
  *   f_ID[4]  total water W [m^3]            f_ID[10] saturated bridges [-]
  *   f_ID[5]  volume-weighted suction [Pa]   f_ID[11] pending new contacts [-]
- *   f_ID[6]  Sr = W / void_volume [-]       f_ID[12] mean secant iterations [-]
+ *   f_ID[6]  Sr: summed water / void [-]    f_ID[12] mean secant iterations [-]
  *   f_ID[13] meniscus bonds [-]             f_ID[17] bulk triangles [-]
  *   f_ID[14] bulk bonds [-]                 f_ID[18] bulk clusters [-]
  *   f_ID[15] meniscus water [m^3]           f_ID[19] bonds in the largest cluster [-]
@@ -22,6 +22,9 @@
  *   f_ID[24] water on the voxels [m^3]     f_ID[25] void volume on the voxels [m^3]
  *   f_ID[26] share of bridges on their line [-]
  *   f_ID[27] passes that rebuilt the bond graph [-]
+ *   f_ID[28] Sr_once: water counted once (union or voxels) / void [-]
+ * Sr (f_ID[6]) is the paper's (summed bridge volumes); f_ID[22]-[25] and
+ * Sr_once are computed only when an output asks for them.
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * With 'bonds N' it also keeps a local array of every wet or pending bond,
  * refreshed every N steps, for 'dump local ... f_ID[1] ... f_ID[20]'; its
@@ -56,15 +59,16 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 27, NBOND = 20 };
+  enum { NOUT = 28, NBOND = 20 };
   static const char *const kBondColumns[NBOND];
 
  private:
   unsat::WaterState *state();
   void gather();
+  void gather_once();
   void compute_clusters();
   double void_volume();
-  double region_saturation(double &vvoid);
+  double region_saturation(double &vvoid, bool once);
   void wet_to_target();
   void fill_bonds();
   double wet_at(double N);
@@ -74,10 +78,10 @@ class FixUnsatWater : public Fix {
   double target_sr_;   // wet to this degree of saturation [-] (0: no target)
   int target_iterations_;
   int overlap_samples_; // points per bond for the water counted once (0: plain sums)
-  double voxel_h_;      // > 0: Sr on a voxel grid of this edge [m] (unsat_water_voxels.h)
+  double voxel_h_;      // > 0: Sr_once on a voxel grid of this edge [m] (unsat_water_voxels.h)
   double void_volume_; // m^3, 0 = unknown
   bool void_auto_;     // void volume = box volume - solids of the group
-  unsat::SrRegion region_;  // specimen region for Sr (kind NONE: not used)
+  unsat::SrRegion region_;  // specimen region for Sr and Sr_once (kind NONE: not used)
   int cluster_every_;  // compute bulk clusters every this many steps (0: at setup only)
   bool collecting_;    // triangles requested for the current pass
   int n_clusters_, largest_cluster_, n_triangles_;
@@ -86,6 +90,9 @@ class FixUnsatWater : public Fix {
   double w0_;          // total water at wetting (or first setup) [m^3]
   bool have_w0_;
   bigint cached_step_;
+  bigint once_step_ = -1;  // step of the last water-counted-once values
+  bool tell_wetting_ = false;  // a target wetting to report at setup
+  double wetted_sr_ = 0.0, wetted_n_ = 0.0;  // its Sr [-] and neck ratio [-]
   double out_[NOUT];
   int bonds_every_ = 0;      // per-bond local array every this many steps (0: none)
   int bond_rows_max_ = 0;

@@ -7,6 +7,8 @@ to 1e-10 relative, after 'run 0' and after 100 steps.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -83,11 +85,13 @@ def test_forces_rank_independent(runs, step):
         assert err.max() < 1e-10, f"{np_ranks} ranks, step {step}: {err.max():.2e}"
 
 
-@pytest.mark.parametrize("target", [0.10, 0.40])
+@pytest.mark.parametrize("target", [0.01, 0.05, 0.10, 0.40, 0.70, 0.99])
 def test_wetting_to_target_sr(tmp_path, built, target):
-    """fix unsat/water ... target_sr: N is chosen (N <= unsatNeckRatio = 0.9)
-    so that Sr hits the target within 0.5 percentage points (it converges to
-    1e-4); Sr = total water / (box volume - exact solid volume)."""
+    """fix unsat/water ... target_sr at the paper's six saturations: N is
+    chosen (N <= unsatNeckRatio = 0.9) so that Sr hits the target within 0.5
+    percentage points (it converges to 1e-4); Sr = total water / (box volume
+    - exact solid volume), the paper's summed Sr, so 99 % is reachable; the
+    water counted once (Sr_once) is never more, and the log names both."""
     from unsatpost.readers import read_table
 
     run_lmp(INPUTS / "wet_packing.in", tmp_path, 2,
@@ -96,8 +100,14 @@ def test_wetting_to_target_sr(tmp_path, built, target):
     t = read_table(tmp_path / "water.txt")
     assert abs(t["Sr"][0] - target) < 0.005
     assert abs(t["Sr"][0] - target) < 1e-4
+    assert 0 < t["Sr_once"][0] <= t["Sr"][0] * (1 + 1e-12)
     log = (tmp_path / "log.liggghts").read_text()
-    assert "wetted to Sr" in log
+    m = re.search(r"wetted to Sr ([0-9.]+) \(target ([0-9.]+)\).*Sr_once ([0-9.]+)", log)
+    assert m and 0 < float(m.group(3)) <= float(m.group(1))
+    # the log tells the setup pass, the row the first step: the union count
+    # (64 Halton points per bond) follows the bridges' shapes, measured to
+    # move by 6e-5 of itself in that step at Sr 40 %
+    assert float(m.group(3)) == pytest.approx(t["Sr_once"][0], rel=1e-3)
 
 
 # The bond graph (wet ends, candidate bulk triangles) is rebuilt only when a

@@ -148,14 +148,18 @@ def test_no_triangle_no_bulk(tmp_path, built, shape):
 
 @pytest.mark.parametrize("zlo,solid_fraction", [(-4e-3, 1.0), (0.0, 0.5)])
 def test_saturation_of_a_region(tmp_path, built, zlo, solid_fraction):
-    """Sr over a block: the water (counted once) of the particles whose
-    centres are in it over the block's volume less the spheres' volume inside
-    it; with the block's floor through the centres (z = 0) each sphere counts
-    by half."""
+    """Sr over a block: the water of the particles whose centres are in it
+    (summed: Sr; counted once: Sr_once) over the block's volume less the
+    spheres' volume inside it; with the block's floor through the centres
+    (z = 0) each sphere counts by half, and with it below them all the
+    region holds every drop, so Sr is the total water over the void."""
     water, _ = run(tmp_path, TRIANGLE, [1, 2, 3], [], nsteps=2, dumpevery=2, srreg=1, rz0=zlo)
     v_region = 8e-3 * 8e-3 * (4e-3 - zlo)
     v_void = v_region - 3 * solid_fraction * 4.0 / 3.0 * math.pi * R**3
     assert water["void_volume"][0] == pytest.approx(v_void, rel=1e-12)
-    assert water["Sr"][0] == pytest.approx(water["water_once"][0] / v_void, rel=1e-12)
+    assert water["Sr_once"][0] == pytest.approx(water["water_once"][0] / v_void, rel=1e-12)
+    if solid_fraction == 1.0:
+        assert water["Sr"][0] == pytest.approx(water["total_water"][0] / v_void, rel=1e-12)
+    assert water["Sr"][0] > water["Sr_once"][0]
     # the triangle's bulk water overlaps: counted once it is less than the sum
     assert water["water_once"][0] < water["total_water"][0]

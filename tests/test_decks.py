@@ -265,7 +265,8 @@ def test_swcc_series_on_a_specimen(tiny_specimen, tmp_path):
     they press up to 16 um into the mould wall -- by their share, integrated
     in sphere_in_cylinder); Sr rises
     with N, bulk water appears once triangles close, water counted once is
-    never more than the bridges hold, and Sr stays below 100 %."""
+    never more than the bridges hold and Sr_once stays below 100 %; Sr
+    (summed) reaches 100 % before N = 0.98 (the paper's Sr 99 % is reachable)."""
     from unsatpost.swcc import read_series
     run_lmp(INPUTS / "swcc_series.in", tmp_path, np_ranks=2,
             variables={"fromspecimen": 1, "specimen": tiny_specimen / "specimen.data", "D": D, "overlap": 64,
@@ -281,10 +282,15 @@ def test_swcc_series_on_a_specimen(tiny_specimen, tmp_path):
                  for d, x, y, zc in zip(dia[g], a[g, 2], a[g, 3], z[g]))
     void = math.pi * (0.5 * D) ** 2 * (z1 - z0) - solids
     assert np.all(s["void_volume_m3"] == pytest.approx(void, rel=1e-6))
-    sr = s["Sr"]
-    assert len(sr) >= 12 and np.all(np.diff(sr) > 0) and sr[0] < 0.02 and sr[-1] < 1.0
+    sr, once = s["Sr"], s["Sr_once"]
+    assert len(sr) >= 12 and np.all(np.diff(sr) > 0) and sr[0] < 0.02 and sr[-1] > 1.0
+    assert np.all(np.diff(once) > 0) and once[-1] < 1.0 and np.all(once <= sr * (1 + 1e-12))
     assert np.all(s["water_once_m3"] <= s["bridge_water_m3"] * (1 + 1e-12))
-    assert np.all(sr == pytest.approx(s["water_once_m3"] / s["void_volume_m3"], rel=1e-10))  # (12 digits printed)
+    # the region holds the grains' halves of their bridges (a grain cut by the
+    # cylinder or a platen plane keeps its half): Sr is not the total water
+    # over the void, but counted once where nothing overlaps (small N)
+    alone = s["bulk_bonds"] == 0
+    np.testing.assert_allclose(once[alone], sr[alone], rtol=1e-10)
     bulk = s["bulk_water_m3"] > 0
     assert np.all(bulk == (s["triangles"] > 0)) and bulk[-1] and not bulk[0]
     assert np.all(np.diff(s.bulk_fraction[bulk]) >= -1e-12)  # bulk water takes over as N grows
@@ -336,7 +342,7 @@ def test_swcc_series_voxel_sr(tiny_specimen, tmp_path):
                            "voxel": 0.1, "Nlist": "0.1 0.6 0.9 0.98", "out": wd})
         runs[nr] = read_series(wd / "log.liggghts")
     s = runs[2]
-    sr = s["Sr"]
+    sr = s["Sr_once"]
     assert np.all(sr <= 1.0) and np.all(np.diff(sr) > 0) and sr[-1] > 0.5
     np.testing.assert_allclose(s["voxel_void_m3"], s["void_volume_m3"], rtol=0.01)
     np.testing.assert_allclose(sr, s["voxel_water_m3"] / s["voxel_void_m3"], rtol=1e-10)
@@ -347,5 +353,5 @@ def test_swcc_series_voxel_sr(tiny_specimen, tmp_path):
     vw, once = s["voxel_water_m3"], s["water_once_m3"]
     assert vw[1] == pytest.approx(once[1], rel=0.01)
     assert np.all(vw[2:] < once[2:])
-    for col in ("Sr", "voxel_water_m3", "voxel_void_m3"):
+    for col in ("Sr_once", "voxel_water_m3", "voxel_void_m3"):
         np.testing.assert_array_equal(runs[1][col], runs[2][col])

@@ -72,14 +72,18 @@ def test_overlapping_water_counted_once(overlap_runs):
     """overlap_samples 64 (the default): where bridges overlap (bulk water,
     N >= 0.5 here) the water counted once is less than the sum of the bridge
     volumes, much less at large N, Sr stays below 100 % up to N = 0.95, and
-    nothing changes where no water overlaps."""
+    nothing changes where no water overlaps; Sr (the paper's, summed) is the
+    total water over the void volume and exceeds 100 % at large N."""
     s = overlap_runs[1]
     raw = s["bridge_water_m3"]
     once = s["water_once_m3"]
     alone = s["bulk_bonds"] == 0
     np.testing.assert_allclose(once[alone], raw[alone], rtol=1e-11)  # 12-digit log
     assert np.all(once[~alone] < raw[~alone]) and once[-1] < 0.6 * raw[-1]
-    assert np.all(s["Sr"] < 1.0) and s["Sr"][-1] > 0.5
+    assert np.all(s["Sr_once"] < 1.0) and s["Sr_once"][-1] > 0.5
+    np.testing.assert_allclose(s["Sr_once"], once / s["void_volume_m3"], rtol=1e-10)
+    np.testing.assert_allclose(s["Sr"], raw / s["void_volume_m3"], rtol=1e-10)  # no films before wetting
+    assert s["Sr"][-1] > 1.0
     np.testing.assert_allclose(s["overlap_m3"], raw - once, rtol=1e-9, atol=1e-20)
 
 
@@ -89,5 +93,5 @@ def test_overlap_count_rank_independent(overlap_runs, np_ranks):
     estimated by the owner of its particle: the same on 1, 2 and 4 ranks
     (to the 12 digits the log prints), although create_atoms numbers the
     atoms differently on each."""
-    for col in ("water_once_m3", "Sr"):
+    for col in ("water_once_m3", "Sr", "Sr_once"):
         np.testing.assert_allclose(overlap_runs[np_ranks][col], overlap_runs[1][col], rtol=1e-11, atol=0)

@@ -21,7 +21,7 @@ import numpy as np
 from .mr import mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
 from .paper import CROSSOVER_SR_PCT, TABLE2_MPA, compare_with_paper, markdown_table
 from .readers import MalformedFileError, read_dump_custom
-from .swcc import fit_sr_polynomial, read_series, swcc_characteristics
+from .swcc import PENDULAR_RATIO_LIMIT, fit_sr_polynomial, outside_pendular, read_series, swcc_characteristics
 
 PathLike = Union[str, Path]
 
@@ -154,7 +154,7 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
     per_sr: List[Dict[str, object]] = []
     for name in mr_cases:
         d = out / name
-        wet_sr = _wetted_sr(d / "log.liggghts")
+        wet_sr, wet_once = _wetted_sr(d / "log.liggghts")
         cyc = read_cycles(d / "cycles.txt")
         for r in range(len(cyc)):
             row = {k: float(cyc[k][r]) for k in cyc.columns}
@@ -168,7 +168,7 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         else:  # a cycle file without the target column: from the history's samples
             peak = sequence_peak_targets(d / "history.txt")
         for rm in rep:
-            mr_recs.append({"Sr": 100 * wet_sr, "sigma_c_kPa": confining_kpa,
+            mr_recs.append({"Sr": 100 * wet_sr, "Sr_once": 100 * wet_once, "sigma_c_kPa": confining_kpa,
                             "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
                             "cycle": rm.cycles if rm.rule != "cycle_5" else 5, "rule": rm.rule,
                             "Mr_MPa": rm.mr_pa / 1e6, "case": name})
@@ -177,7 +177,8 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         if (d / "start.dump").exists() and (d / "final.dump").exists():
             disp = displacement_by_direction(d / "start.dump", d / "final.dump")
         inertial = float(np.max(cyc["inertial_max"])) if len(cyc) else float("nan")
-        per_sr.append({"case": name, "Sr": 100 * wet_sr, "terminated": terminated(d / "cycles.txt"),
+        per_sr.append({"case": name, "Sr": 100 * wet_sr, "Sr_once": 100 * wet_once,
+                       "outside_range": outside_pendular(wet_sr, wet_once), "terminated": terminated(d / "cycles.txt"),
                        "inertial_number_max": inertial, "displacement": disp, "history": str(d / "history.txt")})
     _write_csv(out / "mr_cycles.csv", cycle_rows)
     _write_csv(out / "mr.csv", mr_recs)
@@ -205,8 +206,8 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         if (out / specimen_case / "specimen.json").exists() else {}
     summary: Dict[str, object] = {
         "swcc": swcc_recs,
-        "mr": [{k: r[k] for k in ("Sr", "sigma_c_kPa", "sigma_d_kPa", "cycle", "Mr_MPa", "seq", "rule", "p_s_kPa",
-                                  "Mr_normalised") if k in r} for r in mr_recs],
+        "mr": [{k: r[k] for k in ("Sr", "Sr_once", "sigma_c_kPa", "sigma_d_kPa", "cycle", "Mr_MPa", "seq", "rule",
+                                  "p_s_kPa", "Mr_normalised") if k in r} for r in mr_recs],
         "suction_stress": ch["suction_stress"],
         "water_conservation_rel_error": max(drifts) if drifts else 0.0,
         "particles": int(spec.get("particles", 0)),
@@ -262,14 +263,19 @@ def _json_default(o: object) -> object:
     raise TypeError(f"not JSON serialisable: {type(o)}")
 
 
-def _wetted_sr(log: Path) -> float:
-    """The Sr the Mr deck wetted to (its 'wetted to Sr' line); 0 for a dry test."""
+def _wetted_sr(log: Path) -> Tuple[float, float]:
+    """Sr and Sr_once (fractions) the Mr deck wetted to (fix unsat/water's
+    'wetted to Sr ... Sr_once ...' line); (0, 0) for a dry test."""
     try:
         text = log.read_text()
     except OSError as exc:
         raise MalformedFileError(log, 0, f"cannot read: {exc.strerror}") from None
-    m = re.findall(r"wetted to Sr ([0-9.eE+-]+) \(target", text)
-    return float(m[-1]) if m else 0.0
+    m = re.findall(r"wetted to Sr ([0-9.eE+-]+) \(target[^\n]*?Sr_once ([0-9.eE+-]+)", text)
+    if m:
+        return float(m[-1][0]), float(m[-1][1])
+    if "wetted to Sr" in text:
+        raise MalformedFileError(log, 0, "a 'wetted to Sr' line without its Sr_once (a log of an older version)")
+    return 0.0, 0.0
 
 
 def _crossover(recs: List[Dict[str, float]]) -> Optional[float]:
@@ -295,7 +301,8 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     # SWCC with the van Genuchten fit; bulk / meniscus split (Figs. 9-12)
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
     nn = np.linspace(series["N"].min(), series["N"].max(), 200)
-    ax[0].plot(series["N"], Sr, "o", label="DEM")
+    ax[0].plot(series["N"], Sr, "o", label="DEM: Sr (summed, the paper's)")
+    ax[0].plot(series["N"], 100 * series["Sr_once"], "^", mfc="none", label="DEM: Sr_once (water counted once)")
     ax[0].plot(nn, np.polyval(fit["coefficients"], nn), "-", label="5th-order fit, Eq. (2) form")
     ax[0].set_xlabel("neck ratio N")
     ax[0].set_ylabel("Sr (%)")
@@ -435,18 +442,24 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
              if co is not None else
              f"Bulk water does not overtake meniscus water in this series (the paper: at about {CROSSOVER_SR_PCT:g} %).")
     L.append("")
-    L.append("| N | Sr (%) | suction (kPa) | meniscus | bulk |")
-    L.append("|---|---|---|---|---|")
+    L.append("Sr is the paper's (summed bridge volumes over the void volume); Sr_once counts the water once where "
+             f"bridges overlap.  Marked *: Sr / Sr_once above {PENDULAR_RATIO_LIMIT:g}, where the pendular model "
+             "(pairwise bridges) is outside its range (`docs/model.md` Sec. 5).")
+    L.append("")
+    L.append("| N | Sr (%) | Sr_once (%) | suction (kPa) | meniscus | bulk |")
+    L.append("|---|---|---|---|---|---|")
     for r in s["swcc"]:
-        L.append(f"| {r['N']:.3g} | {r['Sr']:.3g} | {r['suction_kPa']:.4g} | {r['meniscus_fraction']:.3f} | "
-                 f"{r['bulk_fraction']:.3f} |")
+        L.append(f"| {r['N']:.3g} | {r['Sr']:.3g}{' *' if r.get('outside_range') else ''} | {r['Sr_once']:.3g} | "
+                 f"{r['suction_kPa']:.4g} | {r['meniscus_fraction']:.3f} | {r['bulk_fraction']:.3f} |")
     L.append("")
     L.append("## Resilient modulus")
     L.append("")
-    L.append("| Sr (%) | confining (kPa) | deviator (kPa) | cycle | Mr (MPa) | p_s (kPa) |")
-    L.append("|---|---|---|---|---|---|")
+    L.append("| Sr (%) | Sr_once (%) | confining (kPa) | deviator (kPa) | cycle | Mr (MPa) | p_s (kPa) |")
+    L.append("|---|---|---|---|---|---|---|")
     for r in s["mr"]:
-        L.append(f"| {r['Sr']:.1f} | {r['sigma_c_kPa']:g} | {r['sigma_d_kPa']:g} | {r['cycle']} | {r['Mr_MPa']:.3f} | "
+        flag = " *" if outside_pendular(float(r["Sr"]), float(r.get("Sr_once", 0.0))) else ""
+        L.append(f"| {r['Sr']:.1f}{flag} | {r.get('Sr_once', float('nan')):.1f} | {r['sigma_c_kPa']:g} | "
+                 f"{r['sigma_d_kPa']:g} | {r['cycle']} | {r['Mr_MPa']:.3f} | "
                  f"{r.get('p_s_kPa', float('nan')):.3g} |")
     L.append("")
     lo = min(v for mm in TABLE2_MPA.values() for v in mm)
@@ -460,7 +473,9 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         L.append(f"| {r['sigma_d_kPa']:g} | {r['Mr_max_MPa']:.3f} | {r['Mr_min_MPa']:.3f} |")
     L.append("")
     for c in s.get("mr_cases", []):
-        L.append(f"- {c['case']}: Sr {c['Sr']:.1f} %, largest inertial number {c['inertial_number_max']:.2g}"
+        L.append(f"- {c['case']}: Sr {c['Sr']:.1f} % (Sr_once {c.get('Sr_once', float('nan')):.1f} %"
+                 f"{'; outside the pendular range' if c.get('outside_range') else ''}), "
+                 f"largest inertial number {c['inertial_number_max']:.2g}"
                  f"{' (quasi-static: below 1e-3)' if c['inertial_number_max'] < 1e-3 else ' (above 1e-3: not quasi-static; longer pulses, ts, are needed for a measurement)'}"
                  f"{', stopped by the T307 permanent-strain limit' if c['terminated'] else ''}.")
     L.append("")

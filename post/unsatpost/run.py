@@ -59,7 +59,7 @@ class MainJob:
     cond: int = 1                   # conditioning cycles
     ts: float = 0.01                # time scale of the T307 pulse (t_load = 0.1 ts) [-]
     P: float = 27.6e3               # confining pressure [Pa]
-    hist: int = 50                  # history every this many steps (about 11 points per 1 ms pulse; each line costs an Sr count)
+    hist: int = 50                  # history every this many steps (about 11 points per 1 ms pulse)
     restart_every: int = 1          # Mr cases: a restart file every this many cycle periods (0: none)
     extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case

@@ -19,9 +19,20 @@ from .readers import MalformedFileError, Table, read_thermo
 # thermo columns of inputs/swcc_series.in, in order (after Step)
 SERIES_COLUMNS = ["N", "Sr", "bridges", "meniscus_bonds", "bulk_bonds", "meniscus_water_m3", "bulk_water_m3",
                   "bridge_water_m3", "suction_Pa", "triangles", "clusters", "largest_cluster", "void_volume_m3",
-                  "water_once_m3", "overlap_m3", "voxel_water_m3", "voxel_void_m3"]
+                  "water_once_m3", "overlap_m3", "voxel_water_m3", "voxel_void_m3", "Sr_once"]
 
 SERIES_FIRST = "f_water[21]"  # the header name of N, the series' first column
+
+#: Sr / Sr_once above this: the bridges overlap so much that the pendular
+#: (pairwise) model is outside its range; the report flags such points.
+PENDULAR_RATIO_LIMIT = 1.2
+
+
+def outside_pendular(sr: float, sr_once: float) -> bool:
+    """True where the summed Sr exceeds the water counted once by more than
+    ``PENDULAR_RATIO_LIMIT`` (the pendular model outside its range)."""
+    return bool(sr_once > 0 and sr > PENDULAR_RATIO_LIMIT * sr_once)
+
 
 # paper's Eq. (2): Sr = 7.6N^5 - 28.9N^4 + 36.7N^3 + 18.2N^2 + 4.2N - 0.3 (as printed)
 PAPER_EQ2 = (7.6, -28.9, 36.7, 18.2, 4.2, -0.3)
@@ -46,11 +57,16 @@ class Series:
         return 1.0 - self.meniscus_fraction
 
     def records(self) -> List[Dict[str, float]]:
-        """summary.json ``swcc`` records: N, Sr (per cent), suction (kPa), fractions."""
-        return [{"N": float(n), "Sr": float(100 * s), "suction_kPa": float(p / 1000), "meniscus_fraction": float(m),
-                 "bulk_fraction": float(b)}
-                for n, s, p, m, b in zip(self["N"], self["Sr"], self["suction_Pa"], self.meniscus_fraction,
-                                         self.bulk_fraction)]
+        """summary.json ``swcc`` records: N, Sr and Sr_once (per cent), suction (kPa), fractions.
+
+        ``Sr`` is the paper's (summed bridge volumes over the void volume),
+        ``Sr_once`` counts the water once where bridges overlap; ``outside_range``
+        marks the points where Sr / Sr_once exceeds ``PENDULAR_RATIO_LIMIT``.
+        """
+        return [{"N": float(n), "Sr": float(100 * s), "Sr_once": float(100 * so), "suction_kPa": float(p / 1000),
+                 "meniscus_fraction": float(m), "bulk_fraction": float(b), "outside_range": outside_pendular(s, so)}
+                for n, s, so, p, m, b in zip(self["N"], self["Sr"], self["Sr_once"], self["suction_Pa"],
+                                             self.meniscus_fraction, self.bulk_fraction)]
 
 
 def read_series(log: Union[str, Path]) -> Series:
