@@ -216,22 +216,26 @@ void FixServoHaversine::init() {
   }
 }
 
-/* Mean diameter and density of the specimen (for the inertial number). */
+/* The specimen's grain scale for the inertial number: the mass-weighted
+   mean diameter d_m = sum(m d) / sum(m) [m] and the grains' density
+   rho_s = sum(m) / sum(V) [kg/m^3].  The grains that carry the mass set the
+   specimen's inertia; on a wide grading the number mean is set by the many
+   fines (d_m is 2.0 times it on the scaled grading, 4.1 times on the
+   paper's gap grading, docs/rig.md Sec. 4). */
 void FixServoHaversine::specimen_scale() {
   const int bit = group->bitmask[group->find(specimen_.c_str())];
-  unsat::ExactSum s[4];
+  unsat::ExactSum s[3];  // sum m d, sum V, sum m
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & bit) {
-      s[0].add(2.0 * atom->radius[i]);
-      s[1].add(atom->rmass[i] / (4.0 / 3.0 * unsat::kPi * std::pow(atom->radius[i], 3)));
-      s[2].add(1.0);
-      s[3].add(atom->rmass[i]);
+      s[0].add(atom->rmass[i] * 2.0 * atom->radius[i]);
+      s[1].add(4.0 / 3.0 * unsat::kPi * std::pow(atom->radius[i], 3));
+      s[2].add(atom->rmass[i]);
     }
-  unsat::sum_exact({&s[0], &s[1], &s[2], &s[3]}, world);
-  const double n = s[2].value();
-  d_mean_ = n > 0 ? s[0].value() / n : 0.0;
-  rho_mean_ = n > 0 ? s[1].value() / n : 0.0;
-  rho_bulk_ = s[3].value() / (area_ * height_);
+  unsat::sum_exact({&s[0], &s[1], &s[2]}, world);
+  const double m = s[2].value(), v = s[1].value();
+  d_mean_ = m > 0 ? s[0].value() / m : 0.0;
+  rho_mean_ = v > 0 ? m / v : 0.0;
+  rho_bulk_ = m / (area_ * height_);
 }
 
 /* The confining pressure now [Pa]: a number or an equal-style variable
@@ -384,7 +388,7 @@ void FixServoHaversine::control(bool advance) {
     cmd_rate = gain_ * lp.rate;
   }
   const double ec = cmd - q_;
-  // inertial number I = (strain rate) d / sqrt(p / rho), p the mean stress
+  // inertial number I = (strain rate) d_m / sqrt(p / rho_s), p the mean stress (GDR MiDi 2004, Eur. Phys. J. E 14)
   const double p = (sigma_ + 2.0 * conf) / 3.0;
   inertial_ = (p > 0.0 && rho_mean_ > 0.0) ? std::fabs(u_) / height_ * d_mean_ / std::sqrt(p / rho_mean_) : 0.0;
   if (!advance) return;

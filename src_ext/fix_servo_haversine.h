@@ -95,7 +95,7 @@ class FixServoHaversine : public Fix {
   double strain_offset_;  // permanent strain of earlier stages (conditioning) [-]
   std::string specimen_, file_;
   FILE *fp_;
-  double d_mean_, rho_mean_;  // specimen scale for the inertial number
+  double d_mean_, rho_mean_;  // mass-weighted mean diameter [m], grain density [kg/m^3]: the inertial number's scale
   double rho_bulk_;           // specimen mass / (area height), for the gain cap
 
   // state (restart)

@@ -228,12 +228,17 @@ inline double range_gap(const BondGeometry &g, const BondParams &p) {
 
 /** [P] Sec. 2.2 step 1: wet a pair at gap g.h (<= the formation gap): the
  *  bridge whose neck is N R2 (neck_ratio N) or whose volume is the given
- *  one.  Returns false (b untouched) if no bridge exists there. */
+ *  one.  Returns false (b untouched) if no bridge exists there, or if the
+ *  bridge would already be past its rupture gap (rupture_lian: h > Lian's
+ *  (1 + theta/2) V^(1/3), [L93] eq. 24) -- a thin thread that the model's
+ *  own rupture rule breaks at the next step (docs/model.md Sec. 5,
+ *  "Negative suctions"). */
 inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const BondParams &p, int64_t pass,
                      BondStep &st) {
   const Bridge br = p.neck_ratio > 0.0 ? bridge_from_neck_ratio(g.R1(), g.R2(), g.h, N, p.liquid)
                                        : detail::solve_counted(g, p.bridge_volume, 0.0, p.liquid, st);
   if (!br.exists()) return false;
+  if (p.rupture_lian && g.h > rupture_gap_lian(br.volume, p.liquid)) return false;
   b = BondHistory();
   b.volume = br.volume;
   b.h_lian = rupture_gap_lian(b.volume, p.liquid);

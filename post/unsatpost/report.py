@@ -21,7 +21,8 @@ import numpy as np
 from .mr import mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
 from .paper import CROSSOVER_SR_PCT, TABLE2_MPA, compare_with_paper, markdown_table
 from .readers import MalformedFileError, read_dump_custom
-from .swcc import PENDULAR_RATIO_LIMIT, fit_sr_polynomial, outside_pendular, read_series, swcc_characteristics
+from .swcc import (PENDULAR_RATIO_LIMIT, draw_swcc, fit_sr_polynomial, outside_pendular, read_series,
+                   swcc_characteristics)
 
 PathLike = Union[str, Path]
 
@@ -293,11 +294,8 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .swcc import van_genuchten
-
     figs: List[Tuple[str, str]] = []
     Sr = 100 * series["Sr"]
-    s_kpa = series["suction_Pa"] / 1e3
     # SWCC with the van Genuchten fit; bulk / meniscus split (Figs. 9-12)
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
     nn = np.linspace(series["N"].min(), series["N"].max(), 200)
@@ -307,22 +305,8 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     ax[0].set_xlabel("neck ratio N")
     ax[0].set_ylabel("Sr (%)")
     ax[0].legend()
-    pos = s_kpa > 0
-    ax[1].semilogx(s_kpa[pos], Sr[pos], "o", label="DEM (mean suction)")
     vg = ch.get("van_genuchten")
-    if vg:
-        ss = np.logspace(np.log10(s_kpa[pos].min()), np.log10(s_kpa[pos].max()), 200)
-        ax[1].semilogx(ss, 100 * van_genuchten(ss, vg["alpha_per_kPa"], vg["n"], vg["sr_res"], vg["sr_sat"]), "-",
-                       label=f"van Genuchten (R2 {vg['r2']:.3f})")
-        ae = ch.get("air_entry_and_residual") or {}
-        for key, lab in (("air_entry_kPa", "air entry"), ("residual_suction_kPa", "residual")):
-            if ae.get(key):
-                ax[1].axvline(ae[key], ls=":", color="grey")
-                ax[1].text(ae[key], 0.5, lab, rotation=90, fontsize=8, transform=ax[1].get_xaxis_transform())
-    ax[1].set_xlabel("suction (kPa)")
-    ax[1].set_ylabel("Sr (%)")
-    ax[1].set_title("SWCC")
-    ax[1].legend(fontsize=8)
+    draw_swcc(ax[1], series, vg, (ch.get("air_entry_and_residual") or {}) if vg else None)
     ax[2].plot(Sr, 100 * series.meniscus_fraction, "o-", label="meniscus water")
     ax[2].plot(Sr, 100 * series.bulk_fraction, "s-", label="bulk water")
     ax[2].set_xlabel("Sr (%)")

@@ -43,23 +43,24 @@ class MainJob:
     """Parameters of the main job (SI units; Sr as fractions).
 
     The defaults are the embedded small case: an 8 mm x 8 mm specimen of the
-    scaled grading (about 600 particles), three saturations, the three
-    deviator stresses of the paper, short pulses (``ts`` = 0.01: t_load 1 ms,
-    so the inertial number is reported, ~1e-2: a demonstration, not a
-    quasi-static measurement -- ``make study`` is the paper-scale one).
+    scaled grading (about 600 particles), the paper's six saturations and
+    three deviator stresses, five cycles each with Mr read at the fifth (the
+    paper's Sec. 4), short pulses (``ts`` = 0.01: t_load 1 ms, so the
+    inertial number is reported, ~3e-2: a demonstration, not a quasi-static
+    measurement -- ``make study`` is the paper-scale one).
     """
 
     D: float = 8e-3                 # specimen diameter [m]
     H: float = 8e-3                 # mould fill height [m]
     grading: str = "scaled.in"      # in inputs/grading/
     vib_max: int = 3                # vibration cycles at most
-    saturations: Tuple[float, ...] = (0.05, 0.40, 0.70)
+    saturations: Tuple[float, ...] = (0.01, 0.05, 0.10, 0.40, 0.70, 0.99)  # the paper's (Sec. 4), summed Sr
     seqs: str = "6 8 10"            # T307 sequences (13.8, 41.4, 68.9 kPa deviator)
-    cycles: int = 2                 # cycles per sequence
+    cycles: int = 5                 # cycles per sequence (the paper's five; Mr at the fifth)
     cond: int = 1                   # conditioning cycles
     ts: float = 0.01                # time scale of the T307 pulse (t_load = 0.1 ts) [-]
     P: float = 27.6e3               # confining pressure [Pa]
-    hist: int = 50                  # history every this many steps (about 11 points per 1 ms pulse)
+    hist: int = 10                  # history every this many steps (about 55 points per 1 ms pulse)
     restart_every: int = 1          # Mr cases: a restart file every this many cycle periods (0: none)
     extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Union
+from typing import Dict, List, Optional, Union
 
 import numpy as np
 
@@ -137,12 +137,7 @@ def plot_series(series: Series, fit: Dict[str, object], path: Union[str, Path]) 
     ax[0].set_xlabel("neck ratio N")
     ax[0].set_ylabel("Sr (%)")
     ax[0].legend()
-    s = series["suction_Pa"] / 1000
-    pos = s > 0
-    ax[1].semilogx(s[pos], Sr[pos], "o-")
-    ax[1].set_xlabel("mean suction (kPa)")
-    ax[1].set_ylabel("Sr (%)")
-    ax[1].set_title("SWCC" + ("" if pos.all() else f" ({(~pos).sum()} points with s <= 0 not shown)"))
+    draw_swcc(ax[1], series)
     ax[2].plot(Sr, 100 * series.meniscus_fraction * series["Sr"], "o-", label="meniscus water")
     ax[2].plot(Sr, 100 * series.bulk_fraction * series["Sr"], "s-", label="bulk water")
     ax[2].set_xlabel("Sr (%)")
@@ -153,6 +148,40 @@ def plot_series(series: Series, fit: Dict[str, object], path: Union[str, Path]) 
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def draw_swcc(ax, series: Series, vg: Optional[Dict[str, float]] = None,
+              ae: Optional[Dict[str, float]] = None) -> None:
+    """The SWCC panel: Sr against the mean suction at every wetting point.
+
+    The suction axis is symmetric-logarithmic (linear within 0.01 kPa of
+    zero), so the points of negative mean suction (convex toroidal menisci
+    at large neck ratios, docs/model.md Sec. 5) are drawn beside the rest;
+    they are marked apart.  With ``vg`` (:func:`fit_van_genuchten`) the fit
+    is drawn over the positive suctions, with ``ae`` the air-entry and
+    residual suctions as vertical lines.
+    """
+    s = series["suction_Pa"] / 1000
+    Sr = 100 * series["Sr"]
+    pos = s > 0
+    ax.plot(s, Sr, "-", color="0.7", lw=0.8)
+    ax.plot(s[pos], Sr[pos], "o", label="DEM (mean suction)")
+    if (~pos).any():
+        ax.plot(s[~pos], Sr[~pos], "x", color="C3", label=f"mean suction <= 0 ({int((~pos).sum())} points)")
+    if vg and pos.any():
+        ss = np.logspace(np.log10(s[pos].min()), np.log10(s[pos].max()), 200)
+        ax.plot(ss, 100 * van_genuchten(ss, vg["alpha_per_kPa"], vg["n"], vg["sr_res"], vg["sr_sat"]), "-",
+                label=f"van Genuchten (R2 {vg['r2']:.3f})")
+    for key, lab in (("air_entry_kPa", "air entry"), ("residual_suction_kPa", "residual")):
+        if ae and ae.get(key):
+            ax.axvline(ae[key], ls=":", color="grey")
+            ax.text(ae[key], 0.5, lab, rotation=90, fontsize=8, transform=ax.get_xaxis_transform())
+    ax.set_xscale("symlog", linthresh=0.01)
+    ax.axvline(0.0, color="k", lw=0.5)
+    ax.set_xlabel("mean suction (kPa; symmetric log, linear within 0.01)")
+    ax.set_ylabel("Sr (%)")
+    ax.set_title("SWCC")
+    ax.legend(fontsize=8)
 
 
 # ---------------------------------------------------------------------------

@@ -112,6 +112,36 @@ TEST(Bond, WetBondIsTheKernelsBridge) {
   EXPECT_FALSE(wet_bond(b, BondGeometry{1e-3, 1e-3, -0.9e-3}, 0.1, params(), 1, st));
 }
 
+// Wetting never makes a bridge past its own rupture gap: with rupture_lian
+// a pair is wetted only where h <= (1 + theta/2) V^(1/3) ([L93] eq. 24, V
+// the volume of the neck-N bridge at h); the toroidal rule (lian off) keeps
+// every bridge that exists.  0.7 mm grains at N = 0.02 and the formation gap
+// 35 um: the neck-N bridge there holds V = 1.4e-14 m^3, whose Lian gap is
+// 24 um, so it is not made.
+TEST(Bond, WettingSkipsBridgesPastRupture) {
+  const double R = 0.35e-3, N = 0.02;
+  for (const bool lian : {true, false}) {
+    BondParams p = params(lian);
+    p.neck_ratio = N;
+    p.formation_gap = 35e-6;
+    for (const double h : {0.0, 1e-6, 3e-6, 6e-6, 35e-6}) {
+      const Bridge ref = bridge_from_neck_ratio(R, R, h, N, p.liquid);
+      ASSERT_TRUE(ref.exists()) << h;
+      const double hl = (1.0 + 0.5 * p.liquid.theta) * std::cbrt(ref.volume);
+      BondHistory b;
+      BondStep st;
+      const bool wet = wet_bond(b, BondGeometry{R, R, h}, N, p, 1, st);
+      EXPECT_EQ(wet, !lian || h <= hl) << "lian " << lian << " gap " << h << " Lian gap " << hl;
+      if (wet) {
+        EXPECT_EQ(b.volume, ref.volume);
+      }
+    }
+  }
+  const Bridge far = bridge_from_neck_ratio(R, R, 35e-6, N, make_liquid(0.0728, 0.0));
+  EXPECT_NEAR(far.volume, 1.408e-14, 0.001e-14);  // the numbers of the comment above
+  EXPECT_NEAR(std::cbrt(far.volume), 24.15e-6, 0.01e-6);
+}
+
 // [P] step 4: at each new gap the bond keeps its volume; the bridge it
 // carries is the exact solve at that gap to the secant's tolerance (1e-9 of
 // the neck: the solve converges to 1e-12), or, on its line, within
