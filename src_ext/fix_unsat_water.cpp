@@ -123,6 +123,40 @@ FixUnsatWater::FixUnsatWater(LAMMPS *lmp, int narg, char **arg)
 
 FixUnsatWater::~FixUnsatWater() { memory->destroy(bond_array_); }
 
+/* The global vector, listed once: name (also the column name the Python
+ * readers use), unit, meaning (docs/fix_unsat_water.md has this table;
+ * tests/test_outputs.py checks it against the one printed at init). */
+const FixUnsatWater::Output FixUnsatWater::kOutputs[NOUT] = {
+    {"bridges", "-", "number of bridges (bonds holding water)"},
+    {"bridge_water_m3", "m^3", "water in bridges"},
+    {"particle_water_m3", "m^3", "water held by particles (films)"},
+    {"total_water_m3", "m^3", "total water W = bridge + particle water"},
+    {"suction_Pa", "Pa", "volume-weighted mean suction of the bridges"},
+    {"Sr", "-", "the paper's degree of saturation: total water (summed) over the void volume (void_volume, or over sr_region; 0 without either)"},
+    {"water_drift", "-", "relative drift of W since wetting (or since the fix's first run)"},
+    {"ruptures", "-", "bridges ruptured since the pair style was defined"},
+    {"formations", "-", "bridges formed from particle films since then"},
+    {"saturated", "-", "saturated bridges (volume above the largest concave bridge)"},
+    {"pending", "-", "new contacts waiting to form a bridge"},
+    {"evaluations_per_solve", "-", "mean number of volume evaluations per neck solve"},
+    {"meniscus_bonds", "-", "meniscus bonds"},
+    {"bulk_bonds", "-", "bulk bonds"},
+    {"meniscus_water_m3", "m^3", "water of meniscus bonds"},
+    {"bulk_water_m3", "m^3", "water of bulk bonds"},
+    {"triangles", "-", "bulk triangles (at the last cluster step)"},
+    {"clusters", "-", "bulk clusters (at the last cluster step)"},
+    {"largest_cluster", "-", "bonds in the largest bulk cluster (at the last cluster step)"},
+    {"void_volume_m3", "m^3", "void volume of Sr and Sr_once"},
+    {"N", "-", "neck ratio N of the last wetting"},
+    {"water_once_m3", "m^3", "water counted once (films + bridges) with overlap_samples; else the total water"},
+    {"overlap_m3", "m^3", "overlapping water not counted twice (total water - water counted once)"},
+    {"voxel_water_m3", "m^3", "with sr_voxel: water-filled void volume on the voxels (else 0)"},
+    {"voxel_void_m3", "m^3", "with sr_voxel: void volume on the voxels (else 0)"},
+    {"line_share", "-", "share of the bridges that followed their line this step (no neck solve; resolve_tol, resolve_gap)"},
+    {"graph_builds", "-", "passes of the pair style that rebuilt the bond graph (a wet bond formed or ruptured, or the atoms were reneighboured) since the pair style was defined"},
+    {"Sr_once", "-", "water counted once over the void volume: the union count (overlap_samples) or the voxels (sr_voxel); Sr with overlap_samples 0 and no voxels"},
+};
+
 /* The columns of the per-bond output, in order (docs/fix_unsat_water.md):
  * each wet or pending bond once, on the rank of its owner (the smaller tag). */
 const char *const FixUnsatWater::kBondColumns[NBOND] = {
@@ -178,14 +212,21 @@ void FixUnsatWater::init() {
   unsat::WaterState *s = state();
   if (!s)
     error->all(FLERR, "fix unsat/water requires 'pair_style gran ... cohesion capillary/unsat' to be defined");
-  if (bonds_every_ > 0 && comm->me == 0 && !bond_columns_told_) {  // the local array's columns, once
+  if (comm->me == 0 && !columns_told_) {  // the global vector's entries, once
+    std::string m = "fix unsat/water: outputs f_" + std::string(id) + "[k], k =";
+    for (int c = 0; c < NOUT; ++c) m += " " + std::to_string(c + 1) + ":" + kOutputs[c].name + "[" + kOutputs[c].unit + "]";
+    m += "\n";
+    if (screen) fputs(m.c_str(), screen);
+    if (logfile) fputs(m.c_str(), logfile);
+  }
+  if (bonds_every_ > 0 && comm->me == 0 && !columns_told_) {  // the local array's columns, once
     std::string m = "fix unsat/water: per-bond output f_" + std::string(id) + "[k], k =";
     for (int c = 0; c < NBOND; ++c) m += " " + std::to_string(c + 1) + ":" + kBondColumns[c];
     m += "\n";
     if (screen) fputs(m.c_str(), screen);
     if (logfile) fputs(m.c_str(), logfile);
   }
-  bond_columns_told_ = true;
+  columns_told_ = true;
   if (wet_ && !wet_posted_) {
     s->wet_request = true;
     wet_posted_ = true;
@@ -209,7 +250,7 @@ double FixUnsatWater::wet_at(double N) {
   ++target_iterations_;
   cached_step_ = -1;
   gather();
-  return out_[5];
+  return out_[SR];
 }
 
 /* Target-Sr wetting: Sr(N) increases with N; find N in (0, N_max] (N_max =
@@ -354,23 +395,23 @@ void FixUnsatWater::setup(int) {
       snprintf(msg, sizeof msg,
                "fix unsat/water: wetted to Sr %.6f (target %.6f) at neck ratio N = %.8f, %d passes; "
                "water counted once: Sr_once %.6f\n",
-               wetted_sr_, target_sr_, wetted_n_, target_iterations_, out_[27]);
+               wetted_sr_, target_sr_, wetted_n_, target_iterations_, out_[SR_ONCE]);
       if (screen) fputs(msg, screen);
       if (logfile) fputs(msg, logfile);
     }
   }
   if (!have_w0_) {  // the wetting reference: the drift is zero now
-    w0_ = out_[3];
+    w0_ = out_[TOTAL_WATER];
     have_w0_ = true;
-    out_[6] = 0.0;
-  } else if (std::fabs(out_[6]) > drift_tol_) {
+    out_[DRIFT] = 0.0;
+  } else if (std::fabs(out_[DRIFT]) > drift_tol_) {
     // water is never lost: between two runs nothing may change it
     char msg[640];
     snprintf(msg, sizeof msg,
              "fix unsat/water: the total water changed by %.3e (relative; %.6e -> %.6e m^3, %g bridges now) before "
              "this run: atoms were deleted (then define a new fix unsat/water) or the wet bonds were lost "
              "(fix unsat_bonds deleted, or a restart file written without them)",
-             out_[6], w0_, out_[3], out_[0]);
+             out_[DRIFT], w0_, out_[TOTAL_WATER], out_[BRIDGES]);
     error->all(FLERR, msg);
   }
 }
@@ -399,34 +440,34 @@ void FixUnsatWater::gather() {
   if (region_.kind != unsat::SrRegion::NONE) sr = region_saturation(vvoid, false);
   else vvoid = void_volume();
   const double Vb = vb.value(), W = tot.value();
-  out_[0] = glob[0];
-  out_[1] = Vb;
-  out_[2] = vp.value();
-  out_[3] = W;
-  out_[4] = Vb > 0.0 ? vs.value() / Vb : 0.0;
+  out_[BRIDGES] = glob[0];
+  out_[BRIDGE_WATER] = Vb;
+  out_[PARTICLE_WATER] = vp.value();
+  out_[TOTAL_WATER] = W;
+  out_[SUCTION] = Vb > 0.0 ? vs.value() / Vb : 0.0;
   // Sr, the paper's (Sec. 2.2, Eq. 2): the summed water of the bridges and films over the void volume
-  out_[5] = region_.kind != unsat::SrRegion::NONE ? sr : (vvoid > 0.0 ? W / vvoid : 0.0);
-  out_[6] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
-  out_[7] = glob[1];
-  out_[8] = glob[2];
-  out_[9] = glob[3];
-  out_[10] = glob[4];
-  out_[11] = glob[5] > 0.0 ? glob[6] / glob[5] : 0.0;
-  out_[12] = glob[7];
-  out_[13] = glob[8];
-  out_[14] = vm.value();
-  out_[15] = vk.value();
-  out_[16] = n_triangles_;
-  out_[17] = n_clusters_;
-  out_[18] = largest_cluster_;
-  out_[19] = vvoid;
-  out_[20] = s->last_wet_neck_ratio;
-  out_[25] = glob[0] > 0.0 ? glob[9] / glob[0] : 0.0;
-  out_[26] = s->graph_builds;
+  out_[SR] = region_.kind != unsat::SrRegion::NONE ? sr : (vvoid > 0.0 ? W / vvoid : 0.0);
+  out_[DRIFT] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
+  out_[RUPTURES] = glob[1];
+  out_[FORMED] = glob[2];
+  out_[SATURATED] = glob[3];
+  out_[PENDING] = glob[4];
+  out_[EVALUATIONS] = glob[5] > 0.0 ? glob[6] / glob[5] : 0.0;
+  out_[MENISCUS_BONDS] = glob[7];
+  out_[BULK_BONDS] = glob[8];
+  out_[MENISCUS_WATER] = vm.value();
+  out_[BULK_WATER] = vk.value();
+  out_[TRIANGLES] = n_triangles_;
+  out_[CLUSTERS] = n_clusters_;
+  out_[LARGEST_CLUSTER] = largest_cluster_;
+  out_[VOID_VOLUME] = vvoid;
+  out_[WET_N] = s->last_wet_neck_ratio;
+  out_[LINE_SHARE] = glob[0] > 0.0 ? glob[9] / glob[0] : 0.0;
+  out_[GRAPH_BUILDS] = s->graph_builds;
   if (vb.lost || vp.lost) error->warning(FLERR, "fix unsat/water: water volumes outside the exact-sum range");
-  if (have_w0_ && std::fabs(out_[6]) > drift_tol_ && !drift_warned_) {
+  if (have_w0_ && std::fabs(out_[DRIFT]) > drift_tol_ && !drift_warned_) {
     char msg[256];
-    snprintf(msg, sizeof msg, "fix unsat/water: total water drifted by %.3e (relative) since wetting", out_[6]);
+    snprintf(msg, sizeof msg, "fix unsat/water: total water drifted by %.3e (relative) since wetting", out_[DRIFT]);
     error->warning(FLERR, msg);
     drift_warned_ = true;
   }
@@ -442,20 +483,20 @@ void FixUnsatWater::gather_once() {
   if (once_step_ == update->ntimestep) return;
   unsat::WaterState *s = state();
   unsat::ExactSum once;  // films + bridges counted once
-  once.add(out_[2]);     // films (an exact sum already)
+  once.add(out_[PARTICLE_WATER]);     // films (an exact sum already)
   if (overlap_samples_ > 0 && s->compute_union) {
     s->compute_union(overlap_samples_);
     unsat::ExactSum ub = s->union_bridge;
     unsat::sum_exact({&ub}, world);
     once.add(ub);
   } else {
-    once.add(out_[1]);
+    once.add(out_[BRIDGE_WATER]);
   }
-  const double Wonce = once.value(), vvoid = out_[19];
+  const double Wonce = once.value(), vvoid = out_[VOID_VOLUME];
   double sr_once = vvoid > 0.0 ? Wonce / vvoid : 0.0, vox_water = 0.0, vox_void = 0.0;
   if (region_.kind != unsat::SrRegion::NONE) {
     double vv = 0.0;
-    sr_once = overlap_samples_ > 0 ? region_saturation(vv, true) : out_[5];
+    sr_once = overlap_samples_ > 0 ? region_saturation(vv, true) : out_[SR];
   }
   if (voxel_h_ > 0.0) {  // Sr on voxels (never above 1): wet / void voxel counts, exact integer sums
     int64_t c[3] = {0, 0, 0}, cg[3];
@@ -466,16 +507,16 @@ void FixUnsatWater::gather_once() {
     vox_water = static_cast<double>(cg[2]) * h3;
     sr_once = cg[0] > cg[1] ? static_cast<double>(cg[2]) / static_cast<double>(cg[0] - cg[1]) : 0.0;
   }
-  out_[21] = Wonce;
-  out_[22] = out_[3] - Wonce;
-  out_[23] = vox_water;
-  out_[24] = vox_void;
-  out_[27] = sr_once;
+  out_[WATER_ONCE] = Wonce;
+  out_[OVERLAP] = out_[TOTAL_WATER] - Wonce;
+  out_[VOXEL_WATER] = vox_water;
+  out_[VOXEL_VOID] = vox_void;
+  out_[SR_ONCE] = sr_once;
   once_step_ = update->ntimestep;
 }
 
 double FixUnsatWater::compute_vector(int n) {
-  if ((n >= 21 && n <= 24) || n == 27) gather_once();
+  if ((n >= WATER_ONCE && n <= VOXEL_VOID) || n == SR_ONCE) gather_once();
   else gather();
   return out_[n];
 }

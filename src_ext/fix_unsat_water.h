@@ -6,25 +6,13 @@
  *
  * Wets the packing (once, at the start of the next run) with the water
  * parameters of cohesion model capillary/unsat, and reports the water
- * budget as a global vector for thermo_style, fix print and fix ave/time:
- *   f_ID[1]  bridges [-]                    f_ID[7]  (W - W0)/W0, water drift [-]
- *   f_ID[2]  bridge water [m^3]             f_ID[8]  ruptures since wetting [-]
- *   f_ID[3]  particle-held water [m^3]      f_ID[9]  bridges formed from films [-]
- *   f_ID[4]  total water W [m^3]            f_ID[10] saturated bridges [-]
- *   f_ID[5]  volume-weighted suction [Pa]   f_ID[11] pending new contacts [-]
- *   f_ID[6]  Sr: summed water / void [-]    f_ID[12] mean secant iterations [-]
- *   f_ID[13] meniscus bonds [-]             f_ID[17] bulk triangles [-]
- *   f_ID[14] bulk bonds [-]                 f_ID[18] bulk clusters [-]
- *   f_ID[15] meniscus water [m^3]           f_ID[19] bonds in the largest cluster [-]
- *   f_ID[16] bulk water [m^3]              f_ID[20] void volume used for Sr [m^3]
- *                                          f_ID[21] neck ratio N of the last wetting [-]
- *   f_ID[22] water counted once [m^3]      f_ID[23] overlap not counted twice [m^3]
- *   f_ID[24] water on the voxels [m^3]     f_ID[25] void volume on the voxels [m^3]
- *   f_ID[26] share of bridges on their line [-]
- *   f_ID[27] passes that rebuilt the bond graph [-]
- *   f_ID[28] Sr_once: water counted once (union or voxels) / void [-]
- * Sr (f_ID[6]) is the paper's (summed bridge volumes); f_ID[22]-[25] and
- * Sr_once are computed only when an output asks for them.
+ * budget as a global vector f_ID[k] for thermo_style, fix print and
+ * fix ave/time: 28 values, listed once, with their names and units, in
+ * FixUnsatWater::kOutputs (fix_unsat_water.cpp; printed at init and in
+ * docs/fix_unsat_water.md, which a test checks against it).  f_ID[6] is Sr,
+ * the paper's (summed bridge volumes); f_ID[28] Sr_once (water counted
+ * once); f_ID[22]-[25] and Sr_once are computed only when an output asks
+ * for them.
  * Totals are exact sums (unsat_exact_sum.h): the same on any number of ranks.
  * With 'bonds N' it also keeps a local array of every wet or pending bond,
  * refreshed every N steps, for 'dump local ... f_ID[1] ... f_ID[20]'; its
@@ -59,7 +47,17 @@ class FixUnsatWater : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 28, NBOND = 20 };
+  // the global vector's entries, in order (f_ID[k] is entry k - 1)
+  enum Out {
+    BRIDGES, BRIDGE_WATER, PARTICLE_WATER, TOTAL_WATER, SUCTION, SR, DRIFT, RUPTURES, FORMED, SATURATED, PENDING,
+    EVALUATIONS, MENISCUS_BONDS, BULK_BONDS, MENISCUS_WATER, BULK_WATER, TRIANGLES, CLUSTERS, LARGEST_CLUSTER,
+    VOID_VOLUME, WET_N, WATER_ONCE, OVERLAP, VOXEL_WATER, VOXEL_VOID, LINE_SHARE, GRAPH_BUILDS, SR_ONCE, NOUT
+  };
+  enum { NBOND = 20 };
+  struct Output {
+    const char *name, *unit, *what;
+  };
+  static const Output kOutputs[NOUT];
   static const char *const kBondColumns[NBOND];
 
  private:
@@ -96,7 +94,7 @@ class FixUnsatWater : public Fix {
   double out_[NOUT];
   int bonds_every_ = 0;      // per-bond local array every this many steps (0: none)
   int bond_rows_max_ = 0;
-  bool bond_columns_told_ = false;
+  bool columns_told_ = false;
   double **bond_array_ = nullptr;
 };
 

@@ -288,6 +288,17 @@ def _crossover(recs: List[Dict[str, float]]) -> Optional[float]:
     return None
 
 
+def _panel_grid(plt, n: int, size: Tuple[float, float], **kw):
+    """A figure of n panels, three to a row (one per saturation); the flat
+    list of the n panels used (the rest of the last row hidden)."""
+    ncol = max(1, min(n, 3))
+    nrow = -(-max(n, 1) // ncol)
+    fig, ax = plt.subplots(nrow, ncol, figsize=(size[0] * ncol, size[1] * nrow), squeeze=False, **kw)
+    for a in ax.flat[n:]:
+        a.set_visible(False)
+    return fig, list(ax.flat[:max(n, 1)])
+
+
 def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str, str]]:
     import matplotlib
 
@@ -335,12 +346,14 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
                                                "vectors, over the specimen volume."))
     # stress-strain loops per saturation (Fig. 13)
     n = max(len(per_sr), 1)
-    fig, ax = plt.subplots(1, n, figsize=(5 * n, 4), squeeze=False)
-    for a, p in zip(ax[0], per_sr):
+    fig, ax = _panel_grid(plt, n, (5, 4))
+    fewest = None  # the fewest history samples any drawn cycle has
+    for a, p in zip(ax, per_sr):
         h = read_history(p["history"])
         for sq in np.unique(h[:, 1]):
             for c in np.unique(h[(h[:, 1] == sq) & (h[:, 2] > 0), 2]):
                 sel = (h[:, 1] == sq) & (h[:, 2] == c)
+                fewest = int(sel.sum()) if fewest is None else min(fewest, int(sel.sum()))
                 a.plot(100 * h[sel, 5], h[sel, 4] / 1e3, "-", lw=0.8)
         a.set_title(f"Sr {p['Sr']:.0f} %")
         a.set_xlabel("axial strain (%)")
@@ -348,7 +361,8 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     fig.tight_layout()
     fig.savefig(out / "fig_loops.png", dpi=110)
     plt.close(fig)
-    figs.append(("fig_loops.png", "Stress-strain loops of every loading cycle (paper Fig. 13)."))
+    figs.append(("fig_loops.png", "Stress-strain loops of every loading cycle (paper Fig. 13)"
+                 + (f"; each cycle drawn from at least {fewest} history samples." if fewest else ".")))
     # Mr against Sr per deviator, normalised Mr against Sr and against suction stress (Figs. 14, 15)
     fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
     for sd in sorted({r["sigma_d_kPa"] for r in mr_recs}):
@@ -373,9 +387,8 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     # displacement field by direction (Fig. 16)
     withd = [p for p in per_sr if p["displacement"]]
     if withd:
-        fig, ax = plt.subplots(1, len(withd), figsize=(4.5 * len(withd), 4.5), squeeze=False,
-                               subplot_kw={"projection": "polar"})
-        for a, p in zip(ax[0], withd):
+        fig, ax = _panel_grid(plt, len(withd), (4.5, 4.5), subplot_kw={"projection": "polar"})
+        for a, p in zip(ax, withd):
             d = p["displacement"]
             th = np.radians(d["angle_deg"])
             a.bar(th, np.asarray(d["mean_m"]) * 1e6, width=2 * np.pi / len(th), alpha=0.7)

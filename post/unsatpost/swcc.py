@@ -209,42 +209,14 @@ def van_genuchten(s: np.ndarray, alpha: float, n: float, sr_res: float, sr_sat: 
     return sr_res + (sr_sat - sr_res) * (1.0 + (alpha * np.clip(s, 0.0, None)) ** n) ** (-m)
 
 
-def _levenberg_marquardt(residual, p0: np.ndarray, max_iter: int = 200, tol: float = 1e-12) -> np.ndarray:
-    """Minimise sum(residual(p)^2) by Levenberg-Marquardt with a finite-difference Jacobian."""
-    p = np.asarray(p0, float).copy()
-    r = residual(p)
-    lam = 1e-3
-    for _ in range(max_iter):
-        J = np.empty((r.size, p.size))
-        for k in range(p.size):
-            h = 1e-7 * max(1.0, abs(p[k]))
-            dp = p.copy()
-            dp[k] += h
-            J[:, k] = (residual(dp) - r) / h
-        A = J.T @ J
-        g = J.T @ r
-        while True:
-            step = np.linalg.solve(A + lam * np.diag(np.diag(A) + 1e-15), -g)
-            r_new = residual(p + step)
-            if np.sum(r_new ** 2) < np.sum(r ** 2):
-                p, r_old, r = p + step, r, r_new
-                lam = max(lam / 10.0, 1e-12)
-                break
-            lam *= 10.0
-            if lam > 1e12:
-                return p
-        if abs(np.sum(r_old ** 2) - np.sum(r ** 2)) <= tol * max(np.sum(r_old ** 2), 1e-300):
-            break
-    return p
-
-
 def fit_van_genuchten(s_kpa: np.ndarray, sr: np.ndarray, sr_sat: float = 1.0) -> Dict[str, float]:
     """Least-squares van Genuchten fit of an SWCC (Sr as a fraction).
 
     Fits ``alpha`` [1/kPa], ``n`` [-] and ``sr_res`` [-] with ``Sr_sat``
     fixed (1 by default), parametrised as ``log alpha``, ``log(n - 1)`` and
-    ``sr_res`` so that alpha > 0 and n > 1 hold; only points with a positive
-    suction are used.
+    a logistic ``sr_res`` so that alpha > 0, n > 1 and 0 < sr_res < sr_sat
+    hold; Levenberg-Marquardt (``scipy.optimize.least_squares``); only points
+    with a positive suction are used.
 
     Returns
     -------
@@ -278,7 +250,9 @@ def fit_van_genuchten(s_kpa: np.ndarray, sr: np.ndarray, sr_sat: float = 1.0) ->
         a, n, r = unpack(p)
         return van_genuchten(s, a, n, r, sr_sat) - y
 
-    p = _levenberg_marquardt(res, p0)
+    from scipy.optimize import least_squares
+
+    p = least_squares(res, p0, method="lm", xtol=1e-12, ftol=1e-12, gtol=1e-12).x
     r = res(p)
     ss = float(np.sum((y - y.mean()) ** 2))
     alpha, n, sr_res = unpack(p)

@@ -204,11 +204,16 @@ def test_remaining_time_uses_the_rate_of_each_deck():
 
 def test_mr_run_count_matches_the_deck():
     """mr_runs against the run counts the Mr deck made in make run (measured:
-    14 runs for cond 1, sequences 6 8 10, 2 cycles; results/mr_*/done.json)."""
+    14 runs for cond 1, sequences 6 8 10, 2 cycles; results/mr_*/done.json).
+    With 5 cycles, the default, a test that runs to its end makes 23 (the
+    default's six cases reached T307's strain limit in sequence 10 and
+    ended after 20, the progress lines' estimate then being an upper
+    bound)."""
     from unsatpost.run import MainJob, mr_runs
     assert mr_runs(1, 3, 2) == 14
+    assert mr_runs(1, 3, 5) == 23
     assert mr_runs(0, 3, 5) == 1 + 1 + 18       # 3 x (0.9 + 5) = 17.7 -> 18 chunks
-    assert [c.chunks for c in MainJob().cases()][1:] == [15, 14, 14, 14]
+    assert [c.chunks for c in MainJob().cases()][1:] == [15] + [23] * 6
 
 
 def test_recorded_runs_from_done_json(tmp_path):
