@@ -77,6 +77,20 @@ def test_notebook_executes(main_job_run):
     assert "particles" in printed and "Mr" in printed
 
 
+def _running(text: str) -> bool:
+    """Whether a process runs whose command line contains ``text`` (/proc)."""
+    from pathlib import Path
+
+    for d in Path("/proc").iterdir():
+        if d.name.isdigit() and d.name != str(os.getpid()):
+            try:
+                if text.encode() in (d / "cmdline").read_bytes():
+                    return True
+            except OSError:
+                continue
+    return False
+
+
 def test_resume_after_kill(main_job_run, tiny_job_file, tmp_path):
     """Kill the job while the second Mr case runs (once it has written a
     restart file), run it again: the finished cases are skipped (their
@@ -98,6 +112,11 @@ def test_resume_after_kill(main_job_run, tiny_job_file, tmp_path):
         time.sleep(0.5)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
+    # the MPI ranks are not in the job's process group: wait until none of
+    # them runs (one still flushing its history rows into the continued
+    # run's file cut a row in two, measured)
+    while time.time() < deadline and _running(str(out)):
+        time.sleep(0.2)
     done = {c: (out / c / "done.json").stat().st_mtime for c in ("specimen", "swcc", "mr_Sr05")}
     assert not (out / "mr_Sr40" / "done.json").exists()
     p = start_main_job(out, tiny_job_file)

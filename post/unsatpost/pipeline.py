@@ -206,6 +206,22 @@ def remaining_seconds(case: Case, chunks_done: int, case_elapsed: float, later: 
     return rest
 
 
+def trim_partial_lines(case_dir: Path) -> List[Path]:
+    """Cut each text file a continued case appends to (``*.txt`` but the
+    rewritten ``screen.txt``) back to its last complete line: a run killed
+    while writing a row leaves it half-written, and the continued run's rows
+    would follow it on the same line.  Returns the files cut."""
+    cut = []
+    for f in sorted(case_dir.glob("*.txt")):
+        if f.name == "screen.txt":
+            continue
+        data = f.read_bytes()
+        if data and not data.endswith(b"\n"):
+            f.write_bytes(data[:data.rfind(b"\n") + 1])
+            cut.append(f)
+    return cut
+
+
 def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t_start: Optional[float] = None,
              estimate: Optional[Callable[[int, float], Optional[float]]] = None) -> float:
     """Run one case (continuing it from its newest restart file if it has
@@ -219,6 +235,8 @@ def run_case(lmp: Path, case: Case, out: Path, np_ranks: int, label: str = "", t
             step, phase, f = rs[-1]
             extra = {"resume": "1", "restart_file": str(f.resolve()), "rphase": str(phase)}
             print(f"  {label} {case.name}: continuing from {f.name} (step {step})", flush=True)
+            for t in trim_partial_lines(wd):
+                print(f"  {label} {case.name}: {t.name} ended in a half-written line (the kill), cut", flush=True)
         try:
             return _run_once(lmp, case, out, np_ranks, label, t_start, estimate, extra)
         except CaseFailed as exc:

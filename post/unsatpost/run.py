@@ -45,9 +45,12 @@ class MainJob:
     The defaults are the embedded small case: an 8 mm x 8 mm specimen of the
     scaled grading (about 600 particles), the paper's six saturations and
     three deviator stresses, five cycles each with Mr read at the fifth (the
-    paper's Sec. 4), short pulses (``ts`` = 0.01: t_load 1 ms, so the
-    inertial number is reported, ~3e-2: a demonstration, not a quasi-static
-    measurement -- ``make study`` is the paper-scale one).
+    paper's Sec. 4), pulses at ``ts`` = 0.04 (t_load 4 ms, where sequence
+    8's Mr agrees with twice and four times slower pulses within 1 %,
+    docs/rig.md Sec. 9) with a 0.4 s rest (T307's is 0.9 s; before the time
+    scale), history every 10 steps.  The inertial number is reported (up to
+    1e-2: not quasi-static by that criterion).  ``make study`` is the
+    paper-scale case.
     """
 
     D: float = 8e-3                 # specimen diameter [m]
@@ -58,9 +61,10 @@ class MainJob:
     seqs: str = "6 8 10"            # T307 sequences (13.8, 41.4, 68.9 kPa deviator)
     cycles: int = 5                 # cycles per sequence (the paper's five; Mr at the fifth)
     cond: int = 1                   # conditioning cycles
-    ts: float = 0.01                # time scale of the T307 pulse (t_load = 0.1 ts) [-]
+    ts: float = 0.04                # time scale of the T307 pulse (t_load = 0.1 ts): Mr converged (docs/rig.md Sec. 9) [-]
+    t_rest: float = 0.4             # rest after each pulse, before the time scale (T307: 0.9) [s]
     P: float = 27.6e3               # confining pressure [Pa]
-    hist: int = 10                  # history every this many steps (about 55 points per 1 ms pulse)
+    hist: int = 10                  # history every this many steps (about 220 points per 4 ms pulse)
     restart_every: int = 1          # Mr cases: a restart file every this many cycle periods (0: none)
     extra: Dict[str, Dict[str, str]] = field(default_factory=dict)  # per-case extra -var values
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case
@@ -100,7 +104,7 @@ class MainJob:
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
                         "overlap": "64", "bonds": "1"}, chunks=15))  # run 0 + one per N (14)
         nseq = len(self.seqs.split())
-        t_rest = float(self.mr_extra.get("t_rest", 0.9))        # the deck's defaults, before the time scale [s]
+        t_rest = float(self.mr_extra.get("t_rest", self.t_rest))  # before the time scale [s]
         hold = float(self.mr_extra.get("hold", t_rest)) / (0.1 + t_rest)  # in cycle periods
         for sr in self.saturations:
             cs.append(Case(mr_case_name(sr), inputs / "mr_test.in",
@@ -108,7 +112,7 @@ class MainJob:
                             "seqs": self.seqs, "cycles": str(self.cycles), "cond": str(self.cond),
                             "ts": f"{self.ts:g}", "P": f"{self.P:g}", "hist": str(self.hist),
                             "t_ramp": f"{0.5 * self.ts:g}", "restart_every": str(self.restart_every),
-                            "contact": self.contact},
+                            "contact": self.contact, "t_rest": f"{t_rest:g}"},
                            chunks=mr_runs(self.cond, nseq, self.cycles, hold), done_text="MR_TEST_",
                            restarts=self.restart_every > 0))
         for c in cs:
@@ -205,7 +209,8 @@ def study_job() -> MainJob:
     docs/rig.md Sec. 8.  Hours per case on a workstation: meant for a
     cluster (``make study SLURM=1``)."""
     return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30, prep_scale=3.0,
-                   saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, hist=200,
+                   saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, t_rest=0.9,
+                   hist=200,
                    extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5", "e_step": "0.02"}, "swcc": {"range": "1.3"}},
                    mr_extra={"range": "1.3", "Nmax": "0.98"})
 

@@ -343,3 +343,27 @@ def test_run_case_drops_only_an_unreadable_restart(tmp_path):
     with pytest.raises(CaseFailed, match="include command within an if"):
         run_case(lmp, case, tmp_path, 1)
     assert sorted(p.name for p in rdir.iterdir()) == ["mr.2.100"]
+
+
+def test_continued_case_cuts_a_half_written_row(tmp_path):
+    """A kill in the middle of a history row leaves the file without its
+    last newline; before the case continues (run_case, from a restart
+    file) that half row is cut, so that the continued run's rows start on a
+    line of their own and read_history reads the file (measured: the tiny
+    job killed during its second Mr case left 10 of a row's 15 values)."""
+    from unsatpost.mr import HISTORY_COLUMNS, read_history
+    from unsatpost.pipeline import Case, run_case
+
+    wd = tmp_path / "mr_Sr40"
+    (wd / "restart").mkdir(parents=True)
+    (wd / "restart" / "mr.2.100").write_text("restart")
+    row = " ".join(["1"] * len(HISTORY_COLUMNS))
+    (wd / "history.txt").write_text(f"# {' '.join(HISTORY_COLUMNS)}\n0 {row[2:]}\n2 1 1 1 1 1 1 1 1 1")  # half a row
+    (wd / "cycles.txt").write_text("# seq cycle\n6 1\n")  # complete: untouched
+    lmp = _stand_in_lmp(tmp_path / "lmp", {"mr.2.100": ["Reading restart file ...\n"]})
+    run_case(lmp, Case("mr_Sr40", Path("mr_test.in"), {}, restarts=True), tmp_path, 1)
+    assert (wd / "history.txt").read_text().endswith(f"0 {row[2:]}\n")
+    assert (wd / "cycles.txt").read_text() == "# seq cycle\n6 1\n"
+    with open(wd / "history.txt", "a") as fh:  # the continued run's title and rows
+        fh.write(f"# {' '.join(HISTORY_COLUMNS)}\n1 {row[2:]}\n")
+    assert read_history(wd / "history.txt")[:, 0].tolist() == [0.0, 1.0]
