@@ -370,7 +370,8 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
         lab = f"deviator {sd:g} kPa"
         ax[0].plot([r["Sr"] for r in grp], [r["Mr_MPa"] for r in grp], "o-", label=lab)
         ax[1].plot([r["Sr"] for r in grp], [r.get("Mr_normalised", 0) for r in grp], "o-", label=lab)
-        ax[2].plot([r["p_s_kPa"] for r in grp], [r["Mr_MPa"] for r in grp], "o-", label=lab)
+        by_ps = sorted(grp, key=lambda r: r["p_s_kPa"])  # a curve along its own axis
+        ax[2].plot([r["p_s_kPa"] for r in by_ps], [r["Mr_MPa"] for r in by_ps], "o-", label=lab)
     ax[0].set_xlabel("Sr (%)")
     ax[0].set_ylabel("Mr (MPa)")
     ax[1].set_xlabel("Sr (%)")
