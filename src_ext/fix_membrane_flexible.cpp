@@ -210,8 +210,7 @@ void FixMembraneFlexible::build() {
     char m[256];
     snprintf(m, sizeof m, "%s: %d balls (%d rings x %d) of diameter %g m, tags %d..%d\n", kStyle, n, grid_.nz,
              grid_.nt, d_, tag0_ + 1, tag0_ + n);
-    if (screen) fputs(m, screen);
-    if (logfile) fputs(m, logfile);
+    unsat::tell(screen, logfile, m);
   }
 }
 

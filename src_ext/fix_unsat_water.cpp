@@ -212,19 +212,17 @@ void FixUnsatWater::init() {
   unsat::WaterState *s = state();
   if (!s)
     error->all(FLERR, "fix unsat/water requires 'pair_style gran ... cohesion capillary/unsat' to be defined");
-  if (comm->me == 0 && !columns_told_) {  // the global vector's entries, once
-    std::string m = "fix unsat/water: outputs f_" + std::string(id) + "[k], k =";
+  if (comm->me == 0 && !columns_told_) {  // the global vector's entries and the local array's columns, once
+    const std::string f = "fix unsat/water: ";
+    std::string m = f + "outputs f_" + id + "[k], k =";
     for (int c = 0; c < NOUT; ++c) m += " " + std::to_string(c + 1) + ":" + kOutputs[c].name + "[" + kOutputs[c].unit + "]";
     m += "\n";
-    if (screen) fputs(m.c_str(), screen);
-    if (logfile) fputs(m.c_str(), logfile);
-  }
-  if (bonds_every_ > 0 && comm->me == 0 && !columns_told_) {  // the local array's columns, once
-    std::string m = "fix unsat/water: per-bond output f_" + std::string(id) + "[k], k =";
-    for (int c = 0; c < NBOND; ++c) m += " " + std::to_string(c + 1) + ":" + kBondColumns[c];
-    m += "\n";
-    if (screen) fputs(m.c_str(), screen);
-    if (logfile) fputs(m.c_str(), logfile);
+    if (bonds_every_ > 0) {
+      m += f + "per-bond output f_" + id + "[k], k =";
+      for (int c = 0; c < NBOND; ++c) m += " " + std::to_string(c + 1) + ":" + kBondColumns[c];
+      m += "\n";
+    }
+    unsat::tell(screen, logfile, m.c_str());
   }
   columns_told_ = true;
   if (wet_ && !wet_posted_) {
@@ -345,41 +343,39 @@ void FixUnsatWater::compute_clusters() {
   }
 }
 
-/* Void volume: the given one, or (auto) the box volume minus the exact
-   volume of the group's spheres. */
+/* Void volume [m^3]: the given one; (auto) the box volume minus the exact
+   volume of the group's spheres; or (sr_region) the region's volume less
+   the exact volume of the group's spheres inside it (cut spheres by their
+   share, unsat_region_volume.h). */
 double FixUnsatWater::void_volume() {
-  if (!void_auto_) return void_volume_;
+  const bool region = region_.kind != unsat::SrRegion::NONE;
+  if (!region && !void_auto_) return void_volume_;
   unsat::ExactSum solids;
-  const double *r = atom->radius;
-  for (int i = 0; i < atom->nlocal; ++i)
-    if (atom->mask[i] & groupbit) solids.add(4.0 / 3.0 * unsat::kPi * r[i] * r[i] * r[i]);
-  unsat::sum_exact({&solids}, world);
-  return domain->xprd * domain->yprd * domain->zprd - solids.value();
-}
-
-/* Sr of the specimen region: water of the particles whose centres are in
-   it (their films and half of each of their bridges: summed, or counted once
-   with 'once') over the region's volume less the exact volume of the spheres
-   inside it (cut spheres by their share).  Returns Sr; sets vvoid. */
-double FixUnsatWater::region_saturation(double &vvoid, bool once) {
-  unsat::WaterState *s = state();
-  unsat::ExactSum water, solids;
   double **x = atom->x;
   const double *r = atom->radius;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit)
+      solids.add(region ? region_.solid(x[i], r[i]) : 4.0 / 3.0 * unsat::kPi * r[i] * r[i] * r[i]);
+  unsat::sum_exact({&solids}, world);
+  return (region ? region_.volume() : domain->xprd * domain->yprd * domain->zprd) - solids.value();
+}
+
+/* Water of the specimen region [m^3]: of the group's particles whose
+   centres are in it, their films and their shares of their bridges
+   (`share`: half of each bridge, summed -- WaterState::bridge_share -- or
+   counted once -- WaterState::union_share). */
+double FixUnsatWater::region_water(const std::vector<double> &share) {
+  unsat::ExactSum water;
+  double **x = atom->x;
   FixPropertyAtom *fw = static_cast<FixPropertyAtom *>(
       modify->find_fix_property("unsatWater", "property/atom", "scalar", 0, 0, "fix unsat/water", false));
-  const std::vector<double> &share = once ? s->union_share : s->bridge_share;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (!(atom->mask[i] & groupbit)) continue;
-    solids.add(region_.solid(x[i], r[i]));
-    if (region_.inside(x[i])) {
-      if (fw) water.add(fw->vector_atom[i]);
-      if (i < static_cast<int>(share.size())) water.add(share[i]);
-    }
+    if (!(atom->mask[i] & groupbit) || !region_.inside(x[i])) continue;
+    if (fw) water.add(fw->vector_atom[i]);
+    if (i < static_cast<int>(share.size())) water.add(share[i]);
   }
-  unsat::sum_exact({&water, &solids}, world);
-  vvoid = region_.volume() - solids.value();
-  return vvoid > 0.0 ? water.value() / vvoid : 0.0;
+  unsat::sum_exact({&water}, world);
+  return water.value();
 }
 
 void FixUnsatWater::setup(int) {
@@ -396,8 +392,7 @@ void FixUnsatWater::setup(int) {
                "fix unsat/water: wetted to Sr %.6f (target %.6f) at neck ratio N = %.8f, %d passes; "
                "water counted once: Sr_once %.6f\n",
                wetted_sr_, target_sr_, wetted_n_, target_iterations_, out_[SR_ONCE]);
-      if (screen) fputs(msg, screen);
-      if (logfile) fputs(msg, logfile);
+      unsat::tell(screen, logfile, msg);
     }
   }
   if (!have_w0_) {  // the wetting reference: the drift is zero now
@@ -436,17 +431,16 @@ void FixUnsatWater::gather() {
                     s->pass.n_solves,  s->pass.n_iterations, s->pass.n_meniscus, s->pass.n_bulk,      s->pass.n_line};
   double glob[10];
   MPI_Allreduce(loc, glob, 10, MPI_DOUBLE, MPI_SUM, world);
-  double vvoid = 0.0, sr = 0.0;
-  if (region_.kind != unsat::SrRegion::NONE) sr = region_saturation(vvoid, false);
-  else vvoid = void_volume();
-  const double Vb = vb.value(), W = tot.value();
+  const bool region = region_.kind != unsat::SrRegion::NONE;
+  const double vvoid = void_volume(), Vb = vb.value(), W = tot.value();
   out_[BRIDGES] = glob[0];
   out_[BRIDGE_WATER] = Vb;
   out_[PARTICLE_WATER] = vp.value();
   out_[TOTAL_WATER] = W;
   out_[SUCTION] = Vb > 0.0 ? vs.value() / Vb : 0.0;
   // Sr, the paper's (Sec. 2.2, Eq. 2): the summed water of the bridges and films over the void volume
-  out_[SR] = region_.kind != unsat::SrRegion::NONE ? sr : (vvoid > 0.0 ? W / vvoid : 0.0);
+  const double w_sr = region ? region_water(s->bridge_share) : W;
+  out_[SR] = vvoid > 0.0 ? w_sr / vvoid : 0.0;
   out_[DRIFT] = (have_w0_ && w0_ > 0.0) ? (W - w0_) / w0_ : 0.0;
   out_[RUPTURES] = glob[1];
   out_[FORMED] = glob[2];
@@ -483,7 +477,7 @@ void FixUnsatWater::gather_once() {
   if (once_step_ == update->ntimestep) return;
   unsat::WaterState *s = state();
   unsat::ExactSum once;  // films + bridges counted once
-  once.add(out_[PARTICLE_WATER]);     // films (an exact sum already)
+  once.add(out_[PARTICLE_WATER]);  // films (the rounded exact sum: the same on any number of ranks)
   if (overlap_samples_ > 0 && s->compute_union) {
     s->compute_union(overlap_samples_);
     unsat::ExactSum ub = s->union_bridge;
@@ -494,10 +488,8 @@ void FixUnsatWater::gather_once() {
   }
   const double Wonce = once.value(), vvoid = out_[VOID_VOLUME];
   double sr_once = vvoid > 0.0 ? Wonce / vvoid : 0.0, vox_water = 0.0, vox_void = 0.0;
-  if (region_.kind != unsat::SrRegion::NONE) {
-    double vv = 0.0;
-    sr_once = overlap_samples_ > 0 ? region_saturation(vv, true) : out_[SR];
-  }
+  if (region_.kind != unsat::SrRegion::NONE)  // the region's own water, counted once (union count) or summed
+    sr_once = overlap_samples_ > 0 ? (vvoid > 0.0 ? region_water(s->union_share) / vvoid : 0.0) : out_[SR];
   if (voxel_h_ > 0.0) {  // Sr on voxels (never above 1): wet / void voxel counts, exact integer sums
     int64_t c[3] = {0, 0, 0}, cg[3];
     if (s->compute_voxels) s->compute_voxels(region_, voxel_h_, c);

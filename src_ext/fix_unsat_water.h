@@ -66,7 +66,7 @@ class FixUnsatWater : public Fix {
   void gather_once();
   void compute_clusters();
   double void_volume();
-  double region_saturation(double &vvoid, bool once);
+  double region_water(const std::vector<double> &share);
   void wet_to_target();
   void fill_bonds();
   double wet_at(double N);

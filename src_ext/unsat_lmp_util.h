@@ -1,7 +1,8 @@
 /* LIGGGHTS-Unsat -- small LIGGGHTS-side helpers shared by the project's fixes:
- * keyword parsing that stops with error->all naming the keyword and what was
- * expected, exact (rank-independent) sums over MPI ranks, and a fix base
- * that counts reneighbourings (for caches of local indices).
+ * messages for the screen and the log, keyword parsing that stops with
+ * error->all naming the keyword and what was expected, exact
+ * (rank-independent) sums over MPI ranks, and a fix base that counts
+ * reneighbourings (for caches of local indices).
  * GPL-2.0-or-later.
  */
 #ifndef LIGGGHTS_UNSAT_LMP_UTIL_H
@@ -22,6 +23,12 @@
 #include "unsat_exact_sum.h"
 
 namespace unsat {
+
+/** A message for the screen and the log file (rank 0 calls it; either may be NULL). */
+inline void tell(FILE *screen, FILE *logfile, const char *msg) {
+  if (screen) fputs(msg, screen);
+  if (logfile) fputs(msg, logfile);
+}
 
 /** Keyword reader for "fix ID group STYLE key value ..." argument lists. */
 class Args {

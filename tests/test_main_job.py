@@ -15,6 +15,7 @@ import json
 import os
 import signal
 import time
+from pathlib import Path
 
 import pytest
 
@@ -79,8 +80,6 @@ def test_notebook_executes(main_job_run):
 
 def _running(text: str) -> bool:
     """Whether a process runs whose command line contains ``text`` (/proc)."""
-    from pathlib import Path
-
     for d in Path("/proc").iterdir():
         if d.name.isdigit() and d.name != str(os.getpid()):
             try:

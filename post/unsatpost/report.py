@@ -289,14 +289,14 @@ def _crossover(recs: List[Dict[str, float]]) -> Optional[float]:
 
 
 def _panel_grid(plt, n: int, size: Tuple[float, float], **kw):
-    """A figure of n panels, three to a row (one per saturation); the flat
-    list of the n panels used (the rest of the last row hidden)."""
-    ncol = max(1, min(n, 3))
-    nrow = -(-max(n, 1) // ncol)
+    """A figure of n >= 1 panels, three to a row (one per saturation); the
+    flat list of the n panels (the rest of the last row hidden)."""
+    ncol = min(n, 3)
+    nrow = -(-n // ncol)
     fig, ax = plt.subplots(nrow, ncol, figsize=(size[0] * ncol, size[1] * nrow), squeeze=False, **kw)
     for a in ax.flat[n:]:
         a.set_visible(False)
-    return fig, list(ax.flat[:max(n, 1)])
+    return fig, list(ax.flat[:n])
 
 
 def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str, str]]:
@@ -317,7 +317,7 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     ax[0].set_ylabel("Sr (%)")
     ax[0].legend()
     vg = ch.get("van_genuchten")
-    draw_swcc(ax[1], series, vg, (ch.get("air_entry_and_residual") or {}) if vg else None)
+    draw_swcc(ax[1], series, vg, ch.get("air_entry_and_residual"))
     ax[2].plot(Sr, 100 * series.meniscus_fraction, "o-", label="meniscus water")
     ax[2].plot(Sr, 100 * series.bulk_fraction, "s-", label="bulk water")
     ax[2].set_xlabel("Sr (%)")
@@ -447,7 +447,7 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
     L.append("| N | Sr (%) | Sr_once (%) | suction (kPa) | meniscus | bulk |")
     L.append("|---|---|---|---|---|---|")
     for r in s["swcc"]:
-        L.append(f"| {r['N']:.3g} | {r['Sr']:.3g}{' *' if r.get('outside_range') else ''} | {r['Sr_once']:.3g} | "
+        L.append(f"| {r['N']:.3g} | {r['Sr']:.3g}{' *' if r['outside_range'] else ''} | {r['Sr_once']:.3g} | "
                  f"{r['suction_kPa']:.4g} | {r['meniscus_fraction']:.3f} | {r['bulk_fraction']:.3f} |")
     L.append("")
     L.append("## Resilient modulus")
@@ -455,8 +455,8 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
     L.append("| Sr (%) | Sr_once (%) | confining (kPa) | deviator (kPa) | cycle | Mr (MPa) | p_s (kPa) |")
     L.append("|---|---|---|---|---|---|---|")
     for r in s["mr"]:
-        flag = " *" if outside_pendular(float(r["Sr"]), float(r.get("Sr_once", 0.0))) else ""
-        L.append(f"| {r['Sr']:.1f}{flag} | {r.get('Sr_once', float('nan')):.1f} | {r['sigma_c_kPa']:g} | "
+        flag = " *" if outside_pendular(float(r["Sr"]), float(r["Sr_once"])) else ""
+        L.append(f"| {r['Sr']:.1f}{flag} | {r['Sr_once']:.1f} | {r['sigma_c_kPa']:g} | "
                  f"{r['sigma_d_kPa']:g} | {r['cycle']} | {r['Mr_MPa']:.3f} | "
                  f"{r.get('p_s_kPa', float('nan')):.3g} |")
     L.append("")
@@ -471,8 +471,8 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         L.append(f"| {r['sigma_d_kPa']:g} | {r['Mr_max_MPa']:.3f} | {r['Mr_min_MPa']:.3f} |")
     L.append("")
     for c in s.get("mr_cases", []):
-        L.append(f"- {c['case']}: Sr {c['Sr']:.1f} % (Sr_once {c.get('Sr_once', float('nan')):.1f} %"
-                 f"{'; outside the pendular range' if c.get('outside_range') else ''}), "
+        L.append(f"- {c['case']}: Sr {c['Sr']:.1f} % (Sr_once {c['Sr_once']:.1f} %"
+                 f"{'; outside the pendular range' if c['outside_range'] else ''}), "
                  f"largest inertial number {c['inertial_number_max']:.2g}"
                  f"{' (quasi-static: below 1e-3)' if c['inertial_number_max'] < 1e-3 else ' (above 1e-3: not quasi-static; longer pulses, ts, are needed for a measurement)'}"
                  f"{', stopped by the T307 permanent-strain limit' if c['terminated'] else ''}.")

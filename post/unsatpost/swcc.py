@@ -314,9 +314,9 @@ def swcc_characteristics(series: Series) -> Dict[str, object]:
     s_kpa = series["suction_Pa"] / 1000.0
     sr = series["Sr"]
     # the SWCC is the branch on which suction falls as Sr rises: from the
-    # largest suction of the series on (at the smallest N, bridges on
-    # touching, slightly overlapping grains have a mean suction that still
-    # rises with N -- and is negative for the very smallest -- docs/model.md)
+    # largest suction of the series on (a series whose smallest N still
+    # gives a rising suction starts its branch later; docs/model.md Sec. 5,
+    # "Negative suctions")
     order = np.argsort(sr)
     start = int(np.argmax(s_kpa[order]))
     branch = order[start:]
