@@ -19,19 +19,32 @@ CXX          ?= g++
 CXXFLAGS     ?= -O2 -g
 CXXSTD       := -std=c++17
 WARN         := -Wall
-LMP_CPPFLAGS := -Isrc_ext -isystem $(GEN) -isystem $(LIGGGHTS_INC)
+# src_ext/kernel/: pure C++ (no LIGGGHTS, no MPI) -- compiled alone by the
+# kernel check, the kernel tests and unsat-bridge with only its own folder on
+# the include path; src_ext/liggghts/: the LIGGGHTS styles (adapters that call
+# the kernels); src_ext/programs/: the executables' mains
+KERNEL_CPPFLAGS := -Isrc_ext/kernel
+LMP_CPPFLAGS := -Isrc_ext/liggghts $(KERNEL_CPPFLAGS) -isystem $(GEN) -isystem $(LIGGGHTS_INC)
+KERNEL_H := $(wildcard src_ext/kernel/*.h)
 
 export OMPI_ALLOW_RUN_AS_ROOT := 1
 export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
 
-LMP_SRC  := src_ext/main_unsat.cpp src_ext/unsat_register.cpp src_ext/fix_unsat_water.cpp src_ext/fix_unsat_bonds.cpp \
-            src_ext/fix_membrane_flexible.cpp src_ext/fix_servo_haversine.cpp src_ext/fix_damping_local.cpp
+LMP_SRC  := src_ext/programs/main_unsat.cpp $(wildcard src_ext/liggghts/*.cpp)
 LMP_OBJ  := $(patsubst src_ext/%.cpp,$(OBJ)/%.o,$(LMP_SRC))
 KTEST_SRC := $(wildcard tests/kernel/*.cpp)
 
 .PHONY: all deps venv test test-kernel test-python run study bench specimens clean distclean
 
-all: $(BUILD)/lmp_unsat $(BUILD)/unsat-bridge
+all: $(BUILD)/.kernel-check $(BUILD)/lmp_unsat $(BUILD)/unsat-bridge
+
+# every kernel header compiles on its own without LIGGGHTS' or MPI's headers
+$(BUILD)/.kernel-check: $(KERNEL_H) | $(BUILD)/.deps-apt
+	@for h in $(KERNEL_H); do \
+	  echo "#include \"$$(basename $$h)\"" | $(CXX) $(CXXSTD) $(WARN) $(KERNEL_CPPFLAGS) -fsyntax-only -x c++ - \
+	    || { echo "$$h does not compile without LIGGGHTS (src_ext/kernel/ must not include it)"; exit 1; }; \
+	done
+	@touch $@
 
 deps: $(BUILD)/.deps-apt
 
@@ -44,22 +57,22 @@ venv: $(BUILD)/.deps-apt
 	@tools/ensure-venv.sh $(VENV)
 
 # style_*.h headers, as LIGGGHTS' Make.sh would generate them
-$(GEN)/.stamp: tools/gen_styles.sh $(wildcard src_ext/*.h) | $(BUILD)/.deps-apt
-	tools/gen_styles.sh $(LIGGGHTS_INC) src_ext $(GEN)
+$(GEN)/.stamp: tools/gen_styles.sh $(wildcard src_ext/liggghts/*.h) | $(BUILD)/.deps-apt
+	tools/gen_styles.sh $(LIGGGHTS_INC) src_ext/liggghts $(GEN)
 	@touch $@
 
 $(OBJ)/%.o: src_ext/%.cpp $(GEN)/.stamp
-	@mkdir -p $(OBJ)
+	@mkdir -p $(dir $@)
 	$(MPICXX) $(CXXSTD) $(CXXFLAGS) $(WARN) $(LMP_CPPFLAGS) -MMD -MP -c $< -o $@
 
 $(BUILD)/lmp_unsat: $(LMP_OBJ)
 	$(MPICXX) $(CXXFLAGS) -o $@ $^ -lliggghts
 
-$(BUILD)/unsat-bridge: src_ext/unsat_bridge_cli.cpp src_ext/unsat_bridge.h | $(BUILD)/.deps-apt
-	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra -Isrc_ext -o $@ $<
+$(BUILD)/unsat-bridge: src_ext/programs/unsat_bridge_cli.cpp $(KERNEL_H) | $(BUILD)/.deps-apt
+	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra $(KERNEL_CPPFLAGS) -o $@ $<
 
-$(BUILD)/test_kernel: $(KTEST_SRC) $(wildcard src_ext/unsat_*.h) | $(BUILD)/.deps-apt
-	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra -Isrc_ext -o $@ $(KTEST_SRC) -lgtest -lgtest_main -pthread
+$(BUILD)/test_kernel: $(KTEST_SRC) $(KERNEL_H) | $(BUILD)/.deps-apt
+	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra $(KERNEL_CPPFLAGS) -o $@ $(KTEST_SRC) -lgtest -lgtest_main -pthread
 
 test-kernel: $(BUILD)/test_kernel
 	$(BUILD)/test_kernel
@@ -73,20 +86,20 @@ test: all venv $(BUILD)/test_kernel
 	$(VENV)/bin/python -m pytest tests --durations=25
 
 run: all venv
-	$(VENV)/bin/unsatpost run --np $(NP) --out results
+	$(VENV)/bin/unsatpost run --np $(NP) --out results --lmp $(BUILD)/lmp_unsat
 
 # the paper-scale study (hours per case: a cluster job); SLURM=1 writes a Slurm job array instead
 SLURM ?= 0
 study: all venv
-	$(VENV)/bin/unsatpost study --np $(NP) --out study $(if $(filter 1,$(SLURM)),--slurm,)
+	$(VENV)/bin/unsatpost study --np $(NP) --out study --lmp $(BUILD)/lmp_unsat $(if $(filter 1,$(SLURM)),--slurm,)
 
 # benchmarks (not tests): bench/results/bench.{csv,md,json,png}; BENCH_ARGS=--quick for a smoke run
 bench: all venv $(BUILD)/kernel_floor specimens
 	$(VENV)/bin/python bench/run_bench.py --np $(NP) $(BENCH_ARGS)
 
 # the kernel's own cost per bridge (the floor of any implementation; docs/performance.md)
-$(BUILD)/kernel_floor: bench/kernel_floor.cpp $(wildcard src_ext/unsat_*.h) | $(BUILD)/.deps-apt
-	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra -Isrc_ext -o $@ $<
+$(BUILD)/kernel_floor: bench/kernel_floor.cpp $(KERNEL_H) | $(BUILD)/.deps-apt
+	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra $(KERNEL_CPPFLAGS) -o $@ $<
 
 # shipped specimens, unpacked for the decks (inputs/specimens/; docs/rig.md Sec. 8):
 #   mpirun -np 2 build/lmp_unsat -in inputs/mr_test.in -var specimen build/specimens/paper_gap_20k.data ...
@@ -104,4 +117,4 @@ clean:
 distclean: clean
 	rm -rf $(VENV) results
 
--include $(wildcard $(OBJ)/*.d)
+-include $(wildcard $(OBJ)/*/*.d)

@@ -1,6 +1,6 @@
 /* LIGGGHTS-Unsat -- the floor of the water model's cost per bridge (issue 6).
  *
- * Times the pure kernel (src_ext/unsat_bridge.h, unsat_water_network.h), no
+ * Times the pure kernel (src_ext/kernel/unsat_bridge.h, unsat_water_network.h), no
  * LIGGGHTS: whatever program computes these bridges -- inside LIGGGHTS'
  * neighbour lists or outside them -- does at least this work for each bridge
  * in each time step.  Together with the plain-Hertz step measured by

@@ -57,6 +57,7 @@ from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
 from unsatpost.pipeline import deck_variables
+from unsatpost.progress import RunProgress
 
 ROOT = Path(__file__).resolve().parents[1]
 LMP = ROOT / "build" / "lmp_unsat"
@@ -86,15 +87,24 @@ def mpirun(np_ranks: int) -> List[str]:
 
 
 def lmp(deck: Path, np_ranks: int, variables: Dict[str, str], wd: Path) -> str:
-    """Run one deck; returns its screen output (raises with the tail on failure)."""
+    """Run one deck; returns its screen output (raises with the tail on
+    failure).  A run longer than a minute shows a progress line (steps,
+    steps per second) every minute."""
     wd.mkdir(parents=True, exist_ok=True)
     cmd = mpirun(np_ranks) + [str(LMP), "-in", str(deck), "-log", "none"]
     for k, v in deck_variables(deck, variables).items():
         cmd += ["-var", k, v]
-    p = subprocess.run(cmd, cwd=wd, env=env(), capture_output=True, text=True)
+    prog = RunProgress(f"    {deck.name} in {wd.name}", every=60.0)
+    out: List[str] = []
+    with subprocess.Popen(cmd, cwd=wd, env=env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                          errors="replace") as p:
+        assert p.stdout is not None
+        for line in p.stdout:
+            out.append(line)
+            prog.feed(line)
     if p.returncode != 0:
-        raise RuntimeError(f"{' '.join(cmd)} failed:\n" + "\n".join((p.stdout + p.stderr).splitlines()[-20:]))
-    return p.stdout
+        raise RuntimeError(f"{' '.join(cmd)} failed:\n" + "".join(out[-20:]))
+    return "".join(out)
 
 
 def packing(n: int, np_ranks: int) -> Path:

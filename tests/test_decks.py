@@ -21,7 +21,8 @@ import pytest
 
 from conftest import INPUTS, read_specimen_atoms, run_lmp
 from unsatpost.grading import read_grading
-from unsatpost.readers import read_dump_custom
+from unsatpost.mr import cycle_loops, read_cycles, read_history
+from unsatpost.readers import read_dump_custom, read_titled
 
 D, H, RHO = 8e-3, 8e-3, 2690.0
 
@@ -40,8 +41,8 @@ def test_specimen_preparation(tiny_specimen):
     assert s["e"] == pytest.approx(e, rel=1e-6)
     # seating and vibration compact the loose state
     assert s["e_max"] > s["e"] + 0.02
-    c = np.loadtxt(tiny_specimen / "compaction.txt", comments="#", ndmin=2)
-    assert list(c[:, 0]) == [0, 1, 2, 3] and np.all((c[:, 1] > 0.3) & (c[:, 1] < s["e_max"] + 0.05))
+    c = compaction(tiny_specimen)
+    assert list(c["cycle"]) == [0, 1, 2, 3] and np.all((c["void_ratio"] > 0.3) & (c["void_ratio"] < s["e_max"] + 0.05))
     assert (tiny_specimen / "specimen.data").is_file() and (tiny_specimen / "specimen.restart").is_file()
 
 
@@ -91,8 +92,9 @@ def test_specimen_to_a_target_void_ratio(tiny_specimen, tmp_path):
     assert s["e_target"] == pytest.approx(target, rel=1e-12)
     assert s["stopped_by"] == 1 and s["e_max"] == pytest.approx(first["e_max"], rel=1e-9)
     assert target - 0.05 < s["e"] <= target
-    c = np.loadtxt(tmp_path / "compaction.txt", comments="#", ndmin=2)
-    assert c[-1, 1] <= target and np.all(c[:-1, 1] > target) and c[-1, 0] == s["vibration_cycles"]
+    c = compaction(tmp_path)
+    e = c["void_ratio"]
+    assert e[-1] <= target and np.all(e[:-1] > target) and c["cycle"][-1] == s["vibration_cycles"]
 
 
 def test_specimen_target_read_during_the_cycle(tiny_specimen, tmp_path):
@@ -123,8 +125,8 @@ def test_specimen_target_read_during_the_cycle(tiny_specimen, tmp_path):
     s = json.loads((tmp_path / "specimen.json").read_text())
     assert s["stopped_by"] == 1 and s["vibration_cycles"] == 1
     assert target - 0.01 < s["e"] <= target
-    c = np.loadtxt(tmp_path / "compaction.txt", comments="#", ndmin=2)
-    assert c[-1, 0] == 1 and c[-1, 1] == pytest.approx(hit, rel=1e-9)
+    c = compaction(tmp_path)
+    assert c["cycle"][-1] == 1 and c["void_ratio"][-1] == pytest.approx(hit, rel=1e-9)
 
 
 def test_specimen_bad_e_step(tmp_path, built):
@@ -153,24 +155,29 @@ def mr_run(tiny_specimen, tmp_path_factory):
     return wd, proc.stdout
 
 
-# cycles.txt columns
-SEQ, CYC, QMAX, QMIN, EMAX, EPERM, MR, PEAK_ERR, RMS_ERR, INERTIAL, PERM_TOTAL = 0, 1, 3, 4, 5, 6, 8, 9, 10, 11, 13
+def compaction(wd):
+    """prepare_specimen.in's compaction.txt, by its title's names."""
+    return read_titled(wd / "compaction.txt", ["cycle", "void_ratio"])[0]
+
+
+def sequence(c, seq):
+    """The rows of cycle table ``c`` of sequence ``seq``, as a dict of columns."""
+    sel = c["seq"] == seq
+    return {n: c[n][sel] for n in c.columns}
 
 
 def test_mr_deck(mr_run):
     wd, stdout = mr_run
     assert (wd / "final.dump").is_file()
-    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
-    s6 = c[c[:, SEQ] == 6]
-    assert list(s6[:, CYC]) == [1, 2, 3]
-    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
-    # time seq cycle q_target q strain carried eps_v Sr suction inertial
-    for row in s6:
-        sel = (h[:, 1] == 6) & (h[:, 2] == row[CYC])
-        q, eps = h[sel, 4], h[sel, 5]
+    s6 = sequence(read_cycles(wd / "cycles.txt"), 6)
+    assert list(s6["cycle"]) == [1, 2, 3]
+    loops = {(s, c): (eps, q) for s, c, eps, q in cycle_loops(read_history(wd / "history.txt"))}
+    for cyc, mr in zip(s6["cycle"], s6["Mr_Pa"]):
+        eps, q = loops[(6, cyc)]
         mr_hist = (q.max() - q.min()) / (eps.max() - eps[-1])
-        assert row[MR] == pytest.approx(mr_hist, rel=0.03)  # Mr of the fix = the history's (sampled every 20 steps)
-    assert h[h[:, 2] > 0, 4].min() > 0  # the platen never loses contact
+        assert mr == pytest.approx(mr_hist, rel=0.03)  # Mr of the fix = the history's (sampled every 20 steps)
+    h = read_history(wd / "history.txt")
+    assert h["q_Pa"][h["cycle"] > 0].min() > 0  # the platen never loses contact
     # no grain got through the membrane, even in the yielding cycles (the
     # link stop): each specimen centre is nearer the axis than the nearest ball
     a = read_dump_custom(wd / "final.dump")[-1][1]
@@ -181,8 +188,9 @@ def test_mr_deck(mr_run):
     assert np.all(r[spec] < r[mem][nearest])
     # rest phases: the membrane holds the confining stress (27.6 kPa) within
     # 5 % (membrane tension T/R and D/d = 11 here)
-    rest = h[(h[:, 1] == 6) & (h[:, 2] > 0) & (h[:, 3] == h[h[:, 1] == 6, 3].min())]
-    assert np.all(np.abs(rest[:, 6] / 27.6e3 - 1) < 0.05)
+    in6 = h["seq"] == 6
+    rest = in6 & (h["cycle"] > 0) & (h["q_target_Pa"] == h["q_target_Pa"][in6].min())
+    assert np.all(np.abs(h["carried_confining_Pa"][rest] / 27.6e3 - 1) < 0.05)
 
 
 def test_servo_tracking_on_a_specimen(mr_run):
@@ -192,16 +200,14 @@ def test_servo_tracking_on_a_specimen(mr_run):
     against the T307 target, 12.42 kPa cyclic on 1.38 kPa contact); the run
     is quasi-static (inertial number below 1e-3)."""
     wd, _ = mr_run
-    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
-    s6 = c[c[:, SEQ] == 6]
-    assert np.all(np.abs(s6[1:, PEAK_ERR]) < 0.02), s6[:, PEAK_ERR]
-    assert np.all(s6[1:, RMS_ERR] < 0.05), s6[:, RMS_ERR]
-    assert np.all(s6[:, INERTIAL] < 1e-3)
+    s6 = sequence(read_cycles(wd / "cycles.txt"), 6)
+    assert np.all(np.abs(s6["peak_err"][1:]) < 0.02), s6["peak_err"]
+    assert np.all(s6["rms_err"][1:] < 0.05), s6["rms_err"]
+    assert np.all(s6["inertial_max"] < 1e-3)
     # the peak really is the T307 maximum axial stress (13.8 kPa), from the history
-    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
-    for row in s6[1:]:
-        sel = (h[:, 1] == 6) & (h[:, 2] == row[CYC])
-        assert h[sel, 4].max() == pytest.approx(13.8e3, rel=0.02)
+    for s, cyc, _, q in cycle_loops(read_history(wd / "history.txt")):
+        if s == 6 and cyc > 1:
+            assert q.max() == pytest.approx(13.8e3, rel=0.02)
 
 
 def test_t307_permanent_strain_stop(mr_run):
@@ -212,13 +218,13 @@ def test_t307_permanent_strain_stop(mr_run):
     wd, stdout = mr_run
     assert "MR_TEST_TERMINATED" in stdout and "MR_TEST_DONE" not in stdout
     assert "# terminated" in (wd / "cycles.txt").read_text()
-    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
-    over = np.nonzero(c[:, PERM_TOTAL] > MAX_STRAIN)[0]
+    c = read_cycles(wd / "cycles.txt")
+    over = np.nonzero(c["perm_total"] > MAX_STRAIN)[0]
     assert len(over) == 1 and over[0] == len(c) - 1  # the stop comes right after the first one over
     assert len(c) < 6  # sequence 8 did not run its three cycles
-    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
-    eps0 = h[h[:, 2] > 0, 5][0]  # strain at the first sample of the first cycle (every 20 steps)
-    assert c[-1, PERM_TOTAL] == pytest.approx(c[-1, EPERM] - eps0, abs=2e-5)
+    h = read_history(wd / "history.txt")
+    eps0 = h["strain"][h["cycle"] > 0][0]  # strain at the first sample of the first cycle (every 20 steps)
+    assert c["perm_total"][-1] == pytest.approx(c["strain_perm"][-1] - eps0, abs=2e-5)
 
 
 def sphere_in_cylinder(r, rho, zc, R, z0, z1, n=400):
@@ -314,14 +320,13 @@ def test_wet_mr_deck(main_job_run, case, sr):
     assert "MR_TEST_DONE" in stdout
     m = re.search(r"wetted to Sr ([0-9.eE+-]+) \(target ([0-9.eE+-]+)\)", stdout)
     assert m and abs(float(m.group(1)) - sr) < 0.005
-    h = np.loadtxt(wd / "history.txt", comments="#", ndmin=2)
-    # time seq cycle q_target q strain carried eps_v Sr suction inertial water drift ruptures formations
-    water, drift = h[:, 11], h[:, 12]
+    h = read_history(wd / "history.txt")
+    water, drift = h["total_water_m3"], h["water_drift"]
     assert water[0] > 0 and np.all(np.abs(water / water[0] - 1) < 1e-12) and np.all(np.abs(drift) < 1e-12)
     if sr < 0.1:
-        assert np.all(h[:, 9] > 0)  # suction
-    c = np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
-    assert list(c[:, SEQ]) == [6, 8] and np.all(c[:, MR] > 0)
+        assert np.all(h["suction_Pa"] > 0)
+    c = read_cycles(wd / "cycles.txt")
+    assert list(c["seq"]) == [6, 8] and np.all(c["Mr_Pa"] > 0)
 
 
 def test_swcc_series_voxel_sr(tiny_specimen, tmp_path):

@@ -49,7 +49,7 @@ def test_the_check_finds_a_missing_path(tmp_path):
     """The pattern picks a cited path out of prose and code (so the check
     above can fail)."""
     gone = "docs" + "/nowhere.md"  # (not written whole: this file is scanned too)
-    text = f"see `{gone}`, and src_ext/unsat_bond.h (the bond) or inputs/grading/*.csv."
+    text = f"see `{gone}`, and src_ext/kernel/unsat_bond.h (the bond) or inputs/grading/*.csv."
     assert [m.group(1).rstrip(".,;:)'\"`") for m in CITED.finditer(text)] == [
-        gone, "src_ext/unsat_bond.h", "inputs/grading/*.csv"]
+        gone, "src_ext/kernel/unsat_bond.h", "inputs/grading/*.csv"]
     assert not (ROOT / gone).exists()

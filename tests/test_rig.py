@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 from conftest import ROOT, run_lmp
+from unsatpost.mr import read_cycles
 from unsatpost.readers import read_dump_custom
 
 DECKS = ROOT / "tests" / "decks"
@@ -196,8 +197,14 @@ def servo_runs(tmp_path_factory, built):
 
 
 def cycles(wd: Path) -> np.ndarray:
-    # seq cycle time q_max q_min strain_max strain_perm strain_rec Mr peak_err rms_err inertial
-    return np.loadtxt(wd / "cycles.txt", comments="#", ndmin=2)
+    """The cycle file as an array, its columns those of unsatpost.mr.read_cycles
+    (picked by name from the file's title): seq cycle time_s q_max_Pa q_min_Pa
+    strain_max strain_perm strain_rec Mr_Pa peak_err rms_err inertial_max
+    peak_gain perm_total q_target_max_Pa."""
+    return read_cycles(wd / "cycles.txt").data
+
+
+SEQ, CYC, TIME, QMAX, QMIN, EMAX, EPERM, EREC, MR, PEAK_ERR, RMS_ERR = range(11)
 
 
 @pytest.mark.parametrize("np_ranks", [1, 2])
@@ -206,8 +213,8 @@ def test_servo_tracks_haversine(servo_runs, np_ranks):
     c = cycles(wd)
     assert len(c) == 3
     later = c[1:]
-    assert np.all(np.abs(later[:, 9]) < 0.02)  # peak within 2 % of target
-    assert np.all(later[:, 10] < 0.05)  # RMS error below 5 % of the cyclic stress
+    assert np.all(np.abs(later[:, PEAK_ERR]) < 0.02)  # peak within 2 % of target
+    assert np.all(later[:, RMS_ERR] < 0.05)  # RMS error below 5 % of the cyclic stress
     # independently from the history: peak and RMS error per cycle
     h = history(wd / "history1.txt")  # time cycle q_target q strain
     for k in (2, 3):
@@ -224,10 +231,10 @@ def test_servo_mr_known_stiffness(servo_runs, np_ranks):
     wd, _ = servo_runs[np_ranks]
     c = cycles(wd)
     kn, d = 1.0e4, 1.0e-3
-    assert np.all(np.abs(c[1:, 8] / (kn / d) - 1) < 0.02)  # closed form k_n / d
+    assert np.all(np.abs(c[1:, MR] / (kn / d) - 1) < 0.02)  # closed form k_n / d
     # independent slope: least squares of q against strain on each cycle's loading half
     h = history(wd / "history1.txt")
-    for k, mr in zip((2, 3), c[1:, 8]):
+    for k, mr in zip((2, 3), c[1:, MR]):
         sel = h[:, 1] == k
         t, q, e = h[sel, 0], h[sel, 3], h[sel, 4]
         load = t < t[0] + 0.5 * 0.1 * 0.05
@@ -238,7 +245,7 @@ def test_servo_mr_known_stiffness(servo_runs, np_ranks):
 @pytest.mark.parametrize("np_ranks", [2, 4])
 def test_servo_same_on_1_2_and_4_ranks(servo_runs, np_ranks):
     c1, cn = cycles(servo_runs[1][0]), cycles(servo_runs[np_ranks][0])
-    np.testing.assert_allclose(cn[:, 3:9], c1[:, 3:9], rtol=1e-6)
+    np.testing.assert_allclose(cn[:, QMAX:MR + 1], c1[:, QMAX:MR + 1], rtol=1e-6)
 
 
 def test_servo_restart_split(servo_runs, tmp_path):

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Generates the style_*.h headers that Debian's libliggghts-dev does not ship,
 # the same way LIGGGHTS' src/Make.sh does ('sh Make.sh style'): each lists the
-# headers that contain a style macro.  The project's own headers in src_ext/
+# headers that contain a style macro.  The project's own headers (src_ext/liggghts/)
 # are included too, exactly as if they had been dropped into a LIGGGHTS src/.
 # usage: gen_styles.sh LIGGGHTS_INCLUDE_DIR PROJECT_SRC_DIR OUT_DIR
 set -euo pipefail

@@ -1,16 +1,16 @@
 """One liquid bridge from Python, computed by the project's C++ kernel.
 
-This calls ``build/unsat-bridge`` (the same ``src_ext/unsat_bridge.h`` that
-the LIGGGHTS cohesion model uses); nothing here re-derives the physics.
+This calls ``unsat-bridge`` (found by :func:`unsatpost.locate.executable`; (the same ``src_ext/kernel/unsat_bridge.h`` that
+the LIGGGHTS cohesion model uses)); nothing here re-derives the physics.
 """
 from __future__ import annotations
 
 import json
-import os
-import shutil
 import subprocess
 from pathlib import Path
 from typing import Any, Dict, Optional
+
+from .locate import executable
 
 
 class BridgeError(RuntimeError):
@@ -18,25 +18,14 @@ class BridgeError(RuntimeError):
 
 
 def find_executable(name: str) -> Path:
-    """Locate a project executable: ``$UNSAT_BUILD/name``, the repository's
-    ``build/`` next to this package, or ``PATH``.
+    """Locate a project executable (:func:`unsatpost.locate.executable`).
 
     Raises
     ------
     FileNotFoundError
         With the places searched.
     """
-    candidates = []
-    if os.environ.get("UNSAT_BUILD"):
-        candidates.append(Path(os.environ["UNSAT_BUILD"]) / name)
-    candidates.append(Path(__file__).resolve().parents[2] / "build" / name)
-    for c in candidates:
-        if c.is_file() and os.access(c, os.X_OK):
-            return c
-    found = shutil.which(name)
-    if found:
-        return Path(found)
-    raise FileNotFoundError(f"{name} not found in {', '.join(map(str, candidates))} or PATH; run 'make'")
+    return executable(name)
 
 
 def bridge(r1: float, r2: float, gap: float, *, neck_ratio: Optional[float] = None,

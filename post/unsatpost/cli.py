@@ -18,18 +18,21 @@ def main(argv: Optional[List[str]] = None) -> int:
     r = sub.add_parser("run", help="the main job: run the default case and post-process it")
     r.add_argument("--np", type=int, default=2, help="MPI ranks (default 2)")
     r.add_argument("--out", type=Path, default=Path("results"), help="output directory")
-    r.add_argument("--lmp", type=Path, default=None, help="lmp_unsat executable")
+    lmp_help = "lmp_unsat executable (default: $UNSAT_LMP, the checkout's build/, or PATH)"
+    r.add_argument("--lmp", type=Path, default=None, help=lmp_help)
     r.add_argument("--job", type=Path, default=None, help="JSON file of MainJob fields (default: the embedded case)")
     st = sub.add_parser("study", help="the paper-scale study (or, with --slurm, a Slurm job array for it)")
     st.add_argument("--np", type=int, default=2, help="MPI ranks per case")
     st.add_argument("--out", type=Path, default=Path("study"), help="output directory")
     st.add_argument("--job", type=Path, default=None, help="JSON file of MainJob fields (default: the paper-scale case)")
     st.add_argument("--slurm", action="store_true", help="write study.sbatch and submit.sh instead of running")
+    st.add_argument("--lmp", type=Path, default=None, help=lmp_help)
     ca = sub.add_parser("case", help="run one case of a job (by its index; used by the Slurm array)")
     ca.add_argument("index", type=int)
     ca.add_argument("--np", type=int, default=2)
     ca.add_argument("--out", type=Path, required=True)
     ca.add_argument("--job", type=Path, required=True)
+    ca.add_argument("--lmp", type=Path, default=None, help=lmp_help)
     rep = sub.add_parser("report", help="report.md, summary.json, tables and figures from a run's case directories")
     rep.add_argument("out", type=Path, help="the run's output directory (holds specimen/, swcc/, mr_Sr*/)")
     w = sub.add_parser("water", help="summarise a water table written by fix unsat/water + fix print")
@@ -51,7 +54,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     sc.add_argument("data", type=Path)
     sc.add_argument("--factor", type=float, required=True, help="length scale factor [-]")
     sc.add_argument("--out", type=Path, required=True, help="data file to write (a .json beside it if one is beside the input)")
-    b = sub.add_parser("bridge", help="one bridge through build/unsat-bridge (JSON)")
+    b = sub.add_parser("bridge", help="one bridge through unsat-bridge (JSON)")
     b.add_argument("--r1", type=float, required=True)
     b.add_argument("--r2", type=float, required=True)
     b.add_argument("--gap", type=float, required=True)
@@ -72,7 +75,8 @@ def main(argv: Optional[List[str]] = None) -> int:
             main_run(a.np, a.out, lmp=a.lmp, job=load_job(a.job) if a.job else None)
         elif a.cmd in ("study", "case"):
             from .pipeline import run_cases
-            from .run import ROOT, load_job, main_run, slurm_script, study_job
+            from .locate import executable
+            from .run import load_job, main_run, slurm_script, study_job
 
             if a.np < 1:
                 p.error("--np must be >= 1")
@@ -86,14 +90,14 @@ def main(argv: Optional[List[str]] = None) -> int:
                     jf.write_text(json.dumps(dataclasses.asdict(job), indent=1) + "\n")
                 else:
                     jf.write_text(a.job.read_text())
-                print(f"wrote {slurm_script(job, a.out, a.np, jf)} and {a.out / 'submit.sh'}")
+                print(f"wrote {slurm_script(job, a.out, a.np, jf, a.lmp)} and {a.out / 'submit.sh'}")
             elif a.cmd == "study":
-                main_run(a.np, a.out, job=job)
+                main_run(a.np, a.out, lmp=a.lmp, job=job)
             else:
                 cases = job.cases()
                 if not 0 <= a.index < len(cases):
                     p.error(f"case index {a.index} not in 0..{len(cases) - 1}")
-                run_cases(ROOT / "build" / "lmp_unsat", [cases[a.index]], a.out, a.np)
+                run_cases(executable("lmp_unsat", a.lmp), [cases[a.index]], a.out, a.np)
         elif a.cmd == "report":
             from .pipeline import recorded_runs
             from .report import build_report

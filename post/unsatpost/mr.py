@@ -11,45 +11,21 @@ from typing import Dict, Iterable, Iterator, List, Optional, Sequence, Union
 
 import numpy as np
 
-from .readers import MalformedFileError, Table
+from .readers import Table, read_titled
 
 PathLike = Union[str, Path]
 PA_KPA = 101.3  # atmospheric pressure of the MEPDG model [kPa]
 
-# the cycle file of fix servo/haversine (docs/rig.md), in order
+# the cycle file of fix servo/haversine (docs/rig.md Sec. 4), read by name
+# from its title; the last column is absent from files written before it existed
 CYCLE_COLUMNS = ["seq", "cycle", "time_s", "q_max_Pa", "q_min_Pa", "strain_max", "strain_perm", "strain_rec",
-                 "Mr_Pa", "peak_err", "rms_err", "inertial_max", "peak_gain", "perm_total", "q_target_max_Pa"]
-
-
-def _data_rows(path: PathLike, names: Sequence[str], optional_last: bool = False) -> Iterator[List[float]]:
-    """The numeric rows of a whitespace table with ``#`` comment lines, each
-    of len(names) values (with optional_last, a row one short gets NaN for
-    the last column: files written before that column existed).
-
-    Raises
-    ------
-    MalformedFileError
-        A row with the wrong number of values or a non-number (file, line).
-    """
-    with open(path) as fh:
-        for k, line in enumerate(fh, start=1):
-            text = line.strip()
-            if not text or text.startswith("#"):
-                continue
-            parts = text.split()
-            if optional_last and len(parts) == len(names) - 1:
-                parts.append("nan")
-            if len(parts) != len(names):
-                raise MalformedFileError(path, k, f"{len(parts)} values, expected {len(names)} ({list(names)})")
-            try:
-                vals = [float(v) for v in parts]
-            except ValueError as exc:
-                raise MalformedFileError(path, k, f"not a number: {exc}") from None
-            yield vals
+                 "Mr_Pa", "peak_err", "rms_err", "inertial_max", "peak_gain", "perm_total"]
+CYCLE_OPTIONAL = ["q_target_max_Pa"]
 
 
 def read_cycles(path: PathLike) -> Table:
-    """Read a fix servo/haversine cycle file (``cycles.txt``).
+    """Read a fix servo/haversine cycle file (``cycles.txt``), its columns
+    by the names of its title line (:func:`unsatpost.readers.read_titled`).
 
     Comment lines (``#``, including ``# terminated: ...``) are skipped.  A
     test continued from a restart file appends to the same file; a cycle
@@ -59,37 +35,55 @@ def read_cycles(path: PathLike) -> Table:
     Raises
     ------
     MalformedFileError
-        A row with the wrong number of values or a non-number (file, line).
+        No title, a column missing from it, a row with the wrong number of
+        values or a non-number (file, line).
     """
-    rows: Dict[tuple, List[float]] = {}
-    for vals in _data_rows(path, CYCLE_COLUMNS, optional_last=True):
-        rows[(vals[0], vals[1])] = vals
-    data = np.array(list(rows.values()), float).reshape(-1, len(CYCLE_COLUMNS))
-    return Table(list(CYCLE_COLUMNS), data, str(path))
+    t, _ = read_titled(path, CYCLE_COLUMNS, CYCLE_OPTIONAL)
+    rows: Dict[tuple, np.ndarray] = {}
+    for r, s, c in zip(t.data, t["seq"], t["cycle"]):
+        rows[(s, c)] = r
+    data = np.array(list(rows.values()), float).reshape(-1, len(t.columns))
+    return Table(t.columns, data, str(path))
 
 
+# the columns of inputs/mr_test.in's history.txt the package reads, by name
+# (the names of the fixes' outputs they come from: docs/rig.md, docs/fix_unsat_water.md)
 HISTORY_COLUMNS = ["time_s", "seq", "cycle", "q_target_Pa", "q_Pa", "strain", "carried_confining_Pa", "eps_v", "Sr",
-                   "suction_Pa", "inertial", "water_m3", "water_drift", "ruptures", "formations"]
+                   "suction_Pa", "inertial", "total_water_m3", "water_drift", "ruptures", "formations"]
 
 
-def read_history(path: PathLike) -> np.ndarray:
-    """Rows of inputs/mr_test.in's ``history.txt`` (columns HISTORY_COLUMNS).
+def read_history(path: PathLike) -> Table:
+    """Rows of inputs/mr_test.in's ``history.txt``, the columns
+    HISTORY_COLUMNS by the names of its title line.
 
-    A test continued from a restart file appends to the file, starting again
-    at the restart's programme time; the rows the interrupted run wrote after
-    that time are dropped (the continued run's rows replace them).
+    A test continued from a restart file appends to the file (its title
+    again, then rows starting at the restart's programme time); the rows the
+    interrupted run wrote after that time are dropped (the continued run's
+    rows replace them).
 
     Raises
     ------
     MalformedFileError
-        A row with the wrong number of values or a non-number (file, line).
+        No title, a column missing from it, a row with the wrong number of
+        values or a non-number (file, line).
     """
-    rows: List[List[float]] = []
-    for vals in _data_rows(path, HISTORY_COLUMNS):
-        while rows and rows[-1][0] >= vals[0]:
-            rows.pop()
-        rows.append(vals)
-    return np.array(rows, float).reshape(-1, len(HISTORY_COLUMNS))
+    t, _ = read_titled(path, HISTORY_COLUMNS)
+    keep: List[int] = []
+    for k, time in enumerate(t["time_s"]):
+        while keep and t.data[keep[-1], 0] >= time:
+            keep.pop()
+        keep.append(k)
+    return Table(t.columns, t.data[keep], str(path))
+
+
+def cycle_loops(history: Table) -> Iterator[tuple]:
+    """The stress-strain loop of every loading cycle of a history, in order:
+    (sequence, cycle, axial strain [-], deviator [Pa]) arrays of its rows."""
+    seq, cyc = history["seq"], history["cycle"]
+    for s in dict.fromkeys(seq.tolist()):
+        for c in dict.fromkeys(cyc[(seq == s) & (cyc > 0)].tolist()):
+            sel = (seq == s) & (cyc == c)
+            yield int(s), int(c), history["strain"][sel], history["q_Pa"][sel]
 
 
 def terminated(path: PathLike) -> bool:
@@ -221,12 +215,8 @@ def plot_mr(cycles: Table, path: PathLike, history: Optional[PathLike] = None) -
     ax[0].set_ylabel("Mr (MPa)")
     ax[0].legend()
     if history is not None:
-        h = read_history(history)
-        # time seq cycle q_target q strain ...
-        for s in np.unique(h[:, 1]):
-            for c in np.unique(h[(h[:, 1] == s) & (h[:, 2] > 0), 2]):
-                sel = (h[:, 1] == s) & (h[:, 2] == c)
-                ax[1].plot(100 * h[sel, 5], h[sel, 4] / 1e3, "-", lw=0.8)
+        for _, _, strain, q in cycle_loops(read_history(history)):
+            ax[1].plot(100 * strain, q / 1e3, "-", lw=0.8)
         ax[1].set_xlabel("axial strain (%)")
         ax[1].set_ylabel("deviator stress (kPa)")
         ax[1].set_title("stress-strain loops")

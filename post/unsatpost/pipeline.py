@@ -2,7 +2,7 @@
 
 A :class:`Case` is one LIGGGHTS deck run (specimen preparation, a wetting
 series, one Mr test).  :func:`run_cases` runs a list of them with progress
-(case k of n, chunk, elapsed and remaining time), skips the cases that have
+(case k of n, run, steps, steps per second, elapsed and remaining time), skips the cases that have
 finished (their directory holds ``done.json``) and records each finished
 case's wall time there.  ``make run`` and ``make study`` are built on it.
 """
@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import json
 import os
-import re
 import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
-_LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
+from .progress import RunProgress
 
 CONTACT_LAW_INCLUDE = "contact_law.in"
 
@@ -251,9 +250,10 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
               estimate: Optional[Callable[[int, float], Optional[float]]], extra: Dict[str, str]) -> float:
     """Run one case in ``out/case.name``; returns its wall time [s].
 
-    Progress lines: ``label name: run c/C, elapsed, remaining``; the
-    remaining time of the whole list is ``estimate(runs done, seconds in
-    this case)`` (:func:`remaining_seconds`), shown when it is known.
+    Progress lines (:class:`unsatpost.progress.RunProgress`): ``label
+    name: run c/C, steps, steps/s, elapsed, remaining``; the remaining time
+    of the whole list is ``estimate(runs done, seconds in this case)``
+    (:func:`remaining_seconds`), shown when it is known.
     Raises :class:`CaseFailed` (a ``RuntimeError``) with the log tail if
     LIGGGHTS fails or the deck did not print ``done_text``.
     """
@@ -272,9 +272,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, errors="replace",
                             env=mpi_env(), cwd=wd)
     tail: List[str] = []
-    chunks = 0
-    last_print = 0.0
     seen_done = False
+    prog = RunProgress(f"{label} {case.name}", case.chunks, estimate, t_start=t_start)
     assert proc.stdout is not None
     with open(wd / "screen.txt", "w") as screen:
         for line in proc.stdout:
@@ -282,19 +281,8 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
             tail = (tail + [line])[-40:]
             if case.done_text and case.done_text in line:
                 seen_done = True
-            if _LOOP.match(line):
-                chunks += 1
-                # a deck of many short runs (unknown count) reports every 10 s at most
-                if not case.chunks and time.time() - last_print < 10.0:
-                    continue
-                last_print = time.time()
-                el_case = time.time() - t0
-                el_all = time.time() - t_start
-                rem = estimate(chunks, el_case) if estimate else None
-                tot = f"/{case.chunks}" if case.chunks else ""
-                rest = f", ~{rem:5.0f} s remaining" if rem is not None else ""
-                print(f"  {label} {case.name}: run {chunks}{tot}, {el_case:6.0f} s in this case, "
-                      f"{el_all:6.0f} s elapsed{rest}", flush=True)
+            prog.feed(line)
+    chunks = prog.runs
     rc = proc.wait()
     wall = time.time() - t0
     if rc != 0 or (case.done_text and not seen_done):

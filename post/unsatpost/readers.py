@@ -138,6 +138,79 @@ def read_table(path: PathLike, columns: Sequence[str] | None = None) -> Table:
     return Table(names, np.asarray(rows, dtype=float), str(path))
 
 
+def read_titled(path: PathLike, required: Sequence[str], optional: Sequence[str] = ()) -> Tuple[Table, List[int]]:
+    """Read a whitespace table whose column names are its title line.
+
+    The project's files (``fix print ... title``, the cycle file of ``fix
+    servo/haversine``, ``compaction.txt``) start with comment lines; the
+    title is the last one before the first data row, ``# name name ...``.
+    Columns are picked by name, so a file with more columns, or in another
+    order, reads the same.  Later comment lines (a continued run's title, a
+    ``# terminated`` line) are skipped; every data row must have one number
+    per title name.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    required : sequence of str
+        Names the title must have.
+    optional : sequence of str, optional
+        Names read when present; a column of NaN when the title lacks them
+        (files written before that column existed).
+
+    Returns
+    -------
+    table : Table
+        Columns ``required + optional``, in that order, one row per data row.
+    lines : list of int
+        The 1-based line number of each row.
+
+    Raises
+    ------
+    MalformedFileError
+        No title line, a required name missing from it, a row with the wrong
+        number of values, or a non-number (file and line).
+    """
+    path = Path(path)
+    try:
+        text = path.read_text().splitlines()
+    except OSError as exc:
+        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    title: List[str] | None = None
+    title_line = 0
+    pick: List[int] = []
+    rows: List[List[float]] = []
+    lines: List[int] = []
+    names = list(required) + list(optional)
+    for lineno, raw in enumerate(text, start=1):
+        t = raw.strip()
+        if not t:
+            continue
+        if t.startswith("#"):
+            if pick:
+                continue
+            title, title_line = t.lstrip("#").split(), lineno
+            continue
+        if not pick:
+            if title is None:
+                raise MalformedFileError(path, lineno, f"a data row before any title line (# {' '.join(names)})")
+            for n in required:
+                if n not in title:
+                    raise MalformedFileError(path, title_line, f"no column {n!r} in the title {title}")
+            pick = [title.index(n) if n in title else -1 for n in names]
+        vals = _parse_row(path, lineno, t, len(title))
+        rows.append([vals[k] if k >= 0 else float("nan") for k in pick])
+        lines.append(lineno)
+    if title is None:
+        raise MalformedFileError(path, 0, f"no title line (# {' '.join(names)})")
+    if not pick:
+        for n in required:
+            if n not in title:
+                raise MalformedFileError(path, title_line, f"no column {n!r} in the title {title}")
+    return Table(names, np.asarray(rows, dtype=float).reshape(-1, len(names)), str(path)), lines
+
+
 def iter_thermo_blocks(path: PathLike) -> Iterator[Table]:
     """Yield one :class:`Table` per thermo block of a LIGGGHTS log file.
 

@@ -18,7 +18,7 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from .mr import mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
+from .mr import cycle_loops, mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
 from .paper import CROSSOVER_SR_PCT, TABLE2_MPA, compare_with_paper, markdown_table
 from .readers import MalformedFileError, read_dump_custom
 from .swcc import (PENDULAR_RATIO_LIMIT, draw_swcc, fit_sr_polynomial, outside_pendular, read_series,
@@ -92,14 +92,14 @@ def sequence_peak_targets(history: PathLike) -> Dict[int, float]:
     maximum axial stress that fix servo/haversine programmed (contact plus
     cyclic), from the Mr deck's history (``q_target_Pa`` column)."""
     h = read_history(history)
-    return {int(sq): float(h[h[:, 1] == sq, 3].max()) for sq in np.unique(h[:, 1]) if sq > 0}
+    seq = h["seq"]
+    return {int(sq): float(h["q_target_Pa"][seq == sq].max()) for sq in np.unique(seq) if sq > 0}
 
 
 def water_drift(history: PathLike) -> float:
     """Largest relative change of the total water over a Mr history
-    (``water_m3`` column of inputs/mr_test.in's history.txt); 0 when dry."""
-    h = read_history(history)
-    w = h[:, 11]
+    (``total_water_m3`` column of inputs/mr_test.in's history.txt); 0 when dry."""
+    w = read_history(history)["total_water_m3"]
     if not np.any(w > 0):
         return 0.0
     return float(np.max(np.abs(w / w[0] - 1.0)))
@@ -349,12 +349,9 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     fig, ax = _panel_grid(plt, n, (5, 4))
     fewest = None  # the fewest history samples any drawn cycle has
     for a, p in zip(ax, per_sr):
-        h = read_history(p["history"])
-        for sq in np.unique(h[:, 1]):
-            for c in np.unique(h[(h[:, 1] == sq) & (h[:, 2] > 0), 2]):
-                sel = (h[:, 1] == sq) & (h[:, 2] == c)
-                fewest = int(sel.sum()) if fewest is None else min(fewest, int(sel.sum()))
-                a.plot(100 * h[sel, 5], h[sel, 4] / 1e3, "-", lw=0.8)
+        for _, _, strain, q in cycle_loops(read_history(p["history"])):
+            fewest = len(q) if fewest is None else min(fewest, len(q))
+            a.plot(100 * strain, q / 1e3, "-", lw=0.8)
         a.set_title(f"Sr {p['Sr']:.0f} %")
         a.set_xlabel("axial strain (%)")
         a.set_ylabel("deviator stress (kPa)")

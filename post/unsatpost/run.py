@@ -23,15 +23,15 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 import time
 from dataclasses import asdict, dataclass, field
 from functools import partial
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
+from .locate import executable, inputs_dir
 from .pipeline import Case, run_cases
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 # the contact laws of inputs/contact_law.in (docs/contact_law.md)
@@ -85,7 +85,7 @@ class MainJob:
             raise ValueError(f"prep_scale must be > 0, got {self.prep_scale}")
         if self.contact not in CONTACT_LAWS:
             raise ValueError(f"contact must be one of {', '.join(CONTACT_LAWS)}, got {self.contact!r}")
-        inputs = ROOT / "inputs"
+        inputs = inputs_dir()
         spec = "specimen"
         s = self.prep_scale
         grading = str(inputs / "grading" / self.grading)
@@ -180,7 +180,7 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
     """Run (or resume) the main job in ``out`` and write its report; returns the summary."""
     from .report import build_report
 
-    lmp = lmp or ROOT / "build" / "lmp_unsat"
+    lmp = executable("lmp_unsat", lmp)
     job = job or MainJob()
     out.mkdir(parents=True, exist_ok=True)
     cases = job.cases()
@@ -215,7 +215,7 @@ def study_job() -> MainJob:
                    mr_extra={"range": "1.3", "Nmax": "0.98"})
 
 
-def slurm_script(job: MainJob, out: Path, np_ranks: int, job_file: Path) -> Path:
+def slurm_script(job: MainJob, out: Path, np_ranks: int, job_file: Path, lmp: Optional[Path] = None) -> Path:
     """Write ``out/study.sbatch`` (a job array: task 0 prepares the specimen,
     tasks 1..n run the other cases, each waiting for task 0) and
     ``out/submit.sh`` that submits it; returns the script's path.  Each task
@@ -223,7 +223,10 @@ def slurm_script(job: MainJob, out: Path, np_ranks: int, job_file: Path) -> Path
     skipped, so resubmitting resumes the study."""
     out.mkdir(parents=True, exist_ok=True)
     n = len(job.cases())
-    py = Path(__file__).resolve().parents[2] / ".venv" / "bin" / "unsatpost"
+    # the CLI of the environment that writes the script, else the module through its Python
+    own = Path(sys.executable).parent / "unsatpost"
+    py = str(own) if own.is_file() else f"{sys.executable} -m unsatpost.cli"
+    lmp = executable("lmp_unsat", lmp)
     sb = out / "study.sbatch"
     sb.write_text(f"""#!/bin/bash
 #SBATCH --job-name=unsat-study
@@ -233,8 +236,8 @@ def slurm_script(job: MainJob, out: Path, np_ranks: int, job_file: Path) -> Path
 # LIGGGHTS-Unsat study: task K runs case K of {n} (0: the specimen; the
 # others read it).  Written by 'make study SLURM=1'; submit with submit.sh.
 set -euo pipefail
-cd {Path(__file__).resolve().parents[2]}
-{py} case $SLURM_ARRAY_TASK_ID --np {np_ranks} --out {out.resolve()} --job {job_file.resolve()}
+cd {out.resolve()}
+{py} case $SLURM_ARRAY_TASK_ID --np {np_ranks} --out {out.resolve()} --job {job_file.resolve()} --lmp {lmp}
 """)
     sub = out / "submit.sh"
     sub.write_text(f"""#!/bin/bash

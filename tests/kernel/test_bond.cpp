@@ -1,4 +1,4 @@
-// Unit tests of the wet bond's state machine (src_ext/unsat_bond.h), with no
+// Unit tests of the wet bond's state machine (src_ext/kernel/unsat_bond.h), with no
 // LIGGGHTS dependency.  The references are the bridge kernel's own exact
 // functions (unsat_bridge.h, tested against independent numbers in
 // test_bridge.cpp) and closed forms (Lian et al. 1993 rupture gap, the

@@ -1,4 +1,4 @@
-// Unit tests of the liquid-bridge kernel (src_ext/unsat_bridge.h), with no
+// Unit tests of the liquid-bridge kernel (src_ext/kernel/unsat_bridge.h), with no
 // LIGGGHTS dependency.  Reference numbers and tolerances are stated at each
 // test; "independent" numbers are computed here by a different route
 // (2-D Newton solve of the contact-angle conditions, circle-circle
@@ -20,7 +20,7 @@ using namespace unsat;
 
 namespace {
 
-// Quadrature: the adaptive Gauss-Kronrod of src_ext/unsat_quadrature.h (a
+// Quadrature: the adaptive Gauss-Kronrod of src_ext/kernel/unsat_quadrature.h (a
 // numerical tool, not physics; the kernel's volume uses closed forms).
 double integrate(const std::function<double(double)> &f, double a, double b, double tol) {
   return unsat::integrate_gk(f, a, b, tol);

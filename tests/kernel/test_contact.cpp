@@ -1,4 +1,4 @@
-// Unit tests of the paper's contact law (src_ext/unsat_contact_linear.h).
+// Unit tests of the paper's contact law (src_ext/kernel/unsat_contact_linear.h).
 // References: stiffnesses worked by hand from PFC's deformability method,
 // kn = E* pi min(R1,R2)^2 / (R1 + R2) (E* pi R at a wall), ks = kn / kappa;
 // the critical time step against a direct simulation of a damped linear

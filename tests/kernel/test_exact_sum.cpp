@@ -1,4 +1,4 @@
-// Unit tests of the order-independent exact summation (src_ext/unsat_exact_sum.h).
+// Unit tests of the order-independent exact summation (src_ext/kernel/unsat_exact_sum.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>

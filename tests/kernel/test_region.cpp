@@ -1,4 +1,4 @@
-// Unit tests of the sphere-in-region volumes (src_ext/unsat_region_volume.h).
+// Unit tests of the sphere-in-region volumes (src_ext/kernel/unsat_region_volume.h).
 // References are closed forms: sphere, caps, and the sphere with a
 // cylindrical hole, (4/3) pi (r^2 - a^2)^(3/2).
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Unit tests of the rig helpers (src_ext/unsat_rig.h).  References: the
+// Unit tests of the rig helpers (src_ext/kernel/unsat_rig.h).  References: the
 // AASHTO T307 subgrade table as quoted in physics.md Sec. 3, closed forms
 // for the haversine, a synthetic linear-elastic cycle with a set modulus,
 // and the exact volume of a polygonal prism.

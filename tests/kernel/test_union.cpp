@@ -1,4 +1,4 @@
-// Unit tests of the union-of-bridges water count (src_ext/unsat_water_union.h).
+// Unit tests of the union-of-bridges water count (src_ext/kernel/unsat_water_union.h).
 // Reference: plain Monte Carlo in a bounding box with a different random
 // generator (std::mt19937_64), and the kernel's closed-form volumes.
 #include <gtest/gtest.h>

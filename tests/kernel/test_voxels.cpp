@@ -1,4 +1,4 @@
-// Unit tests of the voxel degree of saturation (src_ext/unsat_water_voxels.h).
+// Unit tests of the voxel degree of saturation (src_ext/kernel/unsat_water_voxels.h).
 // References: the kernel's closed-form bridge and sphere volumes (midpoint
 // rule convergence), a brute-force count that tests every voxel centre
 // against every object (exact integer equality), and a split of the grid

@@ -46,10 +46,30 @@ def test_read_cycles_keeps_a_repeated_cycle_once(tmp_path):
     np.testing.assert_array_equal(t["Mr_Pa"], [1.0, 2.5, 3.0])
 
 
-@pytest.mark.parametrize("bad, msg", [("6 1 0.1 2", "4 values"), (" ".join(["x"] * 14), "not a number")])
+@pytest.mark.parametrize("bad, msg", [("6 1 0.1 2", "found 4"), (" ".join(["x"] * 14), "not a number")])
 def test_read_cycles_malformed(tmp_path, bad, msg):
-    (tmp_path / "c.txt").write_text("# header\n6 1 " + " ".join(["1"] * 12) + "\n" + bad + "\n")
+    (tmp_path / "c.txt").write_text("# " + " ".join(CYCLE_COLUMNS) + "\n6 1 " + " ".join(["1"] * 12) + "\n" + bad + "\n")
     with pytest.raises(MalformedFileError, match=rf"c.txt:3.*{msg}"):
+        read_cycles(tmp_path / "c.txt")
+
+
+def test_read_cycles_by_name(tmp_path):
+    """Columns are picked by the title's names: another order and an extra
+    column read the same; a file written before the last column existed
+    reads it as NaN; a title without a needed name fails at the title's
+    line, naming it."""
+    names = CYCLE_COLUMNS[::-1] + ["extra"]
+    r = dict(zip(CYCLE_COLUMNS, row(6, 1, 7.0)))
+    (tmp_path / "c.txt").write_text("# first comment\n# " + " ".join(names) + "\n"
+                                    + " ".join(str(r.get(n, 99)) for n in names) + "\n")
+    t = read_cycles(tmp_path / "c.txt")
+    assert t["Mr_Pa"][0] == 7.0 and t["seq"][0] == 6 and t["strain_rec"][0] == 0.003
+    assert np.isnan(t["q_target_max_Pa"][0])
+    (tmp_path / "c.txt").write_text("# note\n# " + " ".join(CYCLE_COLUMNS[1:]) + "\n" + " ".join(["1"] * 13) + "\n")
+    with pytest.raises(MalformedFileError, match=r"c.txt:2: no column 'seq'"):
+        read_cycles(tmp_path / "c.txt")
+    (tmp_path / "c.txt").write_text("6 1\n")
+    with pytest.raises(MalformedFileError, match=r"c.txt:1: a data row before any title"):
         read_cycles(tmp_path / "c.txt")
 
 

@@ -84,7 +84,7 @@ def test_displacement_needs_columns(tmp_path):
 
 
 def test_history_peak_targets_and_water_drift(tmp_path):
-    # time seq cycle q_target q strain carried eps_v Sr suction inertial water drift ruptures formations
+    from unsatpost.mr import HISTORY_COLUMNS
     rows = []
     for k in range(40):
         seq = 6 if k < 20 else 8
@@ -93,14 +93,14 @@ def test_history_peak_targets_and_water_drift(tmp_path):
         w = 1e-9 * (1 + (2e-13 if k == 33 else 0.0))
         rows.append([k * 1e-4, seq, 1, qt, qt, 0, 0, 0, 0.4, 100, 1e-4, w, 0, 0, 0])
     f = tmp_path / "history.txt"
-    np.savetxt(f, rows, header="time_s seq cycle ...")
+    np.savetxt(f, rows, header=" ".join(HISTORY_COLUMNS))
     pk = sequence_peak_targets(f)
     assert set(pk) == {6, 8}
     assert pk[6] == pytest.approx(13.8e3, rel=1e-2) and pk[8] == pytest.approx(41.4e3, rel=1e-2)
     assert water_drift(f) == pytest.approx(2e-13, rel=1e-3)
     dry = np.array(rows)
-    dry[:, 11] = 0
-    np.savetxt(f, dry)
+    dry[:, HISTORY_COLUMNS.index("total_water_m3")] = 0
+    np.savetxt(f, dry, header=" ".join(HISTORY_COLUMNS))
     assert water_drift(f) == 0.0
 
 
@@ -136,17 +136,18 @@ def test_scale_specimen_data(tmp_path):
 def test_history_of_a_continued_test(tmp_path):
     """A continued test appends from the restart's time on: the interrupted
     run's rows after that time are replaced by the continued run's."""
-    from unsatpost.mr import read_history
+    from unsatpost.mr import HISTORY_COLUMNS, read_history
     row = lambda t, q: " ".join(str(v) for v in [t, 6, 1, q, q, 0, 0, 0, 0, 0, 0, 1e-9, 0, 0, 0])
-    lines = ["# time_s ..."] + [row(t, 1.0) for t in (0.0, 1.0, 2.0, 3.0, 4.0)] + ["# time_s ... (appended)"] + \
+    title = "# " + " ".join(HISTORY_COLUMNS)
+    lines = [title] + [row(t, 1.0) for t in (0.0, 1.0, 2.0, 3.0, 4.0)] + [title] + \
             [row(t, 2.0) for t in (2.0, 3.0, 5.0)]
     f = tmp_path / "history.txt"
     f.write_text("\n".join(lines) + "\n")
     h = read_history(f)
-    assert h[:, 0].tolist() == [0.0, 1.0, 2.0, 3.0, 5.0]
-    assert h[:, 3].tolist() == [1.0, 1.0, 2.0, 2.0, 2.0]
-    f.write_text(row(0, 1) + "\n1 2 3\n")
-    with pytest.raises(MalformedFileError, match="history.txt:2"):
+    assert h["time_s"].tolist() == [0.0, 1.0, 2.0, 3.0, 5.0]
+    assert h["q_target_Pa"].tolist() == [1.0, 1.0, 2.0, 2.0, 2.0]
+    f.write_text(title + "\n" + row(0, 1) + "\n1 2 3\n")
+    with pytest.raises(MalformedFileError, match="history.txt:3"):
         read_history(f)
 
 
@@ -366,4 +367,4 @@ def test_continued_case_cuts_a_half_written_row(tmp_path):
     assert (wd / "cycles.txt").read_text() == "# seq cycle\n6 1\n"
     with open(wd / "history.txt", "a") as fh:  # the continued run's title and rows
         fh.write(f"# {' '.join(HISTORY_COLUMNS)}\n1 {row[2:]}\n")
-    assert read_history(wd / "history.txt")[:, 0].tolist() == [0.0, 1.0]
+    assert read_history(wd / "history.txt")["time_s"].tolist() == [0.0, 1.0]

@@ -1,6 +1,6 @@
 /* LIGGGHTS-Unsat -- normal model hooke/pfc: the paper's contact law, PFC3D's
  * linear contact model with its stiffnesses from the deformability method
- * (the physics: src_ext/unsat_contact_linear.h; docs/contact_law.md).
+ * (the physics: src_ext/kernel/unsat_contact_linear.h; docs/contact_law.md).
  *
  *   pair_style gran model hooke/pfc tangential history [cohesion capillary/unsat ...]
  *     [limitForce on|off]          no attractive normal contact force (default off)

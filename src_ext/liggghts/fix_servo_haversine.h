@@ -6,6 +6,7 @@
  *        [sequence id ...] | [custom contact Pa cyclic Pa]
  *        [cycles n] [t_load s] [t_rest s] [hold s] [time_scale f]
  *        [confining P|v_name] [modulus M0] [bandwidth w] [integral wi] [vmax v]
+ *        [peak_control yes|no] [max_strain e] [strain_offset e]
  *        [specimen GROUP] [file PATH]
  *
  * The fix group is the top platen: particles above the specimen that the
@@ -31,16 +32,10 @@
  * Per cycle (file PATH, and the global vector): peak and minimum deviator,
  * peak, permanent and recoverable strain, Mr = (q_max - q_min) / eps_r,
  * peak error, RMS error over the cycle, largest inertial number.
- * Global vector:
- *   f_ID[1] target deviator q* [Pa]      f_ID[9]  last cycle's Mr [Pa]
- *   f_ID[2] measured deviator [Pa]       f_ID[10] last recoverable strain [-]
- *   f_ID[3] measured axial stress [Pa]   f_ID[11] permanent strain so far [-]
- *   f_ID[4] axial strain [-]             f_ID[12] last peak error / peak [-]
- *   f_ID[5] platen velocity, + down [m/s] f_ID[13] last RMS error / cyclic [-]
- *   f_ID[6] T307 sequence id (-1 custom) f_ID[14] inertial number now [-]
- *   f_ID[7] cycle in the sequence (0 hold) f_ID[15] stiffness estimate M [Pa]
- *   f_ID[8] cycles completed [-]         f_ID[16] 1 when the programme is done
- *                                        f_ID[17] programme duration [s]
+ * Global vector f_ID[k] (thermo, fix print, fix ave/time): 21 values, listed
+ * once, with their names and units, in FixServoHaversine::kOutputs
+ * (fix_servo_haversine.cpp; printed at init and in docs/rig.md Sec. 4,
+ * which tests/test_outputs.py checks against it).
  * Documentation: docs/rig.md.  GPL-2.0-or-later.
  */
 #ifdef FIX_CLASS
@@ -55,6 +50,7 @@ FixStyle(servo/haversine,FixServoHaversine)
 #include <vector>
 
 #include "fix.h"
+#include "unsat_lmp_util.h"
 #include "unsat_rig.h"
 
 namespace LAMMPS_NS {
@@ -72,7 +68,12 @@ class FixServoHaversine : public Fix {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 21 };
+  // the global vector's entries, in order (f_ID[k] is entry k - 1)
+  enum Out {
+    Q_TARGET, Q, AXIAL_STRESS, STRAIN, VELOCITY, SEQ, CYCLE, CYCLES_DONE, MR, STRAIN_REC, STRAIN_END, PEAK_ERR,
+    RMS_ERR, INERTIAL, MODULUS, DONE, DURATION, PEAK_GAIN, TERMINATED, PERM_TOTAL, TIME, NOUT
+  };
+  static const unsat::Output kOutputs[NOUT];
 
  private:
   double measure();
@@ -109,12 +110,13 @@ class FixServoHaversine : public Fix {
   unsat::rig::CycleRecorder rec_;
   double err2_, inertial_max_, inertial_;
   int err_n_;
-  double last_[6];     // Mr, eps_r, eps_perm, peak err, rms err, inertial max
+  double last_[6];     // Mr, eps_r, strain at the cycle's end, peak err, rms err, inertial max
   double strain_load_start_, q_load_start_;
   double gain_;        // peak-control gain g [-]
   bool terminated_;    // the T307 permanent-strain limit was passed
   bool cycled_;        // the first cycle has started
   bool restored_;      // state read from a restart file (the cycle file is appended to)
+  bool outputs_told_;  // the output list was printed
   double strain_cyc0_; // strain at the start of the first cycle [-]
   double perm_total_;  // permanent strain for T307: since the first cycle + strain_offset [-]
 };

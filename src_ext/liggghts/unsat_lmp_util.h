@@ -1,5 +1,6 @@
 /* LIGGGHTS-Unsat -- small LIGGGHTS-side helpers shared by the project's fixes:
- * messages for the screen and the log, keyword parsing that stops with
+ * messages for the screen and the log, a fix's list of its outputs (one
+ * table per fix: name, unit, meaning), keyword parsing that stops with
  * error->all naming the keyword and what was expected, exact
  * (rank-independent) sums over MPI ranks, and a fix base that counts
  * reneighbourings (for caches of local indices).
@@ -28,6 +29,22 @@ namespace unsat {
 inline void tell(FILE *screen, FILE *logfile, const char *msg) {
   if (screen) fputs(msg, screen);
   if (logfile) fputs(msg, logfile);
+}
+
+/** One entry of a fix's global vector: its name (the column name the
+ * Python readers and the decks' file titles use), unit ("-" when
+ * dimensionless) and meaning.  Each fix lists its entries once, in a table
+ * kOutputs that fills its vector through an enum of the same order; the
+ * doc page's table is checked against the printed list (tests/test_outputs.py). */
+struct Output {
+  const char *name, *unit, *what;
+};
+
+/** The line a fix prints at init: "fix STYLE: outputs f_ID[k], k = 1:name[unit] ...". */
+inline std::string outputs_line(const char *style, const char *id, const Output *out, int n) {
+  std::string m = std::string("fix ") + style + ": outputs f_" + id + "[k], k =";
+  for (int c = 0; c < n; ++c) m += " " + std::to_string(c + 1) + ":" + out[c].name + "[" + out[c].unit + "]";
+  return m + "\n";
 }
 
 /** Keyword reader for "fix ID group STYLE key value ..." argument lists. */

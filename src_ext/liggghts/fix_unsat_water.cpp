@@ -126,7 +126,7 @@ FixUnsatWater::~FixUnsatWater() { memory->destroy(bond_array_); }
 /* The global vector, listed once: name (also the column name the Python
  * readers use), unit, meaning (docs/fix_unsat_water.md has this table;
  * tests/test_outputs.py checks it against the one printed at init). */
-const FixUnsatWater::Output FixUnsatWater::kOutputs[NOUT] = {
+const unsat::Output FixUnsatWater::kOutputs[NOUT] = {
     {"bridges", "-", "number of bridges (bonds holding water)"},
     {"bridge_water_m3", "m^3", "water in bridges"},
     {"particle_water_m3", "m^3", "water held by particles (films)"},
@@ -214,9 +214,7 @@ void FixUnsatWater::init() {
     error->all(FLERR, "fix unsat/water requires 'pair_style gran ... cohesion capillary/unsat' to be defined");
   if (comm->me == 0 && !columns_told_) {  // the global vector's entries and the local array's columns, once
     const std::string f = "fix unsat/water: ";
-    std::string m = f + "outputs f_" + id + "[k], k =";
-    for (int c = 0; c < NOUT; ++c) m += " " + std::to_string(c + 1) + ":" + kOutputs[c].name + "[" + kOutputs[c].unit + "]";
-    m += "\n";
+    std::string m = unsat::outputs_line("unsat/water", id, kOutputs, NOUT);
     if (bonds_every_ > 0) {
       m += f + "per-bond output f_" + id + "[k], k =";
       for (int c = 0; c < NBOND; ++c) m += " " + std::to_string(c + 1) + ":" + kBondColumns[c];

@@ -34,7 +34,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
       pvar_index_(-1), k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
       p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), balls_reneighbors_(-1), balls_nlocal_(-1), balls_nall_(-1),
-      cached_step_(-1) {
+      cached_step_(-1), outputs_told_(false) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool have_cyl = false, have_p = false, have_k = false;
@@ -259,6 +259,8 @@ void FixMembraneFlexible::refresh_balls() {
 }
 
 void FixMembraneFlexible::init() {
+  if (comm->me == 0 && !outputs_told_) unsat::tell(screen, logfile, unsat::outputs_line("membrane/flexible", id, kOutputs, NOUT).c_str());
+  outputs_told_ = true;
   dtv_ = update->dt;
   dtf_ = 0.5 * update->dt;
   if (!pvar_.empty()) {
@@ -353,7 +355,7 @@ void FixMembraneFlexible::setup(int vflag) {
   post_force(vflag);
   if (!have_ref_) {
     cached_step_ = -1;
-    v_ref_ = compute_vector(2);
+    v_ref_ = compute_vector(VOLUME);
     have_ref_ = true;
     cached_step_ = -1;
   }
@@ -505,6 +507,22 @@ void FixMembraneFlexible::gather_positions(std::vector<Vec3> &xs) {
   xs[n + 1] = Vec3{xc_, yc_, z1 / grid_.nt};
 }
 
+/* The global vector, listed once: name (the column name of the Mr deck's
+ * history title and of the Python readers), unit, meaning (docs/rig.md
+ * Sec. 3 has this table; tests/test_outputs.py checks it against the one
+ * printed at init). */
+const unsat::Output FixMembraneFlexible::kOutputs[NOUT] = {
+    {"pressure_Pa", "Pa", "applied confining pressure P"},
+    {"carried_confining_Pa", "Pa", "confining stress the specimen carries: sum of the free balls' radial contact force / sum of the radial part of c A_i"},
+    {"volume_m3", "m^3", "volume enclosed by the ball-centre surface, end caps included"},
+    {"eps_v", "-", "volumetric strain (V0 - V) / V0, V0 at the first run"},
+    {"lateral_area_m2", "m^2", "lateral area of the ball-centre surface"},
+    {"mean_radius_m", "m", "mean radius of the balls' centres"},
+    {"balls", "-", "number of membrane balls"},
+    {"net_force", "-", "|sum of the closed surface's vector areas| / lateral area: the net pressure force over P x area (0 up to round-off)"},
+    {"balls_on_wall", "-", "free balls pressed on an end wall this step"},
+};
+
 double FixMembraneFlexible::compute_vector(int index) {
   if (cached_step_ != update->ntimestep) {
     cached_step_ = update->ntimestep;
@@ -535,15 +553,15 @@ double FixMembraneFlexible::compute_vector(int index) {
     unsat::sum_exact({&fn, &ar}, world);
     int walls = on_wall_;
     MPI_Allreduce(MPI_IN_PLACE, &walls, 1, MPI_INT, MPI_SUM, world);
-    out_[0] = p_now_;
-    out_[1] = ar.value() > 0.0 ? fn.value() / ar.value() : 0.0;
-    out_[2] = V;
-    out_[3] = have_ref_ && v_ref_ > 0.0 ? (v_ref_ - V) / v_ref_ : 0.0;
-    out_[4] = lateral;
-    out_[5] = nfree ? rsum / nfree : 0.0;
-    out_[6] = n;
-    out_[7] = lateral > 0.0 ? std::sqrt(net[0] * net[0] + net[1] * net[1] + net[2] * net[2]) / lateral : 0.0;
-    out_[8] = walls;
+    out_[PRESSURE] = p_now_;
+    out_[CARRIED] = ar.value() > 0.0 ? fn.value() / ar.value() : 0.0;
+    out_[VOLUME] = V;
+    out_[EPS_V] = have_ref_ && v_ref_ > 0.0 ? (v_ref_ - V) / v_ref_ : 0.0;
+    out_[LATERAL_AREA] = lateral;
+    out_[MEAN_RADIUS] = nfree ? rsum / nfree : 0.0;
+    out_[BALLS] = n;
+    out_[NET_FORCE] = lateral > 0.0 ? std::sqrt(net[0] * net[0] + net[1] * net[1] + net[2] * net[2]) / lateral : 0.0;
+    out_[ON_WALL] = walls;
   }
   return (index >= 0 && index < NOUT) ? out_[index] : 0.0;
 }

@@ -28,6 +28,7 @@ FixStyle(unsat/water,FixUnsatWater)
 
 #include "fix.h"
 #include "unsat_exact_sum.h"
+#include "unsat_lmp_util.h"
 #include "unsat_region_volume.h"
 #include "unsat_water_state.h"
 
@@ -54,10 +55,7 @@ class FixUnsatWater : public Fix {
     VOID_VOLUME, WET_N, WATER_ONCE, OVERLAP, VOXEL_WATER, VOXEL_VOID, LINE_SHARE, GRAPH_BUILDS, SR_ONCE, NOUT
   };
   enum { NBOND = 20 };
-  struct Output {
-    const char *name, *unit, *what;
-  };
-  static const Output kOutputs[NOUT];
+  static const unsat::Output kOutputs[NOUT];
   static const char *const kBondColumns[NBOND];
 
  private:

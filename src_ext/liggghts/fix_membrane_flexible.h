@@ -5,7 +5,8 @@
  *   fix ID group membrane/flexible cylinder xc yc R zlo zhi type T
  *        pressure P|v_name link_stiffness k
  *        [ball_diameter d] [specimen GROUP] [density rho] [damping alpha]
- *        [link_compression yes|no] [link_slack s] [envelope yes|no] [end_walls yes|no]
+ *        [link_compression yes|no] [link_slack s] [link_stop r] [stop_stiffness k_stop]
+ *        [envelope yes|no] [end_walls yes|no]
  *        [attach_bottom GROUP] [attach_top GROUP]
  *
  * Creates (once; kept in restart files) nz rings of nt balls of type T and
@@ -28,18 +29,13 @@
  * free balls' centres stay at least d/2 inside the end rings' planes (the
  * platens' faces as frictionless rigid planes; docs/rig.md Sec. 3, end walls).
  * Defaults: d = smallest diameter in the specimen group; rho = 2690 kg/m^3.
- * Global vector (thermo, fix ave/time), all from the current positions:
- *   f_ID[1] applied pressure P [Pa]
- *   f_ID[2] confining stress carried by the specimen [Pa]: sum over the
- *           free balls of the radial contact force / sum of the radial part
- *           of c A_i
- *   f_ID[3] volume enclosed by the ball-centre surface, end caps included [m^3]
- *   f_ID[4] volumetric strain (V0 - V) / V0, V0 at the first run [-]
- *   f_ID[5] lateral area of the ball-centre surface [m^2]
- *   f_ID[6] mean radius of the balls' centres [m]
- *   f_ID[7] number of membrane balls [-]
- *   f_ID[8] |net pressure force on the closed surface| / (P x area) [-] (0)
- *   f_ID[9] number of free balls pressed on an end wall [-]
+ * Link stop: beyond link_stop (default 1.25) times its nominal length a
+ * link adds a second spring stop_stiffness [N/m] (default: the stiffest the
+ * explicit step allows, docs/rig.md Sec. 3).
+ * Global vector f_ID[k] (thermo, fix ave/time), all from the current
+ * positions: 9 values, listed once, with their names and units, in
+ * FixMembraneFlexible::kOutputs (fix_membrane_flexible.cpp; printed at init
+ * and in docs/rig.md Sec. 3, which tests/test_outputs.py checks against it).
  * Documentation: docs/rig.md.  GPL-2.0-or-later.
  */
 #ifdef FIX_CLASS
@@ -73,7 +69,9 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
   void write_restart(FILE *);
   void restart(char *);
 
-  enum { NOUT = 9 };
+  // the global vector's entries, in order (f_ID[k] is entry k - 1)
+  enum Out { PRESSURE, CARRIED, VOLUME, EPS_V, LATERAL_AREA, MEAN_RADIUS, BALLS, NET_FORCE, ON_WALL, NOUT };
+  static const unsat::Output kOutputs[NOUT];
 
  private:
   void build();
@@ -132,6 +130,7 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
   std::vector<double> carried_fn_, carried_area_;  // per entry of balls_: this step's radial contact force [N]
                                                    // and radial inner-envelope area [m^2], summed at output
   bigint cached_step_;
+  bool outputs_told_;              // the output list was printed
   double out_[NOUT];
 };
 

@@ -33,7 +33,7 @@ FixServoHaversine::FixServoHaversine(LAMMPS *lmp, int narg, char **arg)
       strain_offset_(0.0), fp_(NULL), d_mean_(0),
       rho_mean_(0), rho_bulk_(0), started_(false), t_(0), disp_(0), integ_(0), u_(0), cur_seq_(0), cur_cycle_(0), cycles_done_(0), sigma_(0),
       q_(0), q_target_(0), err2_(0), inertial_max_(0), inertial_(0), err_n_(0), strain_load_start_(0),
-      q_load_start_(0), gain_(1.0), terminated_(false), cycled_(false), restored_(false), strain_cyc0_(0.0), perm_total_(0.0) {
+      q_load_start_(0), gain_(1.0), terminated_(false), cycled_(false), restored_(false), outputs_told_(false), strain_cyc0_(0.0), perm_total_(0.0) {
   for (int k = 0; k < 6; ++k) last_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
   bool custom = false;
@@ -183,6 +183,8 @@ FixServoHaversine::~FixServoHaversine() {
 int FixServoHaversine::setmask() { return INITIAL_INTEGRATE | POST_FORCE; }
 
 void FixServoHaversine::init() {
+  if (comm->me == 0 && !outputs_told_) unsat::tell(screen, logfile, unsat::outputs_line("servo/haversine", id, kOutputs, NOUT).c_str());
+  outputs_told_ = true;
   if (!file_.empty() && comm->me == 0 && !fp_) {
     fp_ = fopen(file_.c_str(), restored_ ? "a" : "w");
     if (!fp_) error->one(FLERR, (std::string(kStyle) + ": keyword 'file': cannot open '" + file_ + "'").c_str());
@@ -413,29 +415,57 @@ void FixServoHaversine::control(bool advance) {
   u_ = u;
 }
 
+/* The global vector, listed once: name (the column name of the Mr deck's
+ * history title and of the Python readers), unit, meaning (docs/rig.md
+ * Sec. 4 has this table; tests/test_outputs.py checks it against the one
+ * printed at init). */
+const unsat::Output FixServoHaversine::kOutputs[NOUT] = {
+    {"q_target_Pa", "Pa", "target deviator q* of the programme"},
+    {"q_Pa", "Pa", "measured deviator: axial stress - confining pressure"},
+    {"axial_stress_Pa", "Pa", "measured axial stress: the platen particles' force / area"},
+    {"strain", "-", "axial strain, compression + (platen displacement / height)"},
+    {"velocity_m_s", "m/s", "platen velocity, + down"},
+    {"seq", "-", "T307 sequence id (-1 custom)"},
+    {"cycle", "-", "cycle in the sequence (0 during the hold)"},
+    {"cycles_done", "-", "cycles completed"},
+    {"Mr_Pa", "Pa", "last cycle's resilient modulus (q_max - q_min) / strain_rec"},
+    {"strain_rec", "-", "last cycle's recoverable strain: peak minus end-of-rest"},
+    {"strain_end", "-", "axial strain at the end of the last cycle"},
+    {"peak_err", "-", "last cycle's peak error / programmed peak axial stress"},
+    {"rms_err", "-", "last cycle's RMS error / cyclic stress"},
+    {"inertial", "-", "inertial number now (mass-weighted mean diameter)"},
+    {"modulus_Pa", "Pa", "the controller's stiffness estimate M"},
+    {"done", "-", "1 when the programme is done or terminated"},
+    {"duration_s", "s", "programme duration"},
+    {"peak_gain", "-", "peak-control gain g"},
+    {"terminated", "-", "1 when stopped by the permanent-strain limit max_strain"},
+    {"perm_total", "-", "permanent axial strain for T307: since the first cycle + strain_offset"},
+    {"time_s", "s", "programme time (restart-safe, unlike LIGGGHTS' 'time' after read_restart)"},
+};
+
 double FixServoHaversine::compute_vector(int k) {
   switch (k) {
-    case 0: return q_target_;
-    case 1: return q_;
-    case 2: return sigma_;
-    case 3: return disp_ / height_;
-    case 4: return u_;
-    case 5: return prog_.seqs[cur_seq_].id;
-    case 6: return cur_cycle_;
-    case 7: return cycles_done_;
-    case 8: return last_[0];
-    case 9: return last_[1];
-    case 10: return last_[2];
-    case 11: return last_[3];
-    case 12: return last_[4];
-    case 13: return inertial_;
-    case 14: return m_est_;
-    case 15: return (terminated_ || prog_.at(t_).done) ? 1.0 : 0.0;
-    case 16: return prog_.duration();
-    case 17: return gain_;
-    case 18: return terminated_ ? 1.0 : 0.0;
-    case 19: return perm_total_;
-    case 20: return t_;  // programme time (restart-safe, unlike LIGGGHTS' 'time' after read_restart)
+    case Q_TARGET: return q_target_;
+    case Q: return q_;
+    case AXIAL_STRESS: return sigma_;
+    case STRAIN: return disp_ / height_;
+    case VELOCITY: return u_;
+    case SEQ: return prog_.seqs[cur_seq_].id;
+    case CYCLE: return cur_cycle_;
+    case CYCLES_DONE: return cycles_done_;
+    case MR: return last_[0];
+    case STRAIN_REC: return last_[1];
+    case STRAIN_END: return last_[2];
+    case PEAK_ERR: return last_[3];
+    case RMS_ERR: return last_[4];
+    case INERTIAL: return inertial_;
+    case MODULUS: return m_est_;
+    case DONE: return (terminated_ || prog_.at(t_).done) ? 1.0 : 0.0;
+    case DURATION: return prog_.duration();
+    case PEAK_GAIN: return gain_;
+    case TERMINATED: return terminated_ ? 1.0 : 0.0;
+    case PERM_TOTAL: return perm_total_;
+    case TIME: return t_;
     default: return 0.0;
   }
 }

@@ -18,6 +18,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "unsat_constants.h"
+
 namespace unsat {
 
 /** Do two wetted caps on one particle intersect?  u, v: branch vectors from
@@ -26,7 +28,7 @@ namespace unsat {
  *  on cosines (no acos): a1 + a2 >= pi always overlaps. */
 inline bool caps_overlap(const double *u, const double *v, double a1, double a2) {
   const double s = a1 + a2;
-  if (s >= 3.14159265358979323846) return true;
+  if (s >= kPi) return true;
   const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
   const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
   const double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
@@ -50,6 +52,78 @@ inline bool bulk_triangle(const double *xa, const double *xb, const double *xc, 
   }
   return caps_overlap(ab, ac, alpha_ab, alpha_ac) && caps_overlap(ba, bc, alpha_ba, alpha_bc) &&
          caps_overlap(ca, cb, alpha_ca, alpha_cb);
+}
+
+/** The bulk test of a candidate triangle with what it takes to change its
+ *  result: bulk as bulk_triangle (the same floating-point test, corner by
+ *  corner in the same order, stopping at the first corner whose water does
+ *  not overlap), margin the distance of the deciding corners from their
+ *  threshold, edge the triangle's shortest side [m].  A corner's margin is
+ *  |cos theta - cos s| (theta the angle between its branches, s = a1 + a2),
+ *  or s - pi where s >= pi (overlap whatever theta); the triangle's margin
+ *  is the smallest corner margin when it is bulk (all three must stay), the
+ *  margin of its first corner without overlap otherwise (that one must
+ *  stay). */
+struct TriangleTest {
+  bool bulk;
+  double margin;  // [-] (cosines and radians)
+  double edge;    // [m]
+};
+
+/** One corner of triangle_test: overlap as caps_overlap, and the margin. */
+inline double corner_margin(const double *u, const double *v, double a1, double a2, bool &overlap) {
+  const double s = a1 + a2;
+  if (s >= kPi) {
+    overlap = true;
+    return s - kPi;
+  }
+  const double uv = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  const double uu = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
+  const double vv = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  const double c = std::cos(s), n = std::sqrt(uu * vv);
+  overlap = uv > c * n;  // caps_overlap's expression, evaluated the same way
+  return std::fabs(uv / n - c);
+}
+
+inline TriangleTest triangle_test(const double *xa, const double *xb, const double *xc, double alpha_ab, double alpha_ac,
+                                  double alpha_ba, double alpha_bc, double alpha_ca, double alpha_cb) {
+  double ab[3], ac[3], bc[3], ba[3], ca[3], cb[3];
+  for (int k = 0; k < 3; ++k) {
+    ab[k] = xb[k] - xa[k];
+    ac[k] = xc[k] - xa[k];
+    bc[k] = xc[k] - xb[k];
+    ba[k] = -ab[k];
+    ca[k] = -ac[k];
+    cb[k] = -bc[k];
+  }
+  const double l2 = std::min({ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2], ac[0] * ac[0] + ac[1] * ac[1] + ac[2] * ac[2],
+                              bc[0] * bc[0] + bc[1] * bc[1] + bc[2] * bc[2]});
+  TriangleTest t{true, 1e300, std::sqrt(l2)};
+  const double *const u[3] = {ab, ba, ca}, *const v[3] = {ac, bc, cb};
+  const double a1[3] = {alpha_ab, alpha_ba, alpha_ca}, a2[3] = {alpha_ac, alpha_bc, alpha_cb};
+  for (int k = 0; k < 3; ++k) {
+    bool overlap;
+    const double m = corner_margin(u[k], v[k], a1[k], a2[k], overlap);
+    if (!overlap) return TriangleTest{false, m, t.edge};
+    t.margin = std::min(t.margin, m);
+  }
+  return t;
+}
+
+/** Does a candidate triangle keep the result of its last exact test t when,
+ *  since that test, no corner particle moved by more than dd [m] and no
+ *  half-filling angle changed by more than da [rad]?  A branch of length
+ *  >= edge whose two ends move by <= dd turns by at most
+ *  asin(2 dd / edge) <= pi dd / edge (while 2 dd < edge), so the angle
+ *  between a corner's two branches changes by at most 2 pi dd / edge, its
+ *  cosine by no more, and s = a1 + a2 and cos s by at most 2 da: the result
+ *  holds while that sum stays below the margin (where the threshold s = pi
+ *  is crossed the same bound holds: a corner without overlap and s < pi
+ *  has a margin of at most pi - s).  kMarginFloor keeps a candidate at its
+ *  threshold to round-off re-tested. */
+constexpr double kMarginFloor = 1e-12;
+inline bool triangle_holds(const TriangleTest &t, double dd, double da) {
+  return 2.0 * dd < t.edge && 2.0 * kPi * dd / t.edge + 2.0 * da + kMarginFloor < t.margin;
 }
 
 /** One end of a wet bond as a particle sees it: the partner's tag and where

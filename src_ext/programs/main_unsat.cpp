@@ -31,7 +31,7 @@ int main(int argc, char **argv) {
     if (me == 0 && (strcmp(argv[k], "-h") == 0 || strcmp(argv[k], "-help") == 0)) unsat::print_styles(stdout);
 
   // (the project's fix styles are added by LAMMPS::post_create, at the end
-  // of this constructor and after every 'clear': src_ext/unsat_register.cpp)
+  // of this constructor and after every 'clear': src_ext/liggghts/unsat_register.cpp)
   LAMMPS *lammps = new LAMMPS(argc, argv, MPI_COMM_WORLD);
   lammps->input->file();
   delete lammps;

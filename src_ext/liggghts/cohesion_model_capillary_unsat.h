@@ -27,7 +27,8 @@
  *                  and the bond graph (wet ends, candidate triangles)
  *                  rebuilt if a wet bond formed or ruptured anywhere or
  *                  the atoms were reneighboured; 3. bulk/meniscus
- *                  classification (the candidates re-tested) and forces;
+ *                  classification (a candidate re-tested only when the
+ *                  drift since its last test could change it) and forces;
  *               4. what reached ghost partners back to their owners.
  * Walls are dry: the model does nothing for particle-wall contacts.
  * GPL-2.0-or-later, like LIGGGHTS.
@@ -483,7 +484,44 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     graph_reneighbors_ = fix_bonds_->reneighbors();
     build_ends();
     build_triangles();
+    take_drift_reference();
     state_.graph_builds += 1.0;
+  }
+
+  /* The reference of the drift bounds: positions and row angles now. */
+  void take_drift_reference() {
+    const int nall = atom->nlocal + atom->nghost;
+    double **x = atom->x;
+    x_ref_.resize(3 * static_cast<size_t>(nall));
+    for (int k = 0; k < nall; ++k)
+      for (int c = 0; c < 3; ++c) x_ref_[3 * k + c] = x[k][c];
+    const double *R = fix_bonds_->rows();
+    alpha_ref_.assign(R, R + fix_bonds_->rows_size());
+  }
+
+  /* Since the graph's refresh: the largest displacement of an atom this rank
+   * holds (local or ghost: every corner of its candidates) [m] and the
+   * largest change of a half-filling angle in the rows [rad] (the owned
+   * bonds' own angles are in the rows too).  Indices of atoms and rows are
+   * those of the refresh until the next one. */
+  void drift_bounds(double &dd, double &da) const {
+    const int nall = atom->nlocal + atom->nghost;
+    double **x = atom->x;
+    double d2 = 0.0;
+    for (int k = 0; k < nall; ++k) {
+      const double dx = x[k][0] - x_ref_[3 * k], dy = x[k][1] - x_ref_[3 * k + 1], dz = x[k][2] - x_ref_[3 * k + 2];
+      d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+    }
+    dd = std::sqrt(d2);
+    const double *R = fix_bonds_->rows();
+    const size_t n = fix_bonds_->rows_size();
+    if (n != alpha_ref_.size())
+      error->one(FLERR, "cohesion model capillary/unsat: internal error, bond rows out of step with the graph");
+    da = 0.0;
+    for (size_t e = 0; e < n; e += FixUnsatBonds::ROW_COUNT) {
+      da = std::max(da, std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_A]));
+      da = std::max(da, std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_B]));
+    }
   }
 
   /* The candidate triangles of every owned wet bond (i, j): the particles c
@@ -512,7 +550,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             // the other column of the entries i's and j's ends point at
             const int cm = atom->map(static_cast<int>(ei[p].tag));
             tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), other_alpha_at(ei[p]),
-                                     other_alpha_at(ej[q]), static_cast<int64_t>(ei[p].tag)});
+                                     other_alpha_at(ej[q]), static_cast<int64_t>(ei[p].tag), false,
+                                     unsat::TriangleTest{false, 0.0, 0.0}, 0.0, 0.0});
             ++p;
             ++q;
           }
@@ -538,6 +577,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (classify && tri_off_.size() != wet_partner_.size() + 1)
       error->one(FLERR, "cohesion model capillary/unsat: internal error, triangle list out of step with the bonds");
     const double *R = fix_bonds_->rows();
+    double dd = 0.0, da = 0.0;
+    if (classify) drift_bounds(dd, da);
     size_t w = 0;  // the wet bonds in advance_bonds' order: their partners' images and candidate triangles
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
@@ -549,10 +590,19 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         bool bulk = false;
         if (classify) {
           // candidates c in tag order: bulk if the water overlaps at all three corners
+          // a candidate keeps its last result while the drift since that
+          // test cannot have crossed its margin (unsat::triangle_holds):
+          // the same result as a test, without the trigonometry
           for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
-            const Triangle &T = tris_[t];
-            if (unsat::bulk_triangle(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
-                                     R[T.alpha_ci], R[T.alpha_cj])) {
+            Triangle &T = tris_[t];
+            if (!T.tested || !unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
+              T.last = unsat::triangle_test(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
+                                            R[T.alpha_ci], R[T.alpha_cj]);
+              T.tested = true;
+              T.dd0 = dd;
+              T.da0 = da;
+            }
+            if (T.last.bulk) {
               bulk = true;
               // each triangle once: from the bond of its two smallest tags
               if (want_tri && v[k].partner < T.tag_c) {
@@ -861,9 +911,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     int c;
     int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
     int64_t tag_c;
+    bool tested;              // a result since the graph's refresh
+    unsat::TriangleTest last; // its last exact test
+    double dd0, da0;          // the drift bounds (since the refresh) at that test [m], [rad]
   };
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
+  std::vector<double> x_ref_;     // positions of the atoms (local and ghost) at the graph's refresh [m]
+  std::vector<double> alpha_ref_; // the rows' half-filling angles at the graph's refresh [rad]
   bool graph_changed_ = true;    // a wet bond was added or removed here since the last graph refresh
   bigint graph_reneighbors_ = -1;  // reneighbouring of the ends, triangles and partner images (FixUnsatBonds::reneighbors)
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels
