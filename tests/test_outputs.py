@@ -15,6 +15,7 @@ import pytest
 from conftest import INPUTS, ROOT, run_lmp
 
 OUTPUTS_LINE = re.compile(r"^fix (\S+): outputs f_(\S+)\[k\], k = (.*)$", re.M)
+BONDS_LINE = re.compile(r"^fix unsat/water: per-bond output f_water\[k\], k = (.*)$", re.M)
 ENTRY = re.compile(r"(\d+):([A-Za-z0-9_]+)\[([^\]]+)\]")
 Entries = List[Tuple[int, str, str]]
 # (doc page, the sentence that opens the style's table)
@@ -43,6 +44,8 @@ def printed(tmp_path_factory, built) -> Dict[str, Entries]:
     rig = run_lmp(ROOT / "tests" / "decks" / "rig_outputs.in", wd / "rig", 2).stdout
     lists = {**_lists(water), **_lists(rig)}
     assert set(lists) == set(DOCS)
+    (bonds,) = BONDS_LINE.findall(water)
+    lists["per-bond"] = [(int(k), n, "") for k, n in re.findall(r"(\d+):([A-Za-z0-9_]+)", bonds)]
     return lists
 
 
@@ -104,3 +107,14 @@ def test_history_title_names_the_outputs(printed):
             assert names[style_of[fid]][k] == col, f"${{{var}}} = f_{fid}[{k}] under title {col!r}"
             checked += 1
     assert checked == len(title) and set(HISTORY_COLUMNS) <= set(title)
+
+
+def test_bond_reader_names_the_per_bond_columns(printed):
+    """unsatpost.capillary.BOND_FIELDS is fix unsat/water's per-bond list,
+    and bond_column picks the dump local column of a field by name."""
+    from unsatpost.capillary import BOND_FIELDS, bond_column
+
+    assert [(k, n) for k, n, _ in printed["per-bond"]] == list(enumerate(BOND_FIELDS, start=1))
+    assert bond_column("force") == "f_water[13]" and bond_column("x2", "w") == "f_w[6]"
+    with pytest.raises(ValueError, match="no per-bond field 'bogus'"):
+        bond_column("bogus")

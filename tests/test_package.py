@@ -28,11 +28,18 @@ CHECKOUT_CLI = ROOT / ".venv" / "bin" / "unsatpost"
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory) -> Path:
-    """A fresh venv with ``pip install ./post`` (not editable); returns its bin/."""
-    venv = tmp_path_factory.mktemp("venv") / "v"
+    """A fresh venv with ``pip install ./post`` (not editable) of a copy of
+    the checkout's post/ and inputs/; returns its bin/."""
+    base = tmp_path_factory.mktemp("venv")
+    venv = base / "v"
     subprocess.run(["python3", "-m", "venv", str(venv)], check=True)
+    # built from a copy of post/ and inputs/ (as a checkout has them), so
+    # that pip's in-tree build leaves nothing in this checkout
+    src = base / "src"
+    shutil.copytree(ROOT / "post", src / "post", ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
+    shutil.copytree(ROOT / "inputs", src / "inputs")
     pip = [str(venv / "bin" / "python"), "-m", "pip", "install", "-q", "--disable-pip-version-check"]
-    p = subprocess.run(pip + [str(ROOT / "post")], capture_output=True, text=True, cwd=venv.parent)
+    p = subprocess.run(pip + [str(src / "post")], capture_output=True, text=True, cwd=base)
     assert p.returncode == 0, p.stdout[-2000:] + p.stderr[-2000:]
     return venv / "bin"
 

@@ -14,6 +14,25 @@ from typing import Dict, Optional, Sequence
 
 import numpy as np
 
+# the columns of fix unsat/water's per-bond output, in order
+# (FixUnsatWater::kBondColumns, printed at init; tests/test_outputs.py checks it)
+BOND_FIELDS = ["id1", "id2", "x1", "y1", "z1", "x2", "y2", "z2", "gap", "volume", "neck", "suction", "force", "state",
+               "type", "cluster", "alpha1", "alpha2", "f_gorge", "f_boundary"]
+
+
+def bond_column(name: str, fix_id: str = "water") -> str:
+    """The ``dump local`` column name of a per-bond field (``f_water[13]`` for
+    ``force``), fix ID ``fix_id`` (the decks' is ``water``).
+
+    Raises
+    ------
+    ValueError
+        An unknown field name.
+    """
+    if name not in BOND_FIELDS:
+        raise ValueError(f"no per-bond field {name!r}; fields are {BOND_FIELDS}")
+    return f"f_{fix_id}[{BOND_FIELDS.index(name) + 1}]"
+
 
 def capillary_stress_tensor(xi: np.ndarray, xj: np.ndarray, force: Sequence[float], volume: float,
                             box: Optional[Sequence[float]] = None) -> np.ndarray:
@@ -75,13 +94,13 @@ def bonds_to_tensor(bond_ids: np.ndarray, force: np.ndarray, atom_ids: np.ndarra
 
 
 def bond_dump_pressure(path, volume: float,
-                       pos_columns: Sequence[str] = ("f_water[3]", "f_water[4]", "f_water[5]", "f_water[6]",
-                                                     "f_water[7]", "f_water[8]"),
-                       force_column: str = "f_water[13]") -> Dict[str, object]:
+                       pos_columns: Sequence[str] = tuple(bond_column(n) for n in ("x1", "y1", "z1", "x2", "y2", "z2")),
+                       force_column: str = bond_column("force")) -> Dict[str, object]:
     """Capillary stress tensor of one ``dump local`` snapshot of bonds
-    (fix unsat/water's per-bond output, ``bonds N``: both centres, columns
-    3-8, and the applied capillary force, column 13; docs/fix_unsat_water.md),
-    as ``inputs/swcc_series.in -var bonds 1`` writes it.
+    (fix unsat/water's per-bond output, ``bonds N``: both centres and the
+    applied capillary force, by name through :data:`BOND_FIELDS`;
+    docs/fix_unsat_water.md), as ``inputs/swcc_series.in -var bonds 1``
+    writes it.
 
     Returns ``tensor_Pa``, ``p_cap_Pa`` and ``bonds`` (bonds with a force).
 

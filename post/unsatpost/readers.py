@@ -70,6 +70,14 @@ class Table:
         np.savetxt(path, self.data, delimiter=",", header=",".join(self.columns), comments="", fmt="%.17g")
 
 
+def _lines(path: Path) -> List[str]:
+    """The file's lines; a file that cannot be read is a MalformedFileError."""
+    try:
+        return path.read_text().splitlines()
+    except OSError as exc:
+        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+
+
 def _parse_row(path: PathLike, lineno: int, text: str, ncol: int) -> List[float]:
     parts = text.split()
     if len(parts) != ncol:
@@ -113,10 +121,7 @@ def read_table(path: PathLike, columns: Sequence[str] | None = None) -> Table:
         Empty file, a row with the wrong number of columns, or a non-number.
     """
     path = Path(path)
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    lines = _lines(path)
     rows: List[List[float]] = []
     names = list(columns) if columns is not None else None
     for lineno, raw in enumerate(lines, start=1):
@@ -173,10 +178,7 @@ def read_titled(path: PathLike, required: Sequence[str], optional: Sequence[str]
         number of values, or a non-number (file and line).
     """
     path = Path(path)
-    try:
-        text = path.read_text().splitlines()
-    except OSError as exc:
-        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    text = _lines(path)
     title: List[str] | None = None
     title_line = 0
     pick: List[int] = []
@@ -219,10 +221,7 @@ def iter_thermo_blocks(path: PathLike) -> Iterator[Table]:
     inside a block are skipped.
     """
     path = Path(path)
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    lines = _lines(path)
     names: List[str] | None = None
     rows: List[List[float]] = []
     for lineno, raw in enumerate(lines, start=1):
@@ -288,10 +287,7 @@ def _read_dump(path: PathLike, item: str) -> List[Tuple[int, Table]]:
     """Snapshots of a LIGGGHTS text dump whose rows follow ``ITEM: <item>``
     and whose row count follows ``ITEM: NUMBER OF <item>``."""
     path = Path(path)
-    try:
-        lines = path.read_text().splitlines()
-    except OSError as exc:
-        raise MalformedFileError(path, 0, f"cannot read: {exc.strerror}") from None
+    lines = _lines(path)
     out: List[Tuple[int, Table]] = []
     k, n = 0, len(lines)
 
