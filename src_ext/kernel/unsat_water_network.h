@@ -36,20 +36,29 @@ inline bool caps_overlap(const double *u, const double *v, double a1, double a2)
   return uv > std::cos(s) * std::sqrt(uu * vv);
 }
 
+/** The branch vectors at the corners of triangle (a, b, c): ab, ac at a,
+ *  ba, bc at b, ca, cb at c. */
+struct TriangleBranches {
+  double ab[3], ac[3], bc[3], ba[3], ca[3], cb[3];
+  TriangleBranches(const double *xa, const double *xb, const double *xc) {
+    for (int k = 0; k < 3; ++k) {
+      ab[k] = xb[k] - xa[k];
+      ac[k] = xc[k] - xa[k];
+      bc[k] = xc[k] - xb[k];
+      ba[k] = -ab[k];
+      ca[k] = -ac[k];
+      cb[k] = -bc[k];
+    }
+  }
+};
+
 /** Is triangle (a, b, c) bulk water?  x*: centres; alpha_xy: half-filling
  *  angle on x of the bridge between x and y [rad].  All three bonds must be
  *  wet (the caller checks); the water must overlap pairwise at every corner. */
 inline bool bulk_triangle(const double *xa, const double *xb, const double *xc, double alpha_ab, double alpha_ac,
                           double alpha_ba, double alpha_bc, double alpha_ca, double alpha_cb) {
-  double ab[3], ac[3], bc[3], ba[3], ca[3], cb[3];
-  for (int k = 0; k < 3; ++k) {
-    ab[k] = xb[k] - xa[k];
-    ac[k] = xc[k] - xa[k];
-    bc[k] = xc[k] - xb[k];
-    ba[k] = -ab[k];
-    ca[k] = -ac[k];
-    cb[k] = -bc[k];
-  }
+  const TriangleBranches t(xa, xb, xc);
+  const double *ab = t.ab, *ac = t.ac, *ba = t.ba, *bc = t.bc, *ca = t.ca, *cb = t.cb;
   return caps_overlap(ab, ac, alpha_ab, alpha_ac) && caps_overlap(ba, bc, alpha_ba, alpha_bc) &&
          caps_overlap(ca, cb, alpha_ca, alpha_cb);
 }
@@ -87,15 +96,8 @@ inline double corner_margin(const double *u, const double *v, double a1, double 
 
 inline TriangleTest triangle_test(const double *xa, const double *xb, const double *xc, double alpha_ab, double alpha_ac,
                                   double alpha_ba, double alpha_bc, double alpha_ca, double alpha_cb) {
-  double ab[3], ac[3], bc[3], ba[3], ca[3], cb[3];
-  for (int k = 0; k < 3; ++k) {
-    ab[k] = xb[k] - xa[k];
-    ac[k] = xc[k] - xa[k];
-    bc[k] = xc[k] - xb[k];
-    ba[k] = -ab[k];
-    ca[k] = -ac[k];
-    cb[k] = -bc[k];
-  }
+  const TriangleBranches br(xa, xb, xc);
+  const double *ab = br.ab, *ac = br.ac, *ba = br.ba, *bc = br.bc, *ca = br.ca, *cb = br.cb;
   const double l2 = std::min({ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2], ac[0] * ac[0] + ac[1] * ac[1] + ac[2] * ac[2],
                               bc[0] * bc[0] + bc[1] * bc[1] + bc[2] * bc[2]});
   TriangleTest t{true, 1e300, std::sqrt(l2)};
