@@ -128,6 +128,9 @@ inline bool triangle_holds(const TriangleTest &t, double dd, double da) {
   return 2.0 * dd < t.edge && 2.0 * kPi * dd / t.edge + 2.0 * da + kMarginFloor < t.margin;
 }
 
+/** A candidate not tested yet: its edge 0 never holds (2 dd < 0 is false). */
+constexpr TriangleTest kUntested{false, 0.0, 0.0};
+
 /** One end of a wet bond as a particle sees it: the partner's tag and where
  *  the bond's values are in the caller's buffer of bond rows (the entry's
  *  first value, and the column of the half-filling angle on this particle),

@@ -550,8 +550,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             // the other column of the entries i's and j's ends point at
             const int cm = atom->map(static_cast<int>(ei[p].tag));
             tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), other_alpha_at(ei[p]),
-                                     other_alpha_at(ej[q]), static_cast<int64_t>(ei[p].tag), false,
-                                     unsat::TriangleTest{false, 0.0, 0.0}, 0.0, 0.0});
+                                     other_alpha_at(ej[q]), static_cast<int64_t>(ei[p].tag), unsat::kUntested, 0.0, 0.0});
             ++p;
             ++q;
           }
@@ -595,10 +594,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           // the same result as a test, without the trigonometry
           for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
             Triangle &T = tris_[t];
-            if (!T.tested || !unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
+            if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
               T.last = unsat::triangle_test(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
                                             R[T.alpha_ci], R[T.alpha_cj]);
-              T.tested = true;
               T.dd0 = dd;
               T.da0 = da;
             }
@@ -911,8 +909,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     int c;
     int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
     int64_t tag_c;
-    bool tested;              // a result since the graph's refresh
-    unsat::TriangleTest last; // its last exact test
+    unsat::TriangleTest last; // its last exact test (unsat::kUntested after the graph's refresh)
     double dd0, da0;          // the drift bounds (since the refresh) at that test [m], [rad]
   };
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_

@@ -117,4 +117,6 @@ TEST(Network, TriangleHoldsNothingAtTheThreshold) {
   const TriangleTest wide = triangle_test(a, b, c, 100 * d, 100 * d, 100 * d, 100 * d, 100 * d, 100 * d);
   EXPECT_TRUE(wide.bulk);
   EXPECT_NEAR(wide.margin, 20 * d, 1e-14);
+  // a candidate not tested yet is always tested, even with nothing moved
+  EXPECT_FALSE(triangle_holds(kUntested, 0.0, 0.0));
 }
