@@ -56,7 +56,7 @@ import time
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
-from unsatpost.pipeline import deck_variables
+from unsatpost.pipeline import deck_variables, mpi_env, mpirun_command
 from unsatpost.progress import RunProgress
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -72,31 +72,17 @@ _NEIGH = re.compile(r"Ave neighs/atom = ([0-9.eE+-]+)")
 _FACTOR = re.compile(r"bond range factor ([0-9.eE+-]+)")
 
 
-def env() -> Dict[str, str]:
-    e = dict(os.environ)
-    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-    return e
-
-
-def mpirun(np_ranks: int) -> List[str]:
-    cmd = ["mpirun", "-np", str(np_ranks)]
-    if np_ranks > (os.cpu_count() or 1):
-        cmd.append("--oversubscribe")
-    return cmd
-
-
 def lmp(deck: Path, np_ranks: int, variables: Dict[str, str], wd: Path) -> str:
     """Run one deck; returns its screen output (raises with the tail on
     failure).  A run longer than a minute shows a progress line (steps,
     steps per second) every minute."""
     wd.mkdir(parents=True, exist_ok=True)
-    cmd = mpirun(np_ranks) + [str(LMP), "-in", str(deck), "-log", "none"]
+    cmd = mpirun_command(np_ranks) + [str(LMP), "-in", str(deck), "-log", "none"]
     for k, v in deck_variables(deck, variables).items():
         cmd += ["-var", k, v]
     prog = RunProgress(f"    {deck.name} in {wd.name}", every=60.0)
     out: List[str] = []
-    with subprocess.Popen(cmd, cwd=wd, env=env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+    with subprocess.Popen(cmd, cwd=wd, env=mpi_env(), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           errors="replace") as p:
         assert p.stdout is not None
         for line in p.stdout:

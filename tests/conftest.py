@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -11,7 +10,7 @@ from typing import Dict, List, Optional, Tuple
 
 import pytest
 
-from unsatpost.pipeline import deck_variables
+from unsatpost.pipeline import deck_variables, mpi_env
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build"
@@ -28,13 +27,6 @@ newton off
 communicate single vel yes
 units si
 """
-
-
-def mpi_env() -> Dict[str, str]:
-    env = dict(os.environ)
-    env["OMPI_ALLOW_RUN_AS_ROOT"] = "1"
-    env["OMPI_ALLOW_RUN_AS_ROOT_CONFIRM"] = "1"
-    return env
 
 
 def run_lmp(deck: Path, workdir: Path, np_ranks: int = 1, variables: Optional[Dict[str, object]] = None,

@@ -157,7 +157,7 @@ def mr_run(tiny_specimen, tmp_path_factory):
 
 def compaction(wd):
     """prepare_specimen.in's compaction.txt, by its title's names."""
-    return read_titled(wd / "compaction.txt", ["cycle", "void_ratio"])[0]
+    return read_titled(wd / "compaction.txt", ["cycle", "void_ratio"])
 
 
 def sequence(c, seq):

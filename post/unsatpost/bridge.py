@@ -1,13 +1,13 @@
 """One liquid bridge from Python, computed by the project's C++ kernel.
 
-This calls ``unsat-bridge`` (found by :func:`unsatpost.locate.executable`; (the same ``src_ext/kernel/unsat_bridge.h`` that
-the LIGGGHTS cohesion model uses)); nothing here re-derives the physics.
+This calls ``unsat-bridge``, built from the same ``src_ext/kernel/unsat_bridge.h``
+that the LIGGGHTS cohesion model uses (found by
+:func:`unsatpost.locate.executable`); nothing here re-derives the physics.
 """
 from __future__ import annotations
 
 import json
 import subprocess
-from pathlib import Path
 from typing import Any, Dict, Optional
 
 from .locate import executable
@@ -15,17 +15,6 @@ from .locate import executable
 
 class BridgeError(RuntimeError):
     """unsat-bridge rejected its input (the message names the argument)."""
-
-
-def find_executable(name: str) -> Path:
-    """Locate a project executable (:func:`unsatpost.locate.executable`).
-
-    Raises
-    ------
-    FileNotFoundError
-        With the places searched.
-    """
-    return executable(name)
 
 
 def bridge(r1: float, r2: float, gap: float, *, neck_ratio: Optional[float] = None,
@@ -59,7 +48,7 @@ def bridge(r1: float, r2: float, gap: float, *, neck_ratio: Optional[float] = No
     """
     if (neck_ratio is None) == (volume is None):
         raise ValueError("give exactly one of neck_ratio or volume")
-    args = [str(find_executable("unsat-bridge")), "--r1", repr(float(r1)), "--r2", repr(float(r2)),
+    args = [str(executable("unsat-bridge")), "--r1", repr(float(r1)), "--r2", repr(float(r2)),
             "--gap", repr(float(gap)), "--theta", repr(float(theta_deg)), "--gamma", repr(float(gamma))]
     args += ["--neck-ratio", repr(float(neck_ratio))] if neck_ratio is not None else ["--volume", repr(float(volume))]
     proc = subprocess.run(args, capture_output=True, text=True, check=False)

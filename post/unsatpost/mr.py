@@ -38,7 +38,7 @@ def read_cycles(path: PathLike) -> Table:
         No title, a column missing from it, a row with the wrong number of
         values or a non-number (file, line).
     """
-    t, _ = read_titled(path, CYCLE_COLUMNS, CYCLE_OPTIONAL)
+    t = read_titled(path, CYCLE_COLUMNS, CYCLE_OPTIONAL)
     rows: Dict[tuple, np.ndarray] = {}
     for r, s, c in zip(t.data, t["seq"], t["cycle"]):
         rows[(s, c)] = r
@@ -67,10 +67,11 @@ def read_history(path: PathLike) -> Table:
         No title, a column missing from it, a row with the wrong number of
         values or a non-number (file, line).
     """
-    t, _ = read_titled(path, HISTORY_COLUMNS)
+    t = read_titled(path, HISTORY_COLUMNS)
+    times = t["time_s"]
     keep: List[int] = []
-    for k, time in enumerate(t["time_s"]):
-        while keep and t.data[keep[-1], 0] >= time:
+    for k, time in enumerate(times):
+        while keep and times[keep[-1]] >= time:
             keep.pop()
         keep.append(k)
     return Table(t.columns, t.data[keep], str(path))

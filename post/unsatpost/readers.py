@@ -143,7 +143,7 @@ def read_table(path: PathLike, columns: Sequence[str] | None = None) -> Table:
     return Table(names, np.asarray(rows, dtype=float), str(path))
 
 
-def read_titled(path: PathLike, required: Sequence[str], optional: Sequence[str] = ()) -> Tuple[Table, List[int]]:
+def read_titled(path: PathLike, required: Sequence[str], optional: Sequence[str] = ()) -> Table:
     """Read a whitespace table whose column names are its title line.
 
     The project's files (``fix print ... title``, the cycle file of ``fix
@@ -166,10 +166,8 @@ def read_titled(path: PathLike, required: Sequence[str], optional: Sequence[str]
 
     Returns
     -------
-    table : Table
+    Table
         Columns ``required + optional``, in that order, one row per data row.
-    lines : list of int
-        The 1-based line number of each row.
 
     Raises
     ------
@@ -178,39 +176,38 @@ def read_titled(path: PathLike, required: Sequence[str], optional: Sequence[str]
         number of values, or a non-number (file and line).
     """
     path = Path(path)
-    text = _lines(path)
-    title: List[str] | None = None
-    title_line = 0
-    pick: List[int] = []
-    rows: List[List[float]] = []
-    lines: List[int] = []
     names = list(required) + list(optional)
-    for lineno, raw in enumerate(text, start=1):
+    title: List[str] = []
+    title_line = 0
+    rows: List[List[float]] = []
+    pick: List[int] = []
+
+    def columns() -> List[int]:
+        """Where each name is in the title (-1: an optional one it lacks)."""
+        if not title_line:
+            raise MalformedFileError(path, 0, f"no title line (# {' '.join(names)})")
+        for n in required:
+            if n not in title:
+                raise MalformedFileError(path, title_line, f"no column {n!r} in the title {title}")
+        return [title.index(n) if n in title else -1 for n in names]
+
+    for lineno, raw in enumerate(_lines(path), start=1):
         t = raw.strip()
         if not t:
             continue
         if t.startswith("#"):
-            if pick:
-                continue
-            title, title_line = t.lstrip("#").split(), lineno
+            if not pick:
+                title, title_line = t.lstrip("#").split(), lineno
             continue
         if not pick:
-            if title is None:
+            if not title_line:
                 raise MalformedFileError(path, lineno, f"a data row before any title line (# {' '.join(names)})")
-            for n in required:
-                if n not in title:
-                    raise MalformedFileError(path, title_line, f"no column {n!r} in the title {title}")
-            pick = [title.index(n) if n in title else -1 for n in names]
+            pick = columns()
         vals = _parse_row(path, lineno, t, len(title))
         rows.append([vals[k] if k >= 0 else float("nan") for k in pick])
-        lines.append(lineno)
-    if title is None:
-        raise MalformedFileError(path, 0, f"no title line (# {' '.join(names)})")
     if not pick:
-        for n in required:
-            if n not in title:
-                raise MalformedFileError(path, title_line, f"no column {n!r} in the title {title}")
-    return Table(names, np.asarray(rows, dtype=float).reshape(-1, len(names)), str(path)), lines
+        columns()  # no data rows: the title is still checked
+    return Table(names, np.asarray(rows, dtype=float).reshape(-1, len(names)), str(path))
 
 
 def iter_thermo_blocks(path: PathLike) -> Iterator[Table]:
