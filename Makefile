@@ -61,7 +61,10 @@ $(GEN)/.stamp: tools/gen_styles.sh $(wildcard src_ext/liggghts/*.h) | $(BUILD)/.
 	tools/gen_styles.sh $(LIGGGHTS_INC) src_ext/liggghts $(GEN)
 	@touch $@
 
-$(OBJ)/%.o: src_ext/%.cpp $(GEN)/.stamp
+# every object on every header of the project: the style headers reach the
+# kernel through $(GEN), a system include directory, and -MMD leaves out
+# whatever a system header includes
+$(OBJ)/%.o: src_ext/%.cpp $(GEN)/.stamp $(KERNEL_H) $(wildcard src_ext/liggghts/*.h)
 	@mkdir -p $(dir $@)
 	$(MPICXX) $(CXXSTD) $(CXXFLAGS) $(WARN) $(LMP_CPPFLAGS) -MMD -MP -c $< -o $@
 
@@ -72,7 +75,7 @@ $(BUILD)/unsat-bridge: src_ext/programs/unsat_bridge_cli.cpp $(KERNEL_H) | $(BUI
 	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra $(KERNEL_CPPFLAGS) -o $@ $<
 
 $(BUILD)/test_kernel: $(KTEST_SRC) $(KERNEL_H) | $(BUILD)/.deps-apt
-	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra $(KERNEL_CPPFLAGS) -o $@ $(KTEST_SRC) -lgtest -lgtest_main -pthread
+	$(CXX) $(CXXSTD) $(CXXFLAGS) $(WARN) -Wextra $(KERNEL_CPPFLAGS) -DUNSAT_SOURCE_DIR='"$(CURDIR)"' -o $@ $(KTEST_SRC) -lgtest -lgtest_main -pthread
 
 test-kernel: $(BUILD)/test_kernel
 	$(BUILD)/test_kernel

@@ -73,9 +73,9 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="contact angles [degrees]: N nodes from LO to HI (default: 0 only)")
     bt.add_argument("--q", type=float, nargs=3, default=[0.15, 1.0, 8], metavar=("LO", "HI", "N"),
                     help="radius ratios R2/R1 (smaller over larger): N nodes from LO to HI (default 0.15 1 8)")
-    bt.add_argument("--volume", type=float, nargs=3, default=[1e-4, 0.1, 16], metavar=("LO", "HI", "N"),
-                    help="volumes V/R2^3, N nodes even in ln V (default 1e-4 0.1 16)")
-    bt.add_argument("--w", type=int, default=32, help="gap nodes from rupture to contact (default 32)")
+    bt.add_argument("--volume", type=float, nargs=3, default=[1e-4, 1.5, 23], metavar=("LO", "HI", "N"),
+                    help="volumes V/R2^3, N nodes even in ln V (default 1e-4 1.5 23)")
+    bt.add_argument("--w", type=int, default=56, help="gap nodes from rupture to contact (default 56)")
     bt.add_argument("--u", type=int, default=8, help="gap nodes from contact to h_min, the deepest overlap (default 8)")
     bt.add_argument("--h-min", type=float, nargs=2, default=[0.1, 0.05], metavar=("A", "B"),
                     help="the table's smallest gap h_min(V) = -min(A sqrt(V), B) [R2] (default 0.1 0.05)")
@@ -177,7 +177,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                 p.error("--volume needs 0 < LO < HI")
             table = bt_.make(th, axis("q", *a.q), axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
                              axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], jobs=a.jobs)
-            bt_.write(table, a.out, comments=["made by: unsatpost bridge-table " + " ".join(argv or sys.argv[1:])])
+            bt_.write(table, a.out, comments=["made by: unsatpost " + " ".join(argv or sys.argv[1:])])
             print(json.dumps({"table": str(a.out), "nodes": int(table.values.size // len(bt_.yl.FIELDS)),
                               "bytes": a.out.stat().st_size}, indent=2))
         elif a.cmd == "water":

@@ -19,13 +19,16 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 from .progress import RunProgress
 
 CONTACT_LAW_INCLUDE = "contact_law.in"
+BRIDGE_TABLE = "bridge_tables/exact_theta0.table"  # the shipped exact-bridge table, beside the decks
 
 
 def deck_variables(deck: Path, variables: Optional[Dict[str, object]] = None) -> Dict[str, str]:
-    """The ``-var`` values of a run of ``deck``: ``variables``, and the path of
-    the contact-law include beside the deck (``contact_law``,
-    inputs/contact_law.in) unless given -- LIGGGHTS resolves an include
-    against the working directory, and each case runs in its own.
+    """The ``-var`` values of a run of ``deck``: ``variables``, and the paths
+    of the contact-law include beside the deck (``contact_law``,
+    inputs/contact_law.in) and of the shipped exact-bridge table (``table``,
+    inputs/bridge_tables/exact_theta0.table, read with ``yl 1``) unless
+    given -- LIGGGHTS resolves a file name against the working directory,
+    and each case runs in its own.
 
     Parameters
     ----------
@@ -40,9 +43,10 @@ def deck_variables(deck: Path, variables: Optional[Dict[str, object]] = None) ->
         Name/value pairs, values as strings.
     """
     out = {k: str(v) for k, v in (variables or {}).items()}
-    inc = Path(deck).resolve().parent / CONTACT_LAW_INCLUDE
-    if "contact_law" not in out and inc.is_file():
-        out["contact_law"] = str(inc)
+    here = Path(deck).resolve().parent
+    for name, path in (("contact_law", here / CONTACT_LAW_INCLUDE), ("table", here / BRIDGE_TABLE)):
+        if name not in out and path.is_file():
+            out[name] = str(path)
     return out
 
 

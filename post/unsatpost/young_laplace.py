@@ -356,16 +356,73 @@ def _alpha_at(r: float, theta: float, volume: float, sc: float, near: Optional[f
     return brentq(dv_strict, lo, a, xtol=1e-15, rtol=1e-15)
 
 
+def _is_fold(r: float, volume: float, theta: float, top: ExactBridge) -> bool:
+    """No bridge of this volume a little beyond ``top``'s gap (1e-4
+    relative): ``top`` is the end of the branch, not a point short of it."""
+    try:
+        _newton(r, top.h * (1.0 + 1e-4), volume, theta, (top.alpha2, top.suction), 1e-12)
+    except NoExactBridge:
+        return True
+    return False
+
+
+def _near_fold(r: float, volume: float, theta: float, start: ExactBridge) -> Tuple[ExactBridge, ExactBridge]:
+    """The stable branch through ``start`` followed by natural continuation
+    in the gap (Newton from the last bridge, steps of 0.02 V^(1/3), a
+    quarter of the step where Newton fails) until a step of 1e-3 V^(1/3)
+    fails: the last two bridges, the last within that of the fold.  The
+    gap is the one parameter monotone along the whole stable branch (its
+    suction and half-filling angles need not be: for V/R2^3 of order 0.1
+    and above the suction first rises as the spheres separate)."""
+    prev, b, dh = start, start, 0.02 * volume ** (1.0 / 3.0)
+    while dh >= 1e-3 * volume ** (1.0 / 3.0):
+        try:
+            prev, b = b, _newton(r, b.h + dh, volume, theta, (b.alpha2, b.suction), 1e-12)
+        except NoExactBridge:
+            dh *= 0.25
+    return prev, b
+
+
 def fold(r: float, volume: float, theta: float, start: ExactBridge) -> ExactBridge:
     """The bridge at rupture: where the stable branch through ``start``
     (a bridge of this volume) folds onto the unstable one, i.e. the largest
     gap at which a bridge holds the volume [L93 Sec. 4].
 
-    Along the bridges of one volume, parameterised by the suction (which
-    falls monotonically through the fold), the gap rises to a maximum and
-    falls again: the maximum is bracketed by stepping the suction down from
-    ``start``'s and found by Brent's bounded search.
+    Along the bridges of one volume, parameterised by the suction, the gap
+    rises to a maximum and falls again where the suction falls
+    monotonically through the fold: the maximum is bracketed by stepping the
+    suction down and found by Brent's bounded search, from ``start``.  Where
+    that search does not end at the fold (no bridge may exist 1e-4 beyond
+    it: the suction of large bridges first rises along the branch), the
+    branch is followed in the gap to next to the fold first
+    (:func:`_near_fold`) and the search made from there.
+
+    Raises
+    ------
+    NoExactBridge
+        If neither search ends at the fold.
     """
+    try:
+        top = _fold_by_suction(r, volume, theta, start)
+        if _is_fold(r, volume, theta, top):
+            return top
+    except NoExactBridge:
+        pass
+    prev, last = _near_fold(r, volume, theta, start)
+    if not last.suction < prev.suction:
+        raise NoExactBridge(f"the suction does not fall next to the fold (V = {volume}, r = {r}, h = {last.h})")
+    # the first suction step: that of the last step in the gap, so that it
+    # stays on the stable side of the fold
+    top = _fold_by_suction(r, volume, theta, last, prev.suction - last.suction)
+    if not _is_fold(r, volume, theta, top):
+        raise NoExactBridge(f"the rupture search stopped short of the fold (h_r = {top.h}, V = {volume}, r = {r})")
+    return top
+
+
+def _fold_by_suction(r: float, volume: float, theta: float, start: ExactBridge,
+                     step: Optional[float] = None) -> ExactBridge:
+    """:func:`fold`'s search along the suction from ``start``, the first
+    step ``step`` (default 5 % of the suction, at least 0.05)."""
     near = {"a": start.alpha2}
     best: Dict[str, object] = {"h": -math.inf}
     failed: List[float] = []
@@ -385,18 +442,23 @@ def fold(r: float, volume: float, theta: float, start: ExactBridge) -> ExactBrid
             best.update(h=shot.h, a=a, sc=sc, shot=shot)
         return float(shot.h)
 
-    s_prev, h_prev = start.suction, start.h
-    d = 0.05 * max(abs(start.suction), 1.0)
+    s_prev = start.suction
+    h_prev = start.h if step is None else gap(s_prev)
+    d = 0.05 * max(abs(start.suction), 1.0) if step is None else step
     s_cur, h_cur = s_prev - d, gap(s_prev - d)
     if h_cur < h_prev:
-        raise NoExactBridge(f"the gap does not grow as the suction falls from {start.suction} (not a stable bridge)")
-    while True:
-        d *= 1.6
-        s_next = s_cur - d
-        h_next = gap(s_next)
-        if h_next < h_cur:
-            break
-        s_prev, h_prev, s_cur, h_cur = s_cur, h_cur, s_next, h_next
+        if step is None:
+            raise NoExactBridge(f"the gap does not grow as the suction falls from {start.suction} (not a stable bridge)")
+        # a start next to the fold, its first step already past it: the two bracket it
+        s_next, s_cur, h_cur = s_cur, s_prev, h_prev
+    else:
+        while True:
+            d *= 1.6
+            s_next = s_cur - d
+            h_next = gap(s_next)
+            if h_next < h_cur:
+                break
+            s_prev, h_prev, s_cur, h_cur = s_cur, h_cur, s_next, h_next
     near["a"] = start.alpha2
     res = minimize_scalar(lambda sc: -gap(sc), bounds=(s_next, s_prev), method="bounded",
                           options={"xatol": 1e-10 * max(1.0, abs(s_cur)), "maxiter": 200})
@@ -527,13 +589,7 @@ def branch(r: float, volume: float, theta: float, ws: np.ndarray, us: np.ndarray
         swallows it) or a solve fails.
     """
     start = solve(r, h_min, volume, theta, guess=guess)
-    top = fold(r, volume, theta, start)
-    try:  # the fold is the end of the branch: no bridge of this volume a little farther out
-        _newton(r, top.h * (1.0 + 1e-4), volume, theta, (top.alpha2, top.suction), 1e-12)
-    except NoExactBridge:
-        pass
-    else:
-        raise NoExactBridge(f"the rupture search stopped short of the fold (h_r = {top.h}, V = {volume}, r = {r})")
+    top = fold(r, volume, theta, start)  # checked: no bridge of this volume a little farther out
     out_w = np.empty((len(ws), len(FIELDS)))
     out_u = np.empty((len(us), len(FIELDS)))
     # from h_min towards rupture, each solve from the last

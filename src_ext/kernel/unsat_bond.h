@@ -129,6 +129,10 @@ struct BondHistory {
   double cluster = 0.0;  // bulk cluster id (0: none, or not computed this step)
   double force = 0.0;    // capillary force applied, attractive [N]
   double h_lian = 0.0;   // Lian et al.'s rupture gap (1 + theta/2) V^(1/3) [L93] eq. 24 [m] (V is constant)
+  double h_exact = 0.0;  // young_laplace on: the table's rupture gap [m] (V and radii are constant);
+                         // 0: not yet taken from the table (a bond made by the toroidal model, restored)
+  double piece_lo = 0.0, piece_hi = 0.0;  // the piece of gaps [m] of the last exact bridge (bridge_piece):
+                                          // the line stands in only inside it
   Bridge now;            // the bridge this step (sphere 1: the larger; ties: the owner)
   BridgeLine line;       // the line through the last exact solve(s)
   int64_t line_ok = 0;   // 1: the line may stand in for a solve
@@ -168,10 +172,13 @@ struct BondStep {
 
 /** The exact bridge of volume V [m^3] at this geometry, from the table
  *  (young_laplace on), as a Bridge: its gorge and both boundary forces are
- *  the one exact force (docs/model.md Sec. 9); Ra is 0 (the meridian is no
- *  circle); past the table's rupture gap the reason is GapTooLarge.  The
- *  caller has checked that the table holds the radii and the volume
- *  (check_covers, when the bridge got its water: both stay constant). */
+ *  the one exact force (docs/model.md Sec. 9); Ra is the meridian's radius
+ *  of curvature at the neck, from the Young-Laplace equation there,
+ *  s = gamma (1/Ra - 1/Y) (docs/model.md Sec. 9, eq. (9.1)), the scale of the
+ *  suction in bridge_error as for the toroid; past the table's rupture gap
+ *  the reason is GapTooLarge.  The caller has checked that the table holds
+ *  the radii and the volume (check_covers, when the bridge got its water:
+ *  both stay constant). */
 inline Bridge exact_bridge_of(const BondGeometry &g, double V, const BondParams &p) {
   const ExactBridgeSI e = exact_bridge(*p.exact, g.R1(), g.R2(), g.h, V, p.liquid.gamma);
   Bridge br;
@@ -182,7 +189,7 @@ inline Bridge exact_bridge_of(const BondGeometry &g, double V, const BondParams 
   }
   br.reason = NoBridge::None;
   br.neck = e.neck;
-  br.Ra = 0.0;
+  br.Ra = 1.0 / std::fabs(e.suction / p.liquid.gamma + 1.0 / e.neck);  // [m]; a flat meridian: infinity
   br.alpha1 = e.alpha1;
   br.alpha2 = e.alpha2;
   br.suction = e.suction;
@@ -210,6 +217,22 @@ inline double exact_volume_for_rupture(const BondParams &p, double R1, double R2
   return std::exp(lo) * r3;
 }
 
+/** The gaps [m] lo <= h < hi over which the bridge of a bond is one smooth
+ *  function of the gap, the piece a line may span: a side of contact for
+ *  the toroid; with young_laplace on a cell of the table
+ *  (BridgeTable::piece), where smooth is false in the cells at rupture and
+ *  next to contact (no line there: a read every step). */
+inline GapPiece bridge_piece(const BondGeometry &g, double V, double h_exact, const BondParams &p) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!p.exact) return g.h < 0.0 ? GapPiece{-inf, 0.0, true} : GapPiece{0.0, inf, true};
+  const double R2 = g.R2();
+  const GapPiece c = p.exact->piece(V / (R2 * R2 * R2), h_exact / R2, g.h / R2);
+  return GapPiece{c.lo * R2, c.hi * R2, c.smooth};
+}
+
+/** Gap h [m] in the bond's piece (that of its last exact bridge). */
+inline bool in_piece(const BondHistory &b, double h) { return h >= b.piece_lo && h < b.piece_hi; }
+
 namespace detail {
 
 inline Bridge solve_counted(const BondGeometry &g, double V, double y_guess, const Liquid &L, BondStep &st) {
@@ -222,17 +245,22 @@ inline Bridge solve_counted(const BondGeometry &g, double V, double y_guess, con
 /** Store an exact bridge in the bond (a bridge on the line is stored by
  *  follow_bond itself).  It renews the line, through the previous solve if
  *  the bond kept its state
- *  on the same side of contact, else from a flat start, and the window:
+ *  in the same piece of gaps (bridge_piece: a side of contact, or a cell
+ *  of the table with young_laplace on), else from a flat start, and the window:
  *  fixed, resolve_gap necks (resolve_tol 0; the line is used only if both
  *  solves lie within 4 windows), or adapted to the curvature and the error
- *  of the old line at this gap (kWindowSafety, kWindowGrow, kWindowMaxNeck). */
+ *  of the old line at this gap (kWindowSafety, kWindowGrow, kWindowMaxNeck);
+ *  in a piece that is not smooth, no line. */
 inline void record(BondHistory &b, const Bridge &br, int entry_state, const BondGeometry &g, const BondParams &p) {
   b.now = br;
   b.owner_is_1 = g.owner_is_1() ? 1 : 0;
   b.pstep = 0;
   if (!(p.resolve_gap > 0.0)) return;
   const double y0 = b.line.b0.neck, h0 = b.line.h0;
-  const bool along = y0 > 0.0 && b.state == entry_state && g.h != h0 && same_side_of_contact(g.h, h0);
+  const bool along = y0 > 0.0 && b.state == entry_state && g.h != h0 && in_piece(b, g.h);
+  const GapPiece piece = bridge_piece(g, br.volume, b.h_exact, p);
+  b.piece_lo = piece.lo;
+  b.piece_hi = piece.hi;
   if (!along) {
     b.line = BridgeLine();
     b.line.h0 = b.line.hp = g.h;
@@ -250,11 +278,16 @@ inline void record(BondHistory &b, const Bridge &br, int entry_state, const Bond
       const double d = std::fabs(g.h - h0), dp = std::fabs(g.h - b.line.hp);
       const double e = bridge_error(bridge_on_line(b.line, g.h), br, p.liquid);
       const double c = std::fmax(line_curvature(b.line, nw, p.liquid), e / (d * std::fmax(dp, 1e-3 * d)));
-      b.reach = std::fmin(std::fmin(window_for(c, d, kWindowSafety * p.resolve_tol), kWindowGrow * b.reach),
+      // a solve back near the old line's first one (a vibration) sees the
+      // curvature over a span of dp only: both estimates lose it, so the
+      // window may shrink but not grow
+      const double grow = dp >= 0.5 * std::fabs(h0 - b.line.hp) ? kWindowGrow : 1.0;
+      b.reach = std::fmin(std::fmin(window_for(c, d, kWindowSafety * p.resolve_tol), grow * b.reach),
                           kWindowMaxNeck * br.neck);
     }
     b.line_ok = 1;
   }
+  if (!piece.smooth) b.line_ok = 0;
   b.line = nw;
 }
 
@@ -295,6 +328,7 @@ inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const Bond
   b = BondHistory();
   b.volume = br.volume;
   b.h_lian = rupture_gap_lian(b.volume, p.liquid);
+  if (p.exact) b.h_exact = exact_rupture_gap(p, g.R1(), g.R2(), b.volume);
   b.pass = pass;
   detail::record(b, br, BOND_NONE, g, p);
   b.state = BOND_BRIDGE;
@@ -311,25 +345,34 @@ inline void rupture_to_films(BondHistory &b, const BondGeometry &g, BondStep &st
   b = BondHistory();
 }
 
-/** [P] Sec. 2.2 step 4 / Fig. 3: a wet bond at its new gap, at constant
- *  volume.  The bridge breaks beyond Lian's gap (rupture_lian) or where no
- *  neck gives its volume (the toroidal limit), and at the latest at the
- *  bond range; its water then goes to the films (st.water_a, water_b). */
-inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams &p, BondStep &st) {
-  if (p.exact) {  // young_laplace on: the table at this gap (it ruptures at the table's rupture gap)
-    const Bridge br = g.h > range_gap(g, p) ? Bridge() : exact_bridge_of(g, b.volume, p);
-    st.solves += 1;
-    if (!br.exists()) {
-      rupture_to_films(b, g, st);
-      return;
-    }
-    b.now = br;
-    b.owner_is_1 = g.owner_is_1() ? 1 : 0;
-    b.pstep = 0;
-    return;
+/** The bond's model changed under it (a restart continued with the other
+ *  bridge model): the exact rupture gap taken from the table (check_covers
+ *  throws if the table does not hold the bridge, naming the table and the
+ *  value), or dropped; the line starts again from the next solve. */
+inline void adopt_model(BondHistory &b, const BondGeometry &g, const BondParams &p) {
+  if ((p.exact != nullptr) == (b.h_exact > 0.0)) return;
+  if (p.exact) {
+    check_covers(*p.exact, g.R1(), g.R2(), b.volume);
+    b.h_exact = exact_rupture_gap(p, g.R1(), g.R2(), b.volume);
+  } else {
+    b.h_exact = 0.0;
   }
-  const bool intact = !(p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p));
-  if (intact && b.line_ok && line_reaches(g.h, b.line.h0, b.reach)) {
+  b.line = BridgeLine();
+  b.line_ok = 0;
+  b.piece_lo = b.piece_hi = 0.0;
+}
+
+/** [P] Sec. 2.2 step 4 / Fig. 3: a wet bond at its new gap, at constant
+ *  volume.  The bridge breaks beyond Lian's gap (rupture_lian), where no
+ *  neck gives its volume (the toroidal limit), or beyond the table's
+ *  rupture gap (young_laplace on), and at the latest at the bond range; its
+ *  water then goes to the films (st.water_a, water_b).  Between exact
+ *  bridges -- neck solves, or table reads with young_laplace on -- the bond
+ *  follows the line through the last two within its window (record). */
+inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams &p, BondStep &st) {
+  adopt_model(b, g, p);
+  const bool intact = !(p.exact ? g.h > b.h_exact : p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p));
+  if (intact && b.line_ok && std::fabs(g.h - b.line.h0) <= b.reach && in_piece(b, g.h)) {
     // on the line (the common case): same state, same owner convention
     b.now = bridge_on_line(b.line, g.h);
     st.on_line = true;
@@ -337,7 +380,10 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
   }
   const int entry = b.state;
   Bridge br;  // "no bridge" unless solved below
-  if (intact) {
+  if (intact && p.exact) {
+    br = exact_bridge_of(g, b.volume, p);
+    st.solves += 1;  // a table read stands in for the neck solve
+  } else if (intact) {
     // warm start: the line's neck at h (the last two solves), else the last neck
     const double y0 = b.line.b0.neck, yl = y0 + (g.h - b.line.h0) * b.line.d_neck;
     br = detail::solve_counted(g, b.volume, y0 > 0.0 && yl > 0.0 ? yl : b.now.neck, p.liquid, st);
@@ -388,6 +434,7 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
   st.formed = true;
   b.volume = V;
   b.h_lian = rupture_gap_lian(V, p.liquid);
+  if (p.exact) b.h_exact = exact_rupture_gap(p, g.R1(), g.R2(), V);
   detail::record(b, nb, BOND_NONE, g, p);
   b.state = s;
 }

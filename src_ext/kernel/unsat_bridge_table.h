@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -62,6 +63,33 @@ struct Stencil {
     w[2] = -t * (t - 1.0) * (t - 3.0) / 2.0;
     w[3] = t * (t - 1.0) * (t - 2.0) / 6.0;
   }
+};
+
+/** The cell of x on axis a over which Stencil(a, x) is one polynomial:
+ *  [node k, node k + 1] inside the axis, the first and the last three nodes
+ *  at its ends (where the stencil stays clamped); edge: the cell touches an
+ *  end of the axis. */
+struct AxisCell {
+  double lo, hi;
+  bool at_lo, at_hi;
+};
+inline AxisCell stencil_cell(const TableAxis &a, double x) {
+  if (a.n < 5) return AxisCell{a.lo, a.hi, true, true};
+  const double dx = (a.hi - a.lo) / (a.n - 1);
+  const int k = static_cast<int>(std::floor((x - a.lo) / dx));
+  const int i0 = std::min(std::max(k - 1, 0), a.n - 4);
+  const int klo = i0 == 0 ? 0 : i0 == a.n - 4 ? a.n - 3 : k, khi = i0 == 0 ? 2 : i0 == a.n - 4 ? a.n - 1 : k + 1;
+  return AxisCell{a.node(klo), a.node(khi), klo == 0, khi == a.n - 1};
+}
+
+/** Where a table's bridge of one volume is one smooth function of the gap
+ *  (dimensionless, as the table): gaps lo <= h < hi.  smooth is false in the
+ *  w axis' end cell at rupture (w = 0), where every quantity varies as
+ *  sqrt(h_r - h) (next to contact the table interpolates in h itself:
+ *  BridgeTable::gap_stencil). */
+struct GapPiece {
+  double lo, hi;
+  bool smooth;
 };
 
 /** An exact bridge read from a table (dimensionless, as the table). */
@@ -176,6 +204,49 @@ class BridgeTable {
     return t;
   }
 
+  /** The piece of gaps holding h (all in R2) for volume V/R2^3 whose
+   *  rupture gap is h_r (TableBridge::rupture_gap), 0 <= ... < h_r: below
+   *  h_min(V) the bridge is constant (read at h_min); the u and w cells
+   *  (stencil_cell) map to gaps by h = u h_min(V) and h = h_r (1 - w^2)^2. */
+  GapPiece piece(double V, double h_r, double h) const {
+    const double inf = std::numeric_limits<double>::infinity(), hm = h_min(V);
+    if (h < hm) return GapPiece{-inf, hm, true};
+    if (h < 0.0) {
+      const AxisCell c = stencil_cell(u_, h / hm);
+      return GapPiece{c.hi * hm, c.lo * hm, true};
+    }
+    const AxisCell c = stencil_cell(w_, std::sqrt(std::max(0.0, 1.0 - std::sqrt(h / h_r))));
+    auto gap = [&](double w) { return h_r * (1.0 - w * w) * (1.0 - w * w); };
+    return GapPiece{c.at_hi ? 0.0 : gap(c.hi), c.at_lo ? inf : gap(c.lo), !c.at_lo};
+  }
+
+  /** The stencil of the w rows at gap x = h / h_r in [0, 1]: cubic
+   *  Lagrange in w, except in the cell next to contact (the last three
+   *  intervals, where the stencil is clamped to the last four nodes):
+   *  there cubic Lagrange in the gap itself, on the nodes' gaps
+   *  (1 - w_k^2)^2.  A cubic in w is a series in sqrt(h) there
+   *  (w = sqrt(1 - sqrt(h / h_r))), whose slope in h is unbounded at
+   *  contact, while the exact bridge is smooth in h across it; a cubic in h
+   *  keeps the table's bridge smooth out to contact, so that the line
+   *  between reads (unsat_bond.h) holds its accuracy there. */
+  Stencil gap_stencil(double x) const {
+    const double w = std::sqrt(std::max(0.0, 1.0 - std::sqrt(x)));
+    Stencil s(w_, w);
+    if (w_.n < 5 || s.i0 != w_.n - 4) return s;
+    double xn[4];
+    for (int e = 0; e < 4; ++e) {
+      const double we = w_.node(s.i0 + e);
+      xn[e] = (1.0 - we * we) * (1.0 - we * we);
+    }
+    for (int e = 0; e < 4; ++e) {
+      double l = 1.0;
+      for (int m = 0; m < 4; ++m)
+        if (m != e) l *= (x - xn[m]) / (xn[e] - xn[m]);
+      s.w[e] = l;
+    }
+    return s;
+  }
+
   /** h_min(V) [R2] of the table. */
   double h_min(double V) const { return -std::min(a_ * std::sqrt(V), b_); }
 
@@ -200,7 +271,7 @@ class BridgeTable {
       b.clamped = true;
     }
     const bool apart = h >= 0.0;
-    const Stencil sw = apart ? Stencil(w_, std::sqrt(std::max(0.0, 1.0 - std::sqrt(h / b.rupture_gap)))) : Stencil(u_, h / hm);
+    const Stencil sw = apart ? gap_stencil(h / b.rupture_gap) : Stencil(u_, h / hm);
     const int row0 = apart ? 0 : w_.n;
     double f[NFIELD] = {0, 0, 0, 0, 0};
     for (int a = 0; a < sq.m; ++a)

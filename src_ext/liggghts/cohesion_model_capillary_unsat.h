@@ -313,11 +313,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       unsat::BondStep st;
       const unsat::BondGeometry g{atom->radius[a], atom->radius[b], h};
       bool wet = false;
-      try {
-        wet = unsat::wet_bond(nb.h, g, wet_N_, state_.params, pass_, st);
-      } catch (const std::runtime_error &e) {  // young_laplace on: the table does not hold this bridge
-        error->one(FLERR, (std::string("cohesion model capillary/unsat: ") + e.what()).c_str());
-      }
+      table_guard([&] { wet = unsat::wet_bond(nb.h, g, wet_N_, state_.params, pass_, st); });
       tally_solves(st);
       if (wet) insert_bond(a, nb);
       return;
@@ -407,17 +403,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         const unsat::BondGeometry g{rad[i], rad[j], std::sqrt(dx * dx + dy * dy + dz * dz) - rad[i] - rad[j]};
         unsat::BondStep st;
         if (b.wet()) {
-          unsat::follow_bond(b, g, state_.params, st);
+          table_guard([&] { unsat::follow_bond(b, g, state_.params, st); });
         } else if (b.state == unsat::BOND_PENDING && b.pstep != step) {
           const double ps = static_cast<double>(b.pstep);
           if (g.h < 0.0 && aux[i][unsat::A_CPREV_STEP] == ps && aux[j][unsat::A_CPREV_STEP] == ps &&
               aux[i][unsat::A_CPREV] >= 1.0 && aux[j][unsat::A_CPREV] >= 1.0) {
             const unsat::Films f{aux[i][unsat::A_W0], aux[j][unsat::A_W0], aux[i][unsat::A_CPREV], aux[j][unsat::A_CPREV]};
-            try {
-              unsat::form_from_films(b, g, f, state_.params, st);
-            } catch (const std::runtime_error &e) {  // young_laplace on: the table does not hold this bridge
-              error->one(FLERR, (std::string("cohesion model capillary/unsat: ") + e.what()).c_str());
-            }
+            table_guard([&] { unsat::form_from_films(b, g, f, state_.params, st); });
           } else {
             b = unsat::BondHistory();  // contact lost, or its films counted another way: no bridge
           }
@@ -443,6 +435,17 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   void count_pending(const unsat::BondHistory &b) {
     if (b.state == unsat::BOND_PENDING) state_.pass.n_pending += 1.0;
+  }
+
+  // a step of the bond kernel; young_laplace on: a bridge the table does not
+  // hold (unsat::check_covers, naming the table and the value) stops the run
+  template <class Step>
+  void table_guard(Step step) {
+    try {
+      step();
+    } catch (const std::runtime_error &e) {
+      error->one(FLERR, (std::string("cohesion model capillary/unsat: ") + e.what()).c_str());
+    }
   }
 
   void tally_solves(const unsat::BondStep &st) {

@@ -349,3 +349,112 @@ TEST(Bond, SaturatedKeepsWater) {
   EXPECT_EQ(c.state, BOND_SATURATED);
   EXPECT_EQ(c.volume, 2e-8);
 }
+
+// young_laplace on (docs/model.md Sec. 9) with the shipped table: between
+// table reads a bond follows the line through its last two reads within its
+// adaptive window, as a toroidal bond follows its neck solves.  Whole
+// trajectories through follow_bond over radius ratios R2/R1 1, 0.5, 0.2,
+// neck ratios at wetting 0.12, 0.25, 0.4 (volumes the table holds), starting
+// gaps (a slight overlap, just off contact, mid-range) and speeds per step
+// (3e-6 to 3e-3 neck radii, both ways, and a vibration of 1e-3 neck radii),
+// on to rupture: at every step the bond's bridge against a table read at
+// that gap, in the measure unsat::bridge_error (the suction over
+// gamma (1/R_a + 1/Y), R_a the exact meridian's radius at the neck).
+// Asserted: worst error <= resolve_tol; the bond ruptures at the first
+// step past the table's rupture gap, with all its water on the films; at
+// the quasi-static speeds (3e-6 and 3e-5 neck per step) at most a tenth of
+// the steps read the table.
+#ifndef UNSAT_SOURCE_DIR
+#define UNSAT_SOURCE_DIR "."
+#endif
+TEST(Bond, ExactBridgesFollowTheirLineBetweenTableReads) {
+  const BridgeTable table =
+      BridgeTable::read(UNSAT_SOURCE_DIR "/inputs/bridge_tables/exact_theta0.table").at_theta(0.0);
+  double worst = 0.0;
+  long reads = 0, steps = 0, slow_reads = 0, slow_steps = 0, ruptures = 0;
+  const double R1 = 1e-3;
+  for (double ratio : {1.0, 0.5, 0.2})
+    for (double N : {0.12, 0.25, 0.4}) {
+      BondParams p = params();
+      p.liquid = make_liquid(0.0728, 0.0);
+      p.exact = &table;
+      const double R2 = R1 * ratio;
+      const double V = bridge_from_neck_ratio(R1, R2, 0.0, N, p.liquid).volume;
+      ASSERT_TRUE(table.covers(ratio, V / (R2 * R2 * R2))) << ratio << " " << N;
+      const double hr = exact_rupture_gap(p, R1, R2, V);
+      const double Y = exact_bridge_of(BondGeometry{R1, R2, 0.0}, V, p).neck;
+      for (double start : {-0.002 * R2, 0.0005 * hr, 0.3 * hr})
+        for (double v : {3e-6, -3e-6, 3e-5, -3e-5, 1e-3, -1e-3, 3e-3, -3e-3, 0.0}) {
+          BondHistory b;
+          b.volume = V;
+          b.state = BOND_BRIDGE;
+          b.h_exact = hr;
+          detail::record(b, exact_bridge_of(BondGeometry{R1, R2, start}, V, p), BOND_NONE,
+                         BondGeometry{R1, R2, start}, p);
+          const int n = std::fabs(v) < 1e-4 ? 3000 : 300;
+          for (int k = 1; k <= n; ++k) {
+            const double h = start + (v != 0.0 ? v * Y * k : 1e-3 * Y * std::sin(2 * kPi * k / 40.0));
+            if (!same_side_of_contact(h, start) || h < -0.003 * R2) break;
+            BondStep st;
+            follow_bond(b, BondGeometry{R1, R2, h}, p, st);
+            const Bridge ex = exact_bridge_of(BondGeometry{R1, R2, h}, V, p);
+            if (st.ruptured) {
+              EXPECT_GT(h, hr);
+              EXPECT_LE(h - v * Y, hr);
+              EXPECT_FALSE(ex.exists());
+              EXPECT_EQ(st.water_a + st.water_b, V);
+              ++ruptures;
+              break;
+            }
+            ASSERT_TRUE(ex.exists()) << "h " << h << " hr " << hr;
+            const double e = bridge_error(b.now, ex, p.liquid);
+            worst = std::max(worst, e);
+            reads += st.solves;
+            ++steps;
+            if (v != 0.0 && std::fabs(v) <= 3e-5) {
+              slow_reads += st.solves;
+              ++slow_steps;
+            }
+          }
+        }
+    }
+  std::printf("exact bridges on their line: worst error %.3e, %ld table reads in %ld steps (%ld in %ld at the "
+              "slow speeds), %ld ruptures\n", worst, reads, steps, slow_reads, slow_steps, ruptures);
+  EXPECT_LE(worst, kDefaultResolveTol);
+  EXPECT_LE(10 * slow_reads, slow_steps);
+  EXPECT_GT(ruptures, 9);
+}
+
+// A bond restored into a run of the other bridge model (a restart continued
+// with young_laplace switched): it takes the table's rupture gap and starts
+// its line again; a volume the table does not hold stops with the table's
+// message; switched back, the exact gap is dropped.
+TEST(Bond, RestoredBondAdoptsTheBridgeModel) {
+  const BridgeTable table =
+      BridgeTable::read(UNSAT_SOURCE_DIR "/inputs/bridge_tables/exact_theta0.table").at_theta(0.0);
+  BondParams tor = params();
+  tor.liquid = make_liquid(0.0728, 0.0);
+  tor.neck_ratio = 0.3;
+  BondParams ex = tor;
+  ex.exact = &table;
+  const double R = 1e-3;
+  BondHistory b = wetted(tor, R, R, 0.0);
+  ASSERT_EQ(b.h_exact, 0.0);
+  BondStep st;
+  follow_bond(b, BondGeometry{R, R, 1e-7}, ex, st);
+  EXPECT_EQ(b.h_exact, exact_rupture_gap(ex, R, R, b.volume));
+  EXPECT_EQ(st.solves, 1);  // a table read, not the toroidal line
+  EXPECT_EQ(b.now.force_gorge, exact_bridge_of(BondGeometry{R, R, 1e-7}, b.volume, ex).force_gorge);
+  follow_bond(b, BondGeometry{R, R, 2e-7}, tor, st);
+  EXPECT_EQ(b.h_exact, 0.0);
+  EXPECT_NEAR(b.now.force_gorge, neck_from_volume(R, R, 2e-7, b.volume, tor.liquid).bridge.force_gorge,
+              1e-12 * b.now.force_gorge);
+  BondHistory big = b;
+  big.volume = 0.5 * R * R * R;  // beyond the table's V/R2^3 <= 0.1
+  try {
+    follow_bond(big, BondGeometry{R, R, 0.0}, ex, st);
+    FAIL() << "no error";
+  } catch (const std::runtime_error &e) {
+    EXPECT_NE(std::string(e.what()).find("does not cover the volume V/R2^3 = 0.5"), std::string::npos) << e.what();
+  }
+}

@@ -26,10 +26,14 @@ struct Spec {
 };
 
 // h_r(q, V) / V^(1/3) and each scaled field (header comment of the table):
-// cubic polynomials in (theta, q, lnV, w), which the interpolation must reproduce.
+// cubic polynomials in (theta, q, lnV, w), which the interpolation must
+// reproduce; with in_gap, cubic in x = h / h_r = (1 - w^2)^2 instead of w,
+// which the cell next to contact must reproduce (BridgeTable::gap_stencil).
+bool in_gap = false;
 double hr_scaled(double th, double q, double lv) { return 1.0 + 0.1 * th + 0.05 * q * q * q - 0.01 * lv * lv; }
 double field_scaled(int f, double th, double q, double lv, double w) {  // separated: w
-  return 1.0 + f + 0.3 * th * th * th + 0.2 * q * q - 0.02 * lv * lv * lv + 0.4 * w * w * w - 0.1 * q * w * lv;
+  const double y = in_gap ? (1.0 - w * w) * (1.0 - w * w) : w;
+  return 1.0 + f + 0.3 * th * th * th + 0.2 * q * q - 0.02 * lv * lv * lv + 0.4 * y * y * y - 0.1 * q * y * lv;
 }
 double field_overlap(int f, double th, double q, double lv, double u) {  // overlapping: u (0 at contact)
   return field_scaled(f, th, q, lv, 1.0) + 0.7 * u - 0.2 * u * u * u + 0.05 * u * q;
@@ -74,17 +78,23 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
 
 }  // namespace
 
+// Separated spheres: cubic in w away from contact (the 5-node w axis'
+// first cell, w < 0.5), cubic in the gap in the cell next to contact
+// (w >= 0.5: the last four nodes).
 TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
+  for (int gap_mode = 0; gap_mode < 2; ++gap_mode) {
+  in_gap = gap_mode == 1;
   const Spec s;
-  const BridgeTable all = BridgeTable::read(write_table(s, "cubic.table"));
+  const BridgeTable all = BridgeTable::read(write_table(s, in_gap ? "cubic_gap.table" : "cubic.table"));
   const double th = 0.37;  // between theta nodes
   const BridgeTable t = all.at_theta(th);
+  const std::vector<double> ws = in_gap ? std::vector<double>{0.55, 0.8, 0.97} : std::vector<double>{0.05, 0.33, 0.49};
   for (double q : {0.3, 0.61, 0.97})
     for (double V : {1.3e-3, 0.02, 0.7}) {
       const double lv = std::log(V), hr = hr_scaled(th, q, lv) * std::cbrt(V);
       const double hm = t.h_min(V);
       EXPECT_DOUBLE_EQ(hm, -std::min(0.1 * std::sqrt(V), 0.05));
-      for (double w : {0.05, 0.33, 0.8}) {
+      for (double w : ws) {
         const double h = hr * (1.0 - w * w) * (1.0 - w * w);
         const TableBridge b = t.bridge(q, V, h);
         ASSERT_TRUE(b.exists);
@@ -107,6 +117,8 @@ TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
       EXPECT_TRUE(c.clamped);
       EXPECT_NEAR(c.force, field_overlap(0, th, q, lv, 1.0), 1e-11);
     }
+  }
+  in_gap = false;
 }
 
 TEST(BridgeTable, SiUnitsScaleBySmallerRadius) {

@@ -55,15 +55,20 @@ def table_bridge(table: Path, q: float, V: float, h: float) -> dict:
 
 def test_default_table_interpolates_the_solver_between_its_nodes():
     """Points halfway between the nodes of q, ln V, w and u (the worst
-    place for cubic interpolation), against the solver.  Measured on the
-    shipped table (docs/model.md Sec. 9): rupture gap 1.3e-5, force 1.6e-4,
-    neck 1.7e-4, half-filling angles 5.8e-4 (relative), suction 3.5e-3 of
-    its scale 1/neck.  The bounds below hold the table to those figures;
-    issue 22's target, 1e-4 for all, is not met by this grid (the w error
-    falls as the fourth power of the node spacing)."""
+    place for cubic interpolation), against the solver.  Suction errors are
+    taken over gamma (1/R_a + 1/Y) with 1/R_a = |s/gamma + 1/Y| (the
+    exact meridian's curvature at the neck): the scale of
+    unsat::bridge_error, as for the toroid; and over 1/Y alone.  Measured on
+    the shipped table (docs/model.md Sec. 9): rupture gap 1.3e-5, force
+    1.7e-4, neck 1.9e-4, half-filling angles 6.2e-4 (relative), suction
+    2.2e-5 (2.5e-4 of 1/Y).  The largest errors of force, neck and angles
+    are all at one point, next to rupture (w = 0.009) at q = 0.94, V = 0.05
+    (elsewhere force within 5e-5, angles and neck within 7e-5): issue 22's
+    target, 1e-4 for all, is met there only by suction and rupture gap.
+    The bounds hold the table to these figures."""
     t = bt.read(DEFAULT)
     qn, vn, wn, un = t.q.nodes(), t.lnv.nodes(), t.w.nodes(), t.u.nodes()
-    worst = {"rupture_gap": 0.0, "force": 0.0, "suction": 0.0, "alpha": 0.0, "neck": 0.0}
+    worst = {"rupture_gap": 0.0, "force": 0.0, "suction": 0.0, "suction_of_1/Y": 0.0, "alpha": 0.0, "neck": 0.0}
     for iq, iv in [(1, 2), (3, 6), (5, 10), (6, 13)]:
         q, lv = 0.5 * (qn[iq] + qn[iq + 1]), 0.5 * (vn[iv] + vn[iv + 1])
         V = math.exp(lv)
@@ -78,12 +83,13 @@ def test_default_table_interpolates_the_solver_between_its_nodes():
             b = table_bridge(DEFAULT, q, V, h)
             assert b["exists"]
             worst["force"] = max(worst["force"], abs(b["force"] / F - 1))
-            worst["suction"] = max(worst["suction"], abs(b["suction"] - s) * neck)
+            worst["suction"] = max(worst["suction"], abs(b["suction"] - s) / (abs(s + 1.0 / neck) + 1.0 / neck))
+            worst["suction_of_1/Y"] = max(worst["suction_of_1/Y"], abs(b["suction"] - s) * neck)
             worst["alpha"] = max(worst["alpha"], abs(math.radians(b["filling_angle_1"]) / a1 - 1),
                                  abs(math.radians(b["filling_angle_2"]) / a2 - 1))
             worst["neck"] = max(worst["neck"], abs(b["neck_radius"] / neck - 1))
     print("worst interpolation errors:", worst)
-    bound = {"rupture_gap": 2e-5, "force": 2e-4, "suction": 5e-3, "alpha": 1e-3, "neck": 2e-4}
+    bound = {"rupture_gap": 2e-5, "force": 2e-4, "suction": 3e-5, "suction_of_1/Y": 3e-4, "alpha": 7e-4, "neck": 2e-4}
     for k, v in worst.items():
         assert v < bound[k], (k, v)
 

@@ -74,6 +74,31 @@ def test_rupture_gap_agrees_with_lian(r, V, theta):
         yl.solve(r, h_r * 1.01, V, theta, guess=(b.alpha2, b.suction))
 
 
+@pytest.mark.parametrize("r,V", [(1.0, 0.5), (1.0, 1.5), (3.0, 0.5)])
+def test_rupture_of_large_bridges(r, V):
+    """For V/R2^3 of order 0.1 and above the suction first rises as the
+    spheres separate, so the search along the suction alone stops short of
+    the fold (docs/model.md Sec. 9); the fold then comes from following the
+    branch in the gap first.  Checked against an independent path to the
+    same fold: natural continuation in the gap from contact, Newton at each
+    step, to the last gap a step of 1e-6 V^(1/3) still reaches (below the
+    fold by at most four such steps); no bridge 1e-4 beyond the fold, from
+    either path's last bridge."""
+    h_r, b = yl.rupture_gap(r, V, 0.0)
+    assert b.volume == pytest.approx(V, rel=1e-9)
+    c, h, dh = yl.solve(r, 0.0, V, 0.0), 0.0, 0.02 * V ** (1 / 3)
+    while dh >= 1e-6 * V ** (1 / 3):
+        try:
+            c = yl.solve(r, h + dh, V, 0.0, guess=(c.alpha2, c.suction))
+            h += dh
+        except yl.NoExactBridge:
+            dh *= 0.25
+    assert 0.0 <= h_r - h <= 4e-6 * V ** (1 / 3), (h_r, h)
+    for guess in (b, c):
+        with pytest.raises(yl.NoExactBridge):
+            yl.solve(r, h_r * (1 + 1e-4), V, 0.0, guess=(guess.alpha2, guess.suction))
+
+
 def willett_force(V: float, h: float, theta: float) -> float:
     """W00's appendix fit: F/(gamma R) between equal spheres (lengths in R, theta
     in rad), with S+ = (h/2) / sqrt(V/R) and the coefficients f1..f4 of
