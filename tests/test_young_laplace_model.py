@@ -122,13 +122,13 @@ def test_young_laplace_without_the_table_fix_stops(tmp_path, built):
 @pytest.fixture(scope="module")
 def series(tmp_path_factory, built):
     """inputs/swcc_series.in (fcc packing of 500 spheres, 0.9-1.0 mm) wetted
-    at N 0.1, 0.2, 0.3, with toroidal and exact bridges (yl 1 on 1 and 4
-    ranks)."""
+    at N 0.1, 0.3, 0.5, 0.7 (meniscus water only, then bulk), with toroidal
+    and exact bridges (yl 1 on 1 and 4 ranks)."""
     out = {}
     for key, np_ranks, yl_on in (("toroidal", 1, 0), ("exact", 1, 1), ("exact4", 4, 1)):
         work = tmp_path_factory.mktemp(key)
         run_lmp(INPUTS / "swcc_series.in", work, np_ranks,
-                dict(out=work, n=5, yl=yl_on, table=TABLE, Nmax=0.3, Nlist="0.1 0.2 0.3"))
+                dict(out=work, n=5, yl=yl_on, table=TABLE, Nmax=0.7, Nlist="0.1 0.3 0.5 0.7"))
         out[key] = read_series(work / "log.liggghts")
     return out
 
@@ -137,14 +137,17 @@ def test_series_with_exact_bridges(series):
     """Same water (the toroidal bridge of neck N R2 defines it), same bonds;
     the exact suction is higher than the toroidal one at every N (the
     toroid's suction is 3.8-17.5 % low, docs/model.md Sec. 9), by less than
-    a quarter; the result does not depend on the number of ranks (the log's
-    12 digits)."""
+    a quarter where it is positive (at N 0.7 both are negative: convex
+    meridians); the result does not depend on the number of ranks (the
+    log's 12 digits)."""
     tor, ex, ex4 = series["toroidal"], series["exact"], series["exact4"]
-    np.testing.assert_array_equal(ex["N"], [0.1, 0.2, 0.3])
+    np.testing.assert_array_equal(ex["N"], [0.1, 0.3, 0.5, 0.7])
     np.testing.assert_allclose(ex["bridge_water_m3"], tor["bridge_water_m3"], rtol=1e-12)
     np.testing.assert_array_equal(ex["bridges"], tor["bridges"])
-    ratio = ex["suction_Pa"] / tor["suction_Pa"]
-    print("exact / toroidal suction:", ratio, ex["suction_Pa"], ex["bridges"], ex["bulk_bonds"])
-    assert np.all(ratio > 1.0) and np.all(ratio < 1.25), ratio
+    print("suction exact / toroidal [Pa]:", ex["suction_Pa"], tor["suction_Pa"], "bulk bonds:", ex["bulk_bonds"],
+          tor["bulk_bonds"])
+    assert np.all(ex["suction_Pa"] > tor["suction_Pa"])
+    pos = tor["suction_Pa"] > 0.0
+    assert pos.sum() == 3 and np.all(ex["suction_Pa"][pos] / tor["suction_Pa"][pos] < 1.25)
     for col in ("Sr", "bridges", "bulk_bonds", "suction_Pa", "bridge_water_m3"):
         np.testing.assert_allclose(ex4[col], ex[col], rtol=1e-11, err_msg=col)

@@ -306,19 +306,32 @@ inline double range_gap(const BondGeometry &g, const BondParams &p) {
   return (p.range_factor - 1.0) * (g.Ra + g.Rb) / kRangeMargin;
 }
 
+/** young_laplace on: a volume V [m^3] below the table's smallest at a gap
+ *  beyond that volume's rupture gap, where no exact bridge of V can exist
+ *  (the rupture gap grows with the volume, [L93] eq. 24): a thin thread
+ *  that wetting by neck ratio makes at a gap near the formation gap, left
+ *  unwetted instead of stopping the run for want of a table that holds it. */
+inline bool beyond_smallest_exact(const BondGeometry &g, double V, const BondParams &p) {
+  const double R2 = g.R2(), vmin = std::exp(p.exact->lnv_axis().lo) * R2 * R2 * R2;
+  if (!(V < vmin) || !p.exact->q_axis().covers(R2 / g.R1())) return false;
+  return g.h > exact_rupture_gap(p, g.R1(), R2, vmin);
+}
+
 /** [P] Sec. 2.2 step 1: wet a pair at gap g.h (<= the formation gap): the
  *  bridge whose neck is N R2 (neck_ratio N) or whose volume is the given
  *  one.  Returns false (b untouched) if no bridge exists there, or if the
  *  bridge would already be past its rupture gap (rupture_lian: h > Lian's
- *  (1 + theta/2) V^(1/3), [L93] eq. 24) -- a thin thread that the model's
- *  own rupture rule breaks at the next step (docs/model.md Sec. 5,
- *  "Negative suctions"). */
+ *  (1 + theta/2) V^(1/3), [L93] eq. 24; young_laplace on: the table's,
+ *  beyond_smallest_exact for a volume below the table) -- a thin thread
+ *  that the model's own rupture rule breaks at the next step
+ *  (docs/model.md Sec. 5, "Negative suctions"). */
 inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const BondParams &p, int64_t pass,
                      BondStep &st) {
   Bridge br = p.neck_ratio > 0.0 ? bridge_from_neck_ratio(g.R1(), g.R2(), g.h, N, p.liquid)
                                  : detail::solve_counted(g, p.bridge_volume, 0.0, p.liquid, st);
   if (!br.exists()) return false;
   if (p.exact) {  // the same water (N defines it through the toroid), the exact bridge of it
+    if (beyond_smallest_exact(g, br.volume, p)) return false;
     check_covers(*p.exact, g.R1(), g.R2(), br.volume);  // throws, naming the table and the value
     br = exact_bridge_of(g, br.volume, p);
     if (!br.exists()) return false;

@@ -450,11 +450,34 @@ TEST(Bond, RestoredBondAdoptsTheBridgeModel) {
   EXPECT_NEAR(b.now.force_gorge, neck_from_volume(R, R, 2e-7, b.volume, tor.liquid).bridge.force_gorge,
               1e-12 * b.now.force_gorge);
   BondHistory big = b;
-  big.volume = 0.5 * R * R * R;  // beyond the table's V/R2^3 <= 0.1
+  big.volume = 3.0 * R * R * R;  // beyond the table's V/R2^3 <= 1.5
   try {
     follow_bond(big, BondGeometry{R, R, 0.0}, ex, st);
     FAIL() << "no error";
   } catch (const std::runtime_error &e) {
-    EXPECT_NE(std::string(e.what()).find("does not cover the volume V/R2^3 = 0.5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not cover the volume V/R2^3 = 3"), std::string::npos) << e.what();
   }
+}
+
+// young_laplace on: wetting a pair with a bridge smaller than the table's
+// smallest volume at a gap beyond that volume's rupture gap leaves it dry
+// (no exact bridge of less water reaches as far); the same bridge at contact
+// stops with the table's message.
+TEST(Bond, WettingBelowTheTableAtAGapLeavesThePairDry) {
+  const BridgeTable table =
+      BridgeTable::read(UNSAT_SOURCE_DIR "/inputs/bridge_tables/exact_theta0.table").at_theta(0.0);
+  BondParams p = params();
+  p.liquid = make_liquid(0.0728, 0.0);
+  p.exact = &table;
+  const double R = 1e-3, vmin = std::exp(table.lnv_axis().lo) * R * R * R;
+  const double far = 1.2 * exact_rupture_gap(p, R, R, vmin);
+  const Bridge thread = bridge_from_neck_ratio(R, R, far, 0.015, p.liquid);
+  ASSERT_TRUE(thread.exists());
+  ASSERT_LT(thread.volume, vmin);
+  BondHistory b;
+  BondStep st;
+  EXPECT_FALSE(wet_bond(b, BondGeometry{R, R, far}, 0.015, p, 1, st));
+  EXPECT_EQ(b.state, BOND_NONE);
+  ASSERT_LT(bridge_from_neck_ratio(R, R, 0.0, 0.05, p.liquid).volume, vmin);
+  EXPECT_THROW(wet_bond(b, BondGeometry{R, R, 0.0}, 0.05, p, 1, st), std::runtime_error);
 }

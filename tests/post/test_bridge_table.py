@@ -53,45 +53,54 @@ def table_bridge(table: Path, q: float, V: float, h: float) -> dict:
     return json.loads(out)["young_laplace"]
 
 
+# the worst interpolation errors measured on the shipped table (docs/model.md
+# Sec. 9), for small bridges and for large ones; the test holds the table to
+# them (rounded up)
+BOUNDS = {
+    "V <= 0.1": {"rupture_gap": 2e-5, "force": 1e-4, "suction": 2e-5, "suction_of_1/Y": 3e-4, "alpha": 5e-4,
+                 "neck": 1e-4},
+    "V > 0.1": {"rupture_gap": 3e-3, "force": 5e-3, "suction": 1e-3, "suction_of_1/Y": 2e-3, "alpha": 8e-3,
+                "neck": 5e-3},
+}
+
+
 def test_default_table_interpolates_the_solver_between_its_nodes():
-    """Points halfway between the nodes of q, ln V, w and u (the worst
-    place for cubic interpolation), against the solver.  Suction errors are
-    taken over gamma (1/R_a + 1/Y) with 1/R_a = |s/gamma + 1/Y| (the
-    exact meridian's curvature at the neck): the scale of
-    unsat::bridge_error, as for the toroid; and over 1/Y alone.  Measured on
-    the shipped table (docs/model.md Sec. 9): rupture gap 1.3e-5, force
-    1.7e-4, neck 1.9e-4, half-filling angles 6.2e-4 (relative), suction
-    2.2e-5 (2.5e-4 of 1/Y).  The largest errors of force, neck and angles
-    are all at one point, next to rupture (w = 0.009) at q = 0.94, V = 0.05
-    (elsewhere force within 5e-5, angles and neck within 7e-5): issue 22's
-    target, 1e-4 for all, is met there only by suction and rupture gap.
-    The bounds hold the table to these figures."""
+    """Points halfway between the nodes of q, ln V, w and u at once (the
+    worst place for cubic interpolation), against the solver.  Suction
+    errors are taken over gamma (1/R_a + 1/Y) with 1/R_a = |s/gamma + 1/Y|
+    (the exact meridian's curvature at the neck): the scale of
+    unsat::bridge_error, as for the toroid; and over 1/Y alone.  Issue 22's
+    target, 1e-4 for all, holds for small bridges except the half-filling
+    angles; large ones (V/R2^3 up to 1.2 here) err by up to 0.4 % in the
+    force (docs/model.md Sec. 9 has the measured figures)."""
     t = bt.read(DEFAULT)
     qn, vn, wn, un = t.q.nodes(), t.lnv.nodes(), t.w.nodes(), t.u.nodes()
-    worst = {"rupture_gap": 0.0, "force": 0.0, "suction": 0.0, "suction_of_1/Y": 0.0, "alpha": 0.0, "neck": 0.0}
-    for iq, iv in [(1, 2), (3, 6), (5, 10), (6, 13)]:
+    keys = ("rupture_gap", "force", "suction", "suction_of_1/Y", "alpha", "neck")
+    worst = {region: dict.fromkeys(keys, 0.0) for region in BOUNDS}
+    for iq, iv in [(1, 2), (3, 6), (5, 10), (6, 13), (2, 17), (4, 20), (6, 21)]:
         q, lv = 0.5 * (qn[iq] + qn[iq + 1]), 0.5 * (vn[iv] + vn[iv + 1])
         V = math.exp(lv)
+        w_ = worst["V <= 0.1" if V <= 0.1 else "V > 0.1"]
         ws = np.array([0.5 * (wn[k] + wn[k + 1]) for k in (0, len(wn) // 3, 2 * len(wn) // 3, len(wn) - 2)])
         us = np.array([0.5 * (un[k] + un[k + 1]) for k in (0, len(un) - 2)])
         h_min = t.h_min(V)
         h_r, ref_w, ref_u, _ = yl.branch(1.0 / q, V, 0.0, ws, us, h_min)
         tab_hr = table_bridge(DEFAULT, q, V, 0.0)["rupture_gap"]
-        worst["rupture_gap"] = max(worst["rupture_gap"], abs(tab_hr / h_r - 1))
+        w_["rupture_gap"] = max(w_["rupture_gap"], abs(tab_hr / h_r - 1))
         gaps = [yl.gap_at(tab_hr, float(w)) for w in ws] + [yl.overlap_at(h_min, float(u)) for u in us]
         for h, (F, s, a1, a2, neck) in zip(gaps, np.vstack([ref_w, ref_u])):
             b = table_bridge(DEFAULT, q, V, h)
             assert b["exists"]
-            worst["force"] = max(worst["force"], abs(b["force"] / F - 1))
-            worst["suction"] = max(worst["suction"], abs(b["suction"] - s) / (abs(s + 1.0 / neck) + 1.0 / neck))
-            worst["suction_of_1/Y"] = max(worst["suction_of_1/Y"], abs(b["suction"] - s) * neck)
-            worst["alpha"] = max(worst["alpha"], abs(math.radians(b["filling_angle_1"]) / a1 - 1),
-                                 abs(math.radians(b["filling_angle_2"]) / a2 - 1))
-            worst["neck"] = max(worst["neck"], abs(b["neck_radius"] / neck - 1))
+            w_["force"] = max(w_["force"], abs(b["force"] / F - 1))
+            w_["suction"] = max(w_["suction"], abs(b["suction"] - s) / (abs(s + 1.0 / neck) + 1.0 / neck))
+            w_["suction_of_1/Y"] = max(w_["suction_of_1/Y"], abs(b["suction"] - s) * neck)
+            w_["alpha"] = max(w_["alpha"], abs(math.radians(b["filling_angle_1"]) / a1 - 1),
+                              abs(math.radians(b["filling_angle_2"]) / a2 - 1))
+            w_["neck"] = max(w_["neck"], abs(b["neck_radius"] / neck - 1))
     print("worst interpolation errors:", worst)
-    bound = {"rupture_gap": 2e-5, "force": 2e-4, "suction": 3e-5, "suction_of_1/Y": 3e-4, "alpha": 7e-4, "neck": 2e-4}
-    for k, v in worst.items():
-        assert v < bound[k], (k, v)
+    for region, bound in BOUNDS.items():
+        for k, v in worst[region].items():
+            assert v < bound[k], (region, k, v)
 
 
 def test_uncovered_values_stop_with_the_file_and_value(tmp_path):
