@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "unsat_bridge.h"  // rad2deg: the one conversion
+
 namespace unsat {
 
 /** A regular axis: n nodes from lo to hi (one node: lo = hi). */
@@ -187,8 +189,7 @@ class BridgeTable {
     if (!theta_.covers(theta)) {
       char m[256];
       std::snprintf(m, sizeof m, ": does not cover the contact angle %.6g deg (the table has %.6g to %.6g deg)",
-                    theta * 180.0 / 3.14159265358979323846, theta_.lo * 180.0 / 3.14159265358979323846,
-                    theta_.hi * 180.0 / 3.14159265358979323846);
+                    rad2deg(theta), rad2deg(theta_.lo), rad2deg(theta_.hi));
       throw std::runtime_error(path_ + m);
     }
     BridgeTable t(*this);
@@ -215,9 +216,8 @@ class BridgeTable {
       const AxisCell c = stencil_cell(u_, h / hm);
       return GapPiece{c.hi * hm, c.lo * hm, true};
     }
-    const AxisCell c = stencil_cell(w_, std::sqrt(std::max(0.0, 1.0 - std::sqrt(h / h_r))));
-    auto gap = [&](double w) { return h_r * (1.0 - w * w) * (1.0 - w * w); };
-    return GapPiece{c.at_hi ? 0.0 : gap(c.hi), c.at_lo ? inf : gap(c.lo), !c.at_lo};
+    const AxisCell c = stencil_cell(w_, w_of_gap(h / h_r));
+    return GapPiece{c.at_hi ? 0.0 : h_r * gap_of_w(c.hi), c.at_lo ? inf : h_r * gap_of_w(c.lo), !c.at_lo};
   }
 
   /** The stencil of the w rows at gap x = h / h_r in [0, 1]: cubic
@@ -230,14 +230,10 @@ class BridgeTable {
    *  keeps the table's bridge smooth out to contact, so that the line
    *  between reads (unsat_bond.h) holds its accuracy there. */
   Stencil gap_stencil(double x) const {
-    const double w = std::sqrt(std::max(0.0, 1.0 - std::sqrt(x)));
-    Stencil s(w_, w);
+    Stencil s(w_, w_of_gap(x));
     if (w_.n < 5 || s.i0 != w_.n - 4) return s;
     double xn[4];
-    for (int e = 0; e < 4; ++e) {
-      const double we = w_.node(s.i0 + e);
-      xn[e] = (1.0 - we * we) * (1.0 - we * we);
-    }
+    for (int e = 0; e < 4; ++e) xn[e] = gap_of_w(w_.node(s.i0 + e));
     for (int e = 0; e < 4; ++e) {
       double l = 1.0;
       for (int m = 0; m < 4; ++m)
@@ -246,6 +242,11 @@ class BridgeTable {
     }
     return s;
   }
+
+  /** The w axis' map (unsatpost.young_laplace.gap_at): the gap over the
+   *  rupture gap, x = h / h_r = (1 - w^2)^2, and its inverse. */
+  static double gap_of_w(double w) { return (1.0 - w * w) * (1.0 - w * w); }
+  static double w_of_gap(double x) { return std::sqrt(std::max(0.0, 1.0 - std::sqrt(x))); }
 
   /** h_min(V) [R2] of the table. */
   double h_min(double V) const { return -std::min(a_ * std::sqrt(V), b_); }

@@ -10,7 +10,6 @@
 
 #include "comm.h"
 #include "error.h"
-#include "unsat_constants.h"
 #include "unsat_lmp_util.h"
 
 using namespace LAMMPS_NS;
@@ -36,7 +35,7 @@ FixUnsatBridgeTable::FixUnsatBridgeTable(LAMMPS *lmp, int narg, char **arg) : Fi
   if (comm->me == 0) {
     char m[512];
     snprintf(m, sizeof m, "fix unsat/bridge_table: %s: theta %g..%g deg, R2/R1 %g..%g, V/R2^3 %g..%g\n", arg[3],
-             table_.theta_axis().lo * 180.0 / unsat::kPi, table_.theta_axis().hi * 180.0 / unsat::kPi,
+             unsat::rad2deg(table_.theta_axis().lo), unsat::rad2deg(table_.theta_axis().hi),
              table_.q_axis().lo, table_.q_axis().hi, std::exp(table_.lnv_axis().lo), std::exp(table_.lnv_axis().hi));
     unsat::tell(screen, logfile, m);
   }
