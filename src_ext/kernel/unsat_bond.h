@@ -174,11 +174,11 @@ struct BondStep {
  *  (young_laplace on), as a Bridge: its gorge and both boundary forces are
  *  the one exact force (docs/model.md Sec. 9); Ra is the meridian's radius
  *  of curvature at the neck, from the Young-Laplace equation there,
- *  s = gamma (1/Ra - 1/Y) (docs/model.md Sec. 9, eq. (9.1)), the scale of the
+ *  s = gamma (1/Ra - 1/Y) (docs/model.md Sec. 9, "Between table reads"), the scale of the
  *  suction in bridge_error as for the toroid; past the table's rupture gap
  *  the reason is GapTooLarge.  The caller has checked that the table holds
- *  the radii and the volume (check_covers, when the bridge got its water:
- *  both stay constant). */
+ *  the radii and the volume (exact_rupture_gap, when the bridge got its
+ *  water: both stay constant). */
 inline Bridge exact_bridge_of(const BondGeometry &g, double V, const BondParams &p) {
   const ExactBridgeSI e = exact_bridge(*p.exact, g.R1(), g.R2(), g.h, V, p.liquid.gamma);
   Bridge br;
@@ -197,8 +197,13 @@ inline Bridge exact_bridge_of(const BondGeometry &g, double V, const BondParams 
   return br;
 }
 
-/** The exact rupture gap [m] of volume V between radii R1 >= R2 (young_laplace on). */
+/** The exact rupture gap [m] of volume V between radii R1 >= R2
+ *  (young_laplace on).  Throws, naming the table and the value, if the
+ *  table does not hold the radii and the volume (check_covers): taken when
+ *  a bridge gets its water, it is where the coverage of that bridge is
+ *  checked (volume and radii stay constant). */
 inline double exact_rupture_gap(const BondParams &p, double R1, double R2, double V) {
+  check_covers(*p.exact, R1, R2, V);
   return exact_bridge(*p.exact, R1, R2, std::numeric_limits<double>::infinity(), V, p.liquid.gamma).rupture_gap;
 }
 
@@ -330,9 +335,10 @@ inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const Bond
   Bridge br = p.neck_ratio > 0.0 ? bridge_from_neck_ratio(g.R1(), g.R2(), g.h, N, p.liquid)
                                  : detail::solve_counted(g, p.bridge_volume, 0.0, p.liquid, st);
   if (!br.exists()) return false;
+  double h_exact = 0.0;
   if (p.exact) {  // the same water (N defines it through the toroid), the exact bridge of it
     if (beyond_smallest_exact(g, br.volume, p)) return false;
-    check_covers(*p.exact, g.R1(), g.R2(), br.volume);  // throws, naming the table and the value
+    h_exact = exact_rupture_gap(p, g.R1(), g.R2(), br.volume);  // throws, naming the table and the value
     br = exact_bridge_of(g, br.volume, p);
     if (!br.exists()) return false;
   } else if (p.rupture_lian && g.h > rupture_gap_lian(br.volume, p.liquid)) {
@@ -341,7 +347,7 @@ inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const Bond
   b = BondHistory();
   b.volume = br.volume;
   b.h_lian = rupture_gap_lian(b.volume, p.liquid);
-  if (p.exact) b.h_exact = exact_rupture_gap(p, g.R1(), g.R2(), b.volume);
+  b.h_exact = h_exact;
   b.pass = pass;
   detail::record(b, br, BOND_NONE, g, p);
   b.state = BOND_BRIDGE;
@@ -359,17 +365,12 @@ inline void rupture_to_films(BondHistory &b, const BondGeometry &g, BondStep &st
 }
 
 /** The bond's model changed under it (a restart continued with the other
- *  bridge model): the exact rupture gap taken from the table (check_covers
- *  throws if the table does not hold the bridge, naming the table and the
- *  value), or dropped; the line starts again from the next solve. */
+ *  bridge model): the exact rupture gap taken from the table (it throws if
+ *  the table does not hold the bridge, naming the table and the value), or
+ *  dropped; the line starts again from the next solve. */
 inline void adopt_model(BondHistory &b, const BondGeometry &g, const BondParams &p) {
   if ((p.exact != nullptr) == (b.h_exact > 0.0)) return;
-  if (p.exact) {
-    check_covers(*p.exact, g.R1(), g.R2(), b.volume);
-    b.h_exact = exact_rupture_gap(p, g.R1(), g.R2(), b.volume);
-  } else {
-    b.h_exact = 0.0;
-  }
+  b.h_exact = p.exact ? exact_rupture_gap(p, g.R1(), g.R2(), b.volume) : 0.0;
   b.line = BridgeLine();
   b.line_ok = 0;
   b.piece_lo = b.piece_hi = 0.0;
@@ -438,7 +439,7 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
   }
   b = BondHistory();
   if (!(V > 0.0)) return;
-  if (p.exact) check_covers(*p.exact, g.R1(), g.R2(), V);  // throws, naming the table and the value
+  const double h_exact = p.exact ? exact_rupture_gap(p, g.R1(), g.R2(), V) : 0.0;  // throws, naming the table
   const Bridge nb = p.exact ? exact_bridge_of(g, V, p) : detail::solve_counted(g, V, 0.0, p.liquid, st);
   const int s = detail::state_of(nb);
   if (s == BOND_NONE) return;
@@ -447,7 +448,7 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
   st.formed = true;
   b.volume = V;
   b.h_lian = rupture_gap_lian(V, p.liquid);
-  if (p.exact) b.h_exact = exact_rupture_gap(p, g.R1(), g.R2(), V);
+  b.h_exact = h_exact;
   detail::record(b, nb, BOND_NONE, g, p);
   b.state = s;
 }

@@ -109,9 +109,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   //     search; for comparisons and benchmarks), default on
   //   [young_laplace on|off]: on: each bridge is the exact (Young-Laplace)
   //     one of its volume, read from the table of fix unsat/bridge_table
-  //     (rupture at the table's rupture gap; rupture_lian, resolve_gap and
-  //     resolve_tol then do not apply); off (default): the paper's toroidal
-  //     bridge.  docs/model.md Sec. 9
+  //     (rupture at the table's rupture gap, so rupture_lian does not
+  //     apply; between table reads the line of resolve_gap / resolve_tol);
+  //     off (default): the paper's toroidal bridge.  docs/model.md Sec. 9
   void registerSettings(Settings &settings) {
     settings.registerOnOff("young_laplace", young_laplace_, false);
     settings.registerOnOff("rupture_lian", rupture_lian_, true);
@@ -438,7 +438,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   }
 
   // a step of the bond kernel; young_laplace on: a bridge the table does not
-  // hold (unsat::check_covers, naming the table and the value) stops the run
+  // hold (unsat::exact_rupture_gap, naming the table and the value) stops the run
   template <class Step>
   void table_guard(Step step) {
     try {
@@ -924,7 +924,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         double hr;
         if (p.exact) {  // the table's rupture gap, if it holds the bridge (else wetting stops with an error)
           try {
-            unsat::check_covers(*p.exact, R1, R2, V);
             hr = unsat::exact_rupture_gap(p, R1, R2, V);
           } catch (const std::runtime_error &) {
             continue;
