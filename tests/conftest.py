@@ -79,7 +79,7 @@ def built() -> None:
 # series, Mr tests at Sr 5 and 40 % under sequences 6 and 8, one cycle each
 # (ts 0.005: not quasi-static; the plumbing and the water, not Mr itself).
 TINY_JOB = {"D": 8e-3, "H": 8e-3, "vib_max": 3, "saturations": [0.05, 0.4], "seqs": "6 8", "cycles": 1, "cond": 0,
-            "ts": 0.005, "t_rest": 0.9}
+            "ts": 0.005, "t_rest": 0.9, "exact_swcc": "0.4 0.6 0.8", "exact_saturations": [0.4]}
 MAIN_CLI = [sys.executable, "-m", "unsatpost.cli"]
 
 

@@ -43,17 +43,32 @@ def test_summary_contract(main_job_run):
     assert all(set(r) >= {"Sr", "p_s_kPa"} for r in s["suction_stress"])
     assert s["water_conservation_rel_error"] < 1e-12
     # progress lines: case k of n, elapsed, remaining
-    assert "case 3/4" in text and "remaining" in text
+    assert "case 3/6" in text and "remaining" in text
+    # the exact-bridge runs beside the toroidal ones: the same water (both
+    # give a bridge the toroidal volume of neck N R2 at its gap:
+    # docs/model.md Sec. 9), so Sr within 1 %; the exact suction above the
+    # toroidal one where the bridges are concave (the toroid's suction is
+    # 3.8-17.5 % low for single bridges, docs/model.md Sec. 9's table)
+    bm = s["bridge_models"]
+    assert [r["N"] for r in bm["swcc"]] == pytest.approx([0.4, 0.6, 0.8])
+    for r in bm["swcc"]:
+        assert r["Sr_exact"] == pytest.approx(r["Sr_toroidal"], rel=0.01)
+    for r in bm["swcc"][:2]:
+        assert r["suction_toroidal_kPa"] > 0 and 1.0 < r["suction_exact_over_toroidal"] < 1.3
+    assert [r["sigma_d_kPa"] for r in bm["mr"]] == pytest.approx([13.8, 41.4], rel=0.02)
+    assert all(r["Mr_exact_MPa"] > 0 and r["Mr_toroidal_MPa"] > 0 for r in bm["mr"])
 
 
 def test_report_files(main_job_run):
     out, _ = main_job_run
     for f in ("report.md", "swcc.csv", "mr.csv", "mr_cycles.csv", "table2.csv", "suction_stress.csv",
               "capillary_stress.csv", "fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png",
-              "fig_suction_stress.png"):
+              "fig_suction_stress.png", "fig_bridges.png", "bridge_models.csv", "bridge_models_mr.csv"):
         assert (out / f).stat().st_size > 0, f
     md = (out / "report.md").read_text()
-    for f in ("fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png", "fig_suction_stress.png"):
+    assert "## Toroidal and exact bridges" in md
+    for f in ("fig_swcc.png", "fig_loops.png", "fig_mr.png", "fig_displacement.png", "fig_suction_stress.png",
+              "fig_bridges.png"):
         assert f"]({f})" in md
     s = json.loads((out / "summary.json").read_text())
     assert len(s["capillary_stress"]) == len(s["swcc"]) and all(r["p_cap_kPa"] > 0 for r in s["capillary_stress"])
@@ -100,7 +115,8 @@ def test_resume_after_kill(main_job_run, tiny_job_file, tmp_path):
 
     ref_out, _ = main_job_run
     out = tmp_path / "results"
-    for c in ("specimen", "swcc", "mr_Sr05"):  # finished cases of an earlier start (saves their time)
+    finished = ("specimen", "swcc", "mr_Sr05", "swcc_exact", "mr_Sr40_exact")
+    for c in finished:  # finished cases of an earlier start (saves their time)
         shutil.copytree(ref_out / c, out / c)
     p = start_main_job(out, tiny_job_file)
     deadline = time.time() + 1200
@@ -116,12 +132,12 @@ def test_resume_after_kill(main_job_run, tiny_job_file, tmp_path):
     # run's file cut a row in two, measured)
     while time.time() < deadline and _running(str(out)):
         time.sleep(0.2)
-    done = {c: (out / c / "done.json").stat().st_mtime for c in ("specimen", "swcc", "mr_Sr05")}
+    done = {c: (out / c / "done.json").stat().st_mtime for c in finished}
     assert not (out / "mr_Sr40" / "done.json").exists()
     p = start_main_job(out, tiny_job_file)
     text, _ = p.communicate(timeout=1500)
     assert p.returncode == 0, text[-3000:]
-    assert text.count("finished before, skipped") == 3
+    assert text.count("finished before, skipped") == len(finished)
     assert "mr_Sr40: continuing from mr.2." in text
     # it did continue: LIGGGHTS read the restart file and did not wet the
     # specimen again (a fresh start wets it; until 2026-12-16 every continued

@@ -5,7 +5,12 @@ A table holds, on a regular grid, the exact bridges of
 the smaller radius; forces in ``gamma R2``; suction in ``gamma / R2``;
 angles in radians):
 
-- axes: contact angle ``theta``; ``q = R2/R1`` in ``(0, 1]``; ``ln(V/R2^3)``;
+- axes: contact angle ``theta``; ``p = sqrt(1 - q)`` with ``q = R2/R1`` in
+  ``(0, 1]`` (nodes regular in p crowd towards equal spheres, where large
+  bridges change fastest with q -- the rupture gap of V/R2^3 = 1 bends over
+  Delta q ~ 0.05 next to q = 1 -- and every quantity is even in p, so the
+  interpolation mirrors the nodes at p = 0 instead of clamping its
+  stencil there); ``ln(V/R2^3)``;
   two gap coordinates, one for each side of contact (the lens of an
   overlap makes the bridges' second derivatives in h jump there): ``w``
   in ``[0, 1]`` for separated spheres, ``h = h_r(V) (1 - w^2)^2`` (``w = 0``
@@ -16,25 +21,27 @@ angles in radians):
   overlap the table reaches scales with the bridge's own size, ``sqrt(V)``
   for the radius of its wetted caps; a deeper overlap is read at
   ``h_min``);
-- for each (theta, q, V): the rupture gap ``h_r``;
-- for each (theta, q, V) and each w node, then each u node: the FIELDS
+- for each (theta, p, V): the rupture gap ``h_r``;
+- for each (theta, p, V) and each w node, then each u node: the FIELDS
   force, suction, alpha1 (on the larger sphere), alpha2, neck (the
   narrowest section's radius).
 
 File format (``docs/model.md`` Sec. 9): an ASCII header, then the data as
 little-endian float64::
 
-    unsat-bridge-table 1
+    unsat-bridge-table 2
     # comment lines
     axis theta LO HI N        (nodes LO + k (HI - LO) / (N - 1); one node: LO = HI)
-    axis q LO HI N
+    axis p LO HI N            (p = sqrt(1 - R2/R1), 0 <= LO, HI < 1)
     axis lnV LO HI N
     axis w 0 1 N
     axis u 0 1 N
     h_min A B
     fields force suction alpha1 alpha2 neck
     end_header
-    <h_r: N_theta x N_q x N_lnV> <values: N_theta x N_q x N_lnV x (N_w + N_u) x 5>   (C order)
+    <h_r: N_theta x N_p x N_lnV> <values: N_theta x N_p x N_lnV x (N_w + N_u) x 5>   (C order)
+
+(Version 1, with an axis regular in q, is no longer read.)
 
 The C++ model reads it with ``unsat::BridgeTable``
 (``src_ext/kernel/unsat_bridge_table.h``), which also interpolates; this
@@ -54,8 +61,8 @@ import numpy as np
 from . import young_laplace as yl
 from .readers import MalformedFileError
 
-MAGIC = "unsat-bridge-table 1"
-AXES = ("theta", "q", "lnV", "w", "u")
+MAGIC = "unsat-bridge-table 2"
+AXES = ("theta", "p", "lnV", "w", "u")
 PathLike = Union[str, Path]
 
 
@@ -80,19 +87,35 @@ class BridgeTable:
     """A table of exact bridges (module docstring)."""
 
     theta: Axis
-    q: Axis
+    p: Axis  # p = sqrt(1 - q)
     lnv: Axis
     w: Axis
     u: Axis
     hmin_a: float
     hmin_b: float
-    h_r: np.ndarray  # (n_theta, n_q, n_lnV)
-    values: np.ndarray  # (n_theta, n_q, n_lnV, n_w + n_u, 5)
+    h_r: np.ndarray  # (n_theta, n_p, n_lnV)
+    values: np.ndarray  # (n_theta, n_p, n_lnV, n_w + n_u, 5)
     comments: Tuple[str, ...] = ()
+
+    def q_nodes(self) -> np.ndarray:
+        """The radius ratios q = R2/R1 of the p nodes (falling: p = 0 is q = 1)."""
+        return q_of_p(self.p.nodes())
 
     def h_min(self, volume: float) -> float:
         """The smallest gap the table holds for this volume (V/R2^3)."""
         return h_min(volume, self.hmin_a, self.hmin_b)
+
+
+def p_axis(q_lo: float, q_hi: float, n: int) -> Axis:
+    """The p axis (p = sqrt(1 - q)) holding radius ratios q_lo..q_hi in n nodes."""
+    if not 0.0 < q_lo <= q_hi <= 1.0:
+        raise ValueError(f"q = R2/R1 must lie in (0, 1], got {q_lo}..{q_hi}")
+    return Axis("p", math.sqrt(1.0 - q_hi), math.sqrt(1.0 - q_lo), n)
+
+
+def q_of_p(p: np.ndarray) -> np.ndarray:
+    """q = 1 - p^2."""
+    return 1.0 - np.asarray(p) ** 2
 
 
 def h_min(volume: float, a: float, b: float) -> float:
@@ -101,8 +124,8 @@ def h_min(volume: float, a: float, b: float) -> float:
 
 
 def _slab(args: Tuple[float, float, np.ndarray, np.ndarray, np.ndarray, float, float]) -> Tuple[np.ndarray, np.ndarray]:
-    """One (theta, q) slab: every volume, from the smallest up (each starts
-    from the last one's bridge at h_min)."""
+    """One (theta, q) slab (q = 1 - p^2 of a p node): every volume, from
+    the smallest up (each starts from the last one's bridge at h_min)."""
     theta, q, lnvs, ws, us, a, b = args
     r = 1.0 / q
     h_r = np.empty(len(lnvs))
@@ -123,9 +146,10 @@ def _say(line: str) -> None:
     print(line, flush=True)
 
 
-def make(theta: Axis, q: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1, hmin_b: float = 0.05, jobs: int = 1,
+def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1, hmin_b: float = 0.05, jobs: int = 1,
          progress: Optional[Callable[[str], None]] = _say) -> BridgeTable:
-    """Solve every node of a table (one process per (theta, q) slab).
+    """Solve every node of a table (one process per (theta, p) slab); ``p``
+    from :func:`p_axis`.
 
     Raises
     ------
@@ -136,33 +160,34 @@ def make(theta: Axis, q: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1,
     """
     if not (0.0 <= theta.lo <= theta.hi < 0.5 * math.pi):
         raise ValueError(f"theta must lie in [0, pi/2) rad, got {theta.lo}..{theta.hi}")
-    if not (0.0 < q.lo <= q.hi <= 1.0):
-        raise ValueError(f"q = R2/R1 must lie in (0, 1], got {q.lo}..{q.hi}")
+    if not (0.0 <= p.lo <= p.hi < 1.0):
+        raise ValueError(f"p = sqrt(1 - R2/R1) must lie in [0, 1), got {p.lo}..{p.hi}")
     if not (w.lo == 0.0 and w.hi == 1.0 and w.n >= 4 and u.lo == 0.0 and u.hi == 1.0 and u.n >= 4):
         raise ValueError("the w and u axes run from 0 to 1 with at least 4 nodes")
-    if lnv.n < 4 or (q.n not in (1,) and q.n < 4) or (theta.n not in (1,) and theta.n < 4):
-        raise ValueError("each axis needs 1 node (theta, q only) or at least 4 (cubic interpolation)")
-    slabs = [(t, qq, lnv.nodes(), w.nodes(), u.nodes(), hmin_a, hmin_b) for t in theta.nodes() for qq in q.nodes()]
-    h_r = np.empty((theta.n, q.n, lnv.n))
-    vals = np.empty((theta.n, q.n, lnv.n, w.n + u.n, len(yl.FIELDS)))
+    if lnv.n < 4 or (p.n not in (1,) and p.n < 4) or (theta.n not in (1,) and theta.n < 4):
+        raise ValueError("each axis needs 1 node (theta, p only) or at least 4 (cubic interpolation)")
+    slabs = [(t, float(qq), lnv.nodes(), w.nodes(), u.nodes(), hmin_a, hmin_b) for t in theta.nodes()
+             for qq in q_of_p(p.nodes())]
+    h_r = np.empty((theta.n, p.n, lnv.n))
+    vals = np.empty((theta.n, p.n, lnv.n, w.n + u.n, len(yl.FIELDS)))
     t0 = time.monotonic()
     with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
         for k, (hr, v) in enumerate(pool.map(_slab, slabs)):
-            h_r[k // q.n, k % q.n] = hr
-            vals[k // q.n, k % q.n] = v
+            h_r[k // p.n, k % p.n] = hr
+            vals[k // p.n, k % p.n] = v
             if progress:
                 done = k + 1
                 rate = (time.monotonic() - t0) / done
                 progress(f"bridge-table: slab {done}/{len(slabs)} (theta {math.degrees(slabs[k][0]):g} deg, "
                          f"q {slabs[k][1]:g}) done, {rate * (len(slabs) - done):.0f} s to go")
-    return BridgeTable(theta, q, lnv, w, u, hmin_a, hmin_b, h_r, vals)
+    return BridgeTable(theta, p, lnv, w, u, hmin_a, hmin_b, h_r, vals)
 
 
 def write(table: BridgeTable, path: PathLike, comments: Iterable[str] = ()) -> Path:
     """Write a table (module docstring's format)."""
     path = Path(path)
     lines = [MAGIC] + [f"# {c}" for c in list(table.comments) + list(comments)]
-    for ax in (table.theta, table.q, table.lnv, table.w, table.u):
+    for ax in (table.theta, table.p, table.lnv, table.w, table.u):
         lines.append(f"axis {ax.name} {ax.lo!r} {ax.hi!r} {ax.n}")
     lines += [f"h_min {table.hmin_a!r} {table.hmin_b!r}", "fields " + " ".join(yl.FIELDS), "end_header"]
     with open(path, "wb") as fh:
@@ -183,6 +208,9 @@ def read(path: PathLike) -> BridgeTable:
     path = Path(path)
     raw = path.read_bytes()
     end = raw.find(b"end_header\n")
+    if raw.startswith(b"unsat-bridge-table 1\n"):
+        raise MalformedFileError(path, 1, "a version 1 bridge table (nodes regular in q): make it again with "
+                                          "'unsatpost bridge-table' (version 2, nodes regular in p = sqrt(1 - q))")
     if not raw.startswith(MAGIC.encode()) or end < 0:
         raise MalformedFileError(path, 1, f"not a bridge table (expected a first line '{MAGIC}' and an 'end_header' line)")
     head = raw[:end].decode("ascii", errors="replace").splitlines()
@@ -210,13 +238,13 @@ def read(path: PathLike) -> BridgeTable:
     missing = [a for a in AXES if a not in axes]
     if missing or hmin is None:
         raise MalformedFileError(path, len(head), f"header lacks {', '.join(missing + ([] if hmin else ['h_min']))}")
-    shape = (axes["theta"].n, axes["q"].n, axes["lnV"].n)
+    shape = (axes["theta"].n, axes["p"].n, axes["lnV"].n)
     data = np.frombuffer(raw[end + len(b"end_header\n"):], dtype="<f8")
     nwu = axes["w"].n + axes["u"].n
     want = int(np.prod(shape)) * (1 + nwu * len(yl.FIELDS))
     if data.size != want:
         raise MalformedFileError(path, 0, f"data holds {data.size} numbers, the header's axes need {want}")
     n_hr = int(np.prod(shape))
-    return BridgeTable(axes["theta"], axes["q"], axes["lnV"], axes["w"], axes["u"], hmin[0], hmin[1],
+    return BridgeTable(axes["theta"], axes["p"], axes["lnV"], axes["w"], axes["u"], hmin[0], hmin[1],
                        data[:n_hr].reshape(shape).copy(),
                        data[n_hr:].reshape(shape + (nwu, len(yl.FIELDS))).copy(), tuple(comments))

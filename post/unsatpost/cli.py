@@ -71,11 +71,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     bt.add_argument("--out", type=Path, required=True, help="table file to write (docs/model.md Sec. 9)")
     bt.add_argument("--theta", type=float, nargs=3, default=[0.0, 0.0, 1], metavar=("LO", "HI", "N"),
                     help="contact angles [degrees]: N nodes from LO to HI (default: 0 only)")
-    bt.add_argument("--q", type=float, nargs=3, default=[0.15, 1.0, 8], metavar=("LO", "HI", "N"),
-                    help="radius ratios R2/R1 (smaller over larger): N nodes from LO to HI (default 0.15 1 8)")
-    bt.add_argument("--volume", type=float, nargs=3, default=[1e-4, 1.5, 23], metavar=("LO", "HI", "N"),
-                    help="volumes V/R2^3, N nodes even in ln V (default 1e-4 1.5 23)")
-    bt.add_argument("--w", type=int, default=56, help="gap nodes from rupture to contact (default 56)")
+    bt.add_argument("--q", type=float, nargs=3, default=[0.15, 1.0, 16], metavar=("LO", "HI", "N"),
+                    help="radius ratios R2/R1 (smaller over larger): N nodes from LO to HI, regular in p = sqrt(1 - R2/R1) (default 0.15 1 16)")
+    bt.add_argument("--volume", type=float, nargs=3, default=[1e-7, 1.5, 48], metavar=("LO", "HI", "N"),
+                    help="volumes V/R2^3, N nodes even in ln V (default 1e-7 1.5 48)")
+    bt.add_argument("--w", type=int, default=36, help="gap nodes from rupture to contact (default 36)")
     bt.add_argument("--u", type=int, default=8, help="gap nodes from contact to h_min, the deepest overlap (default 8)")
     bt.add_argument("--h-min", type=float, nargs=2, default=[0.1, 0.05], metavar=("A", "B"),
                     help="the table's smallest gap h_min(V) = -min(A sqrt(V), B) [R2] (default 0.1 0.05)")
@@ -119,8 +119,14 @@ def main(argv: Optional[List[str]] = None) -> int:
             from .pipeline import recorded_runs
             from .report import build_report
 
-            mr_cases = sorted(p.name for p in a.out.glob("mr_Sr*") if (p / "cycles.txt").exists())
-            s = build_report(a.out, mr_cases, recorded_runs(a.out))
+            from .bridge_models import EXACT_SUFFIX
+
+            done = sorted(p.name for p in a.out.glob("mr_Sr*") if (p / "cycles.txt").exists())
+            mr_cases = [c for c in done if not c.endswith(EXACT_SUFFIX)]
+            exact_swcc = "swcc" + EXACT_SUFFIX
+            s = build_report(a.out, mr_cases, recorded_runs(a.out),
+                             exact_swcc_case=exact_swcc if (a.out / exact_swcc / "log.liggghts").exists() else None,
+                             exact_mr_cases=[c for c in done if c.endswith(EXACT_SUFFIX)])
             print(json.dumps({k: s[k] for k in ("particles", "water_conservation_rel_error",
                                                 "bulk_overtakes_meniscus_Sr", "table2")}, indent=2))
         elif a.cmd == "swcc":
@@ -175,7 +181,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             vol = a.volume
             if not 0 < vol[0] < vol[1]:
                 p.error("--volume needs 0 < LO < HI")
-            table = bt_.make(th, axis("q", *a.q), axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
+            if not 0 < a.q[0] <= a.q[1] <= 1:
+                p.error("--q needs 0 < LO <= HI <= 1")
+            table = bt_.make(th, bt_.p_axis(a.q[0], a.q[1], axis("q", *a.q).n), axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
                              axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], jobs=a.jobs)
             bt_.write(table, a.out, comments=["made by: unsatpost " + " ".join(argv or sys.argv[1:])])
             print(json.dumps({"table": str(a.out), "nodes": int(table.values.size // len(bt_.yl.FIELDS)),

@@ -18,11 +18,13 @@ from typing import Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from .bridge_models import compare_bridge_models, draw_bridge_models, markdown_bridge_models
+from .figures import save
 from .mr import cycle_loops, mepdg_fit, normalised_mr, read_cycles, read_history, reported_mr, table2, terminated
 from .paper import CROSSOVER_SR_PCT, TABLE2_MPA, compare_with_paper, markdown_table
 from .readers import MalformedFileError, read_dump_custom
-from .swcc import (PENDULAR_RATIO_LIMIT, draw_swcc, fit_sr_polynomial, outside_pendular, read_series,
-                   swcc_characteristics)
+from .swcc import (PENDULAR_RATIO_LIMIT, bulk_crossover_sr, draw_swcc, fit_sr_polynomial, outside_pendular,
+                   read_series, swcc_characteristics)
 
 PathLike = Union[str, Path]
 
@@ -127,8 +129,15 @@ def _interp_suction_stress(sr_pct: float, ps: List[Dict[str, float]]) -> float:
 
 
 def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confining_kpa: float = 27.6,
-                 swcc_case: str = "swcc", specimen_case: str = "specimen") -> Dict[str, object]:
+                 swcc_case: str = "swcc", specimen_case: str = "specimen", exact_swcc_case: Optional[str] = None,
+                 exact_mr_cases: Sequence[str] = ()) -> Dict[str, object]:
     """Tables, figures, ``summary.json`` and ``report.md`` in ``out`` from the case directories.
+
+    ``exact_swcc_case`` and ``exact_mr_cases`` name the cases run again with
+    exact (Young-Laplace) bridges (``unsatpost.run``, ``young_laplace on``):
+    each ``mr_SrXX_exact`` beside ``mr_SrXX``; with any of them the report
+    compares the two bridge models (``bridge_models`` in the summary,
+    ``bridge_models.csv``, ``bridge_models_mr.csv``, ``fig_bridges.png``).
 
     Returns the summary (the ``summary.json`` contract: ``swcc``, ``mr``,
     ``suction_stress``, ``water_conservation_rel_error``, ``particles``,
@@ -154,33 +163,11 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
     drifts: List[float] = []
     per_sr: List[Dict[str, object]] = []
     for name in mr_cases:
-        d = out / name
-        wet_sr, wet_once = _wetted_sr(d / "log.liggghts")
-        cyc = read_cycles(d / "cycles.txt")
-        for r in range(len(cyc)):
-            row = {k: float(cyc[k][r]) for k in cyc.columns}
-            row["case"] = name
-            cycle_rows.append(row)
-        rep = reported_mr(cyc)
-        # the T307 maximum axial stress the servo programmed for each sequence
-        qt = cyc["q_target_max_Pa"]
-        if np.all(np.isfinite(qt)):
-            peak = {int(sq): float(qt[cyc["seq"] == sq].max()) for sq in np.unique(cyc["seq"])}
-        else:  # a cycle file without the target column: from the history's samples
-            peak = sequence_peak_targets(d / "history.txt")
-        for rm in rep:
-            mr_recs.append({"Sr": 100 * wet_sr, "Sr_once": 100 * wet_once, "sigma_c_kPa": confining_kpa,
-                            "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
-                            "cycle": rm.cycles if rm.rule != "cycle_5" else 5, "rule": rm.rule,
-                            "Mr_MPa": rm.mr_pa / 1e6, "case": name})
-        drifts.append(water_drift(d / "history.txt"))
-        disp = None
-        if (d / "start.dump").exists() and (d / "final.dump").exists():
-            disp = displacement_by_direction(d / "start.dump", d / "final.dump")
-        inertial = float(np.max(cyc["inertial_max"])) if len(cyc) else float("nan")
-        per_sr.append({"case": name, "Sr": 100 * wet_sr, "Sr_once": 100 * wet_once,
-                       "outside_range": outside_pendular(wet_sr, wet_once), "terminated": terminated(d / "cycles.txt"),
-                       "inertial_number_max": inertial, "displacement": disp, "history": str(d / "history.txt")})
+        recs, rows, drift, case = _mr_case(out / name, confining_kpa)
+        mr_recs += recs
+        cycle_rows += rows
+        drifts.append(drift)
+        per_sr.append(case)
     _write_csv(out / "mr_cycles.csv", cycle_rows)
     _write_csv(out / "mr.csv", mr_recs)
     t2 = table2(mr_recs)
@@ -200,8 +187,22 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
                                          [1e3 * r["Mr_MPa"] for r in grp])
         except ValueError as exc:
             mepdg[p["case"]] = {"error": str(exc)}
+    # -- the exact bridges beside the toroidal ones ------------------------------
+    models: Optional[Dict[str, object]] = None
+    if exact_swcc_case or exact_mr_cases:
+        exact_series = read_series(out / exact_swcc_case / "log.liggghts") if exact_swcc_case else None
+        exact_mr: List[Dict[str, object]] = []
+        for name in exact_mr_cases:
+            recs, _, drift, _ = _mr_case(out / name, confining_kpa)
+            exact_mr += recs
+            drifts.append(drift)
+        models = compare_bridge_models(swcc_recs, exact_series.records() if exact_series else [], mr_recs, exact_mr)
+        _write_csv(out / "bridge_models.csv", models["swcc"])  # type: ignore[arg-type]
+        _write_csv(out / "bridge_models_mr.csv", models["mr"])  # type: ignore[arg-type]
     # -- figures -----------------------------------------------------------------
     figs += _figures(out, series, fit, ch, mr_recs, per_sr, cap)
+    if models:
+        figs += draw_bridge_models(out, models)
     # -- summary -----------------------------------------------------------------
     spec = json.loads((out / specimen_case / "specimen.json").read_text()) \
         if (out / specimen_case / "specimen.json").exists() else {}
@@ -217,7 +218,7 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         "specimen": spec,
         "swcc_fit": {"sr_polynomial_of_N": fit, "van_genuchten": ch.get("van_genuchten"),
                      "air_entry_and_residual": ch.get("air_entry_and_residual")},
-        "bulk_overtakes_meniscus_Sr": _crossover(swcc_recs),
+        "bulk_overtakes_meniscus_Sr": bulk_crossover_sr(swcc_recs),
         "capillary_stress": cap,
         "table2": t2,
         "mepdg": mepdg,
@@ -225,11 +226,48 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         "case_wall_seconds": meta.get("case_wall_seconds"),
         "job": meta.get("job"),
     }
+    if models:
+        summary["bridge_models"] = models
     summary["paper_comparison"] = compare_with_paper(summary)
     _write_csv(out / "paper_comparison.csv", summary["paper_comparison"])
     (out / "summary.json").write_text(json.dumps(summary, indent=1, default=_json_default) + "\n")
     _write_markdown(out, summary, figs)
     return summary
+
+
+def _mr_case(d: Path, confining_kpa: float) -> Tuple[List[Dict[str, object]], List[Dict[str, object]], float,
+                                                    Dict[str, object]]:
+    """One Mr case directory: its reported Mr (one record per sequence), its
+    cycles (one row each), the largest relative change of its total water,
+    and its description (Sr, range, termination, inertial number,
+    displacements, history file)."""
+    name = d.name
+    wet_sr, wet_once = _wetted_sr(d / "log.liggghts")
+    cyc = read_cycles(d / "cycles.txt")
+    cycle_rows: List[Dict[str, object]] = []
+    for r in range(len(cyc)):
+        row: Dict[str, object] = {k: float(cyc[k][r]) for k in cyc.columns}
+        row["case"] = name
+        cycle_rows.append(row)
+    # the T307 maximum axial stress the servo programmed for each sequence
+    qt = cyc["q_target_max_Pa"]
+    if np.all(np.isfinite(qt)):
+        peak = {int(sq): float(qt[cyc["seq"] == sq].max()) for sq in np.unique(cyc["seq"])}
+    else:  # a cycle file without the target column: from the history's samples
+        peak = sequence_peak_targets(d / "history.txt")
+    recs: List[Dict[str, object]] = [
+        {"Sr": 100 * wet_sr, "Sr_once": 100 * wet_once, "sigma_c_kPa": confining_kpa,
+         "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
+         "cycle": rm.cycles if rm.rule != "cycle_5" else 5, "rule": rm.rule, "Mr_MPa": rm.mr_pa / 1e6, "case": name}
+        for rm in reported_mr(cyc)]
+    disp = None
+    if (d / "start.dump").exists() and (d / "final.dump").exists():
+        disp = displacement_by_direction(d / "start.dump", d / "final.dump")
+    inertial = float(np.max(cyc["inertial_max"])) if len(cyc) else float("nan")
+    case = {"case": name, "Sr": 100 * wet_sr, "Sr_once": 100 * wet_once,
+            "outside_range": outside_pendular(wet_sr, wet_once), "terminated": terminated(d / "cycles.txt"),
+            "inertial_number_max": inertial, "displacement": disp, "history": str(d / "history.txt")}
+    return recs, cycle_rows, water_drift(d / "history.txt"), case
 
 
 def capillary_series(swcc_dir: Path, series, suction_stress: List[Dict[str, float]]) -> List[Dict[str, float]]:
@@ -277,15 +315,6 @@ def _wetted_sr(log: Path) -> Tuple[float, float]:
     if "wetted to Sr" in text:
         raise MalformedFileError(log, 0, "a 'wetted to Sr' line without its Sr_once (a log of an older version)")
     return 0.0, 0.0
-
-
-def _crossover(recs: List[Dict[str, float]]) -> Optional[float]:
-    """Sr [%] at which the bulk fraction first reaches one half (linear between series points)."""
-    pts = sorted((r["Sr"], r["bulk_fraction"]) for r in recs)
-    for (s0, b0), (s1, b1) in zip(pts, pts[1:]):
-        if b0 < 0.5 <= b1:
-            return float(s0 + (0.5 - b0) * (s1 - s0) / (b1 - b0)) if b1 > b0 else float(s1)
-    return None
 
 
 def _panel_grid(plt, n: int, size: Tuple[float, float], **kw):
@@ -375,11 +404,7 @@ def _figures(out: Path, series, fit, ch, mr_recs, per_sr, cap) -> List[Tuple[str
     ax[1].set_ylabel("normalised Mr (paper Fig. 14)")
     ax[2].set_xlabel("suction stress p_s (kPa), Eq. (1)")
     ax[2].set_ylabel("Mr (MPa) (paper Fig. 15)")
-    for a in ax:
-        a.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out / "fig_mr.png", dpi=110)
-    plt.close(fig)
+    save(fig, out / "fig_mr.png", ax)
     figs.append(("fig_mr.png", "Mr against Sr for each deviator stress; normalised Mr (paper Fig. 14); Mr "
                                "against the suction stress of Eq. (1) (paper Fig. 15)."))
     # displacement field by direction (Fig. 16)
@@ -474,6 +499,8 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
                  f"{' (quasi-static: below 1e-3)' if c['inertial_number_max'] < 1e-3 else ' (above 1e-3: not quasi-static; longer pulses, ts, are needed for a measurement)'}"
                  f"{', stopped by the T307 permanent-strain limit' if c['terminated'] else ''}.")
     L.append("")
+    if s.get("bridge_models"):
+        L += markdown_bridge_models(s["bridge_models"])  # type: ignore[arg-type]
     L.append("## Figures")
     L.append("")
     for f, cap in figs:
@@ -489,6 +516,7 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
         i = L.index("## Resilient modulus")
         L[i:i] = table + [""]
     L.append("Tables: `swcc.csv`, `suction_stress.csv`, `capillary_stress.csv`, `mr.csv`, `mr_cycles.csv`, "
-             "`table2.csv`, `paper_comparison.csv`; all numbers: "
-             "`summary.json`.")
+             "`table2.csv`, `paper_comparison.csv`"
+             + (", `bridge_models.csv`, `bridge_models_mr.csv`" if s.get("bridge_models") else "")
+             + "; all numbers: `summary.json`.")
     (out / "report.md").write_text("\n".join(L) + "\n")

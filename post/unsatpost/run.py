@@ -11,6 +11,10 @@ directory (a finished case is skipped when the job is run again):
 3. ``mr_SrXX``: the Mr test (``inputs/mr_test.in``) at each saturation,
    27.6 kPa confining, conditioning and T307 sequences 6, 8 and 10
    (deviator 13.8, 41.4, 68.9 kPa);
+4. ``swcc_exact`` and ``mr_SrXX_exact``: the wetting series and the Mr
+   test at Sr 40 % again with exact (Young-Laplace) bridges instead of the
+   paper's toroidal ones (``young_laplace on``, the shipped table;
+   ``docs/model.md`` Sec. 9), for the report's side-by-side comparison;
 
 then :func:`unsatpost.report.build_report` writes ``report.md`` with every
 figure, the CSV tables and ``summary.json``.
@@ -30,12 +34,19 @@ from functools import partial
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
+from .bridge_models import EXACT_SUFFIX  # the exact-bridge cases' directories: swcc_exact, mr_Sr40_exact
 from .locate import executable, inputs_dir
 from .pipeline import Case, run_cases
 
 
 # the contact laws of inputs/contact_law.in (docs/contact_law.md)
 CONTACT_LAWS = ("pfc", "hertz")
+# the exact-bridge wetting series' neck ratios: the toroidal series' (inputs/swcc_series.in) from 0.3 to 0.8,
+# those whose bridges the shipped table (V/R2^3 1e-7 to 1.5) holds on the main job's specimen: above 0.85 the
+# largest are larger, below 0.3 a neck just wider than the circle where two overlapping grains intersect holds
+# less (N 0.2: 7e-8; docs/model.md Sec. 9)
+EXACT_NMAX = 0.85
+EXACT_NECK_RATIOS = "0.3 0.4 0.5 0.6 0.7 0.8"
 
 
 @dataclass
@@ -70,9 +81,16 @@ class MainJob:
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case
     prep_scale: float = 1.0         # specimen prepared at this length scale, then scaled back [-] (below)
     contact: str = "pfc"            # contact law of the specimen and Mr decks: pfc (the paper's) or hertz
+    # exact (Young-Laplace) bridges beside the toroidal ones (young_laplace on, the shipped table): the
+    # wetting series at these neck ratios ("": none; up to 0.85, where the table's V/R2^3 = 1.5 ends)
+    # and the Mr test at these saturations (fractions; (): none)
+    exact_swcc: str = EXACT_NECK_RATIOS
+    exact_saturations: Tuple[float, ...] = (0.40,)
 
     def cases(self) -> List[Case]:
-        """The cases of the job, in order: specimen, swcc, one Mr case per saturation.
+        """The cases of the job, in order: specimen, swcc, one Mr case per
+        saturation, then the exact-bridge ones (``swcc_exact``, one
+        ``mr_SrXX_exact`` per ``exact_saturations``).
 
         With ``prep_scale`` s != 1 the specimen is compacted at s times its
         size -- grading (from the CSV beside ``grading``), D and H times s;
@@ -115,9 +133,25 @@ class MainJob:
                             "contact": self.contact, "t_rest": f"{t_rest:g}"},
                            chunks=mr_runs(self.cond, nseq, self.cycles, hold), done_text="MR_TEST_",
                            restarts=self.restart_every > 0))
+        exact = {"yl": "1", "Nmax": f"{EXACT_NMAX:g}"}
+        if self.exact_swcc:
+            if max(float(n) for n in self.exact_swcc.split()) > EXACT_NMAX:
+                raise ValueError(f"exact_swcc: neck ratios up to {EXACT_NMAX:g} (the shipped table's largest bridges), "
+                                 f"got {self.exact_swcc!r}")
+            swcc = cs[1]
+            cs.append(Case(swcc.name + EXACT_SUFFIX, swcc.deck, dict(swcc.variables, Nlist=self.exact_swcc, **exact),
+                           chunks=1 + len(self.exact_swcc.split())))
+        for sr in self.exact_saturations:
+            if sr not in self.saturations:
+                raise ValueError(f"exact_saturations: {sr:g} is not one of the saturations {self.saturations}")
+            mr = next(c for c in cs if c.name == mr_case_name(sr))
+            cs.append(Case(mr.name + EXACT_SUFFIX, mr.deck, dict(mr.variables), chunks=mr.chunks,
+                           done_text=mr.done_text, restarts=mr.restarts))
         for c in cs:
             if c.name.startswith("mr_"):
                 c.variables.update(self.mr_extra)
+                if c.name.endswith(EXACT_SUFFIX):  # after mr_extra: the exact bridges' neck limit holds
+                    c.variables.update(exact)
             c.variables.update(self.extra.get(c.name, {}))
         return cs
 
@@ -190,7 +224,9 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
     print(f"  cases done in {time.time() - t0:.0f} s; post-processing", flush=True)
     meta = {"mpi_ranks": np_ranks, "wall_seconds": round(sum(walls.values()), 1), "case_wall_seconds": walls,
             "job": asdict(job)}
-    summary = build_report(out, [mr_case_name(s) for s in job.saturations], meta, confining_kpa=job.P / 1e3)
+    summary = build_report(out, [mr_case_name(s) for s in job.saturations], meta, confining_kpa=job.P / 1e3,
+                           exact_swcc_case="swcc" + EXACT_SUFFIX if job.exact_swcc else None,
+                           exact_mr_cases=[mr_case_name(s) + EXACT_SUFFIX for s in job.exact_saturations])
     print(f"  wrote {out}/report.md, summary.json, CSV tables and figures "
           f"({summary['particles']} particles, water conservation error {summary['water_conservation_rel_error']:.1e})")
     return summary
@@ -208,7 +244,8 @@ def study_job() -> MainJob:
     periods so that the collapse stops at e = 0.36), the recipe measured in
     docs/rig.md Sec. 8.  Hours per case on a workstation: meant for a
     cluster (``make study SLURM=1``)."""
-    return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30, prep_scale=3.0,
+    return MainJob(D=10e-3, H=20e-3, grading="paper_gap.in", vib_max=30, prep_scale=3.0, exact_swcc="",
+                   exact_saturations=(),
                    saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, t_rest=0.9,
                    hist=200,
                    extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5", "e_step": "0.02"}, "swcc": {"range": "1.3"}},
@@ -253,6 +290,7 @@ sbatch --dependency=afterok:${{first}} --array=1-{n - 1} {sb.resolve()}
 def load_job(path: Path) -> MainJob:
     """A :class:`MainJob` from a JSON file of its fields (unknown keys are an error)."""
     d = json.loads(Path(path).read_text())
-    if "saturations" in d:
-        d["saturations"] = tuple(float(s) for s in d["saturations"])
+    for k in ("saturations", "exact_saturations"):
+        if k in d:
+            d[k] = tuple(float(s) for s in d[k])
     return MainJob(**d)

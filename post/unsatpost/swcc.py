@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Union
+from typing import Dict, List, Optional, Sequence, Union
 
 import numpy as np
 
@@ -304,6 +304,17 @@ def suction_stress(sr: np.ndarray, s_kpa: np.ndarray, sr0: float) -> np.ndarray:
     if not (0.0 <= sr0 < 1.0):
         raise ValueError(f"the residual degree of saturation Sr0 must be in [0, 1), got {sr0}")
     return np.where(sr > sr0, (sr - sr0) / (1.0 - sr0) * s, 0.0)
+
+
+def bulk_crossover_sr(recs: Sequence[Dict[str, float]]) -> Optional[float]:
+    """Sr [%] at which the bulk share of the water first reaches one half
+    (linear between a series' records, :meth:`Series.records`); None if it
+    does not."""
+    pts = sorted((r["Sr"], r["bulk_fraction"]) for r in recs)
+    for (s0, b0), (s1, b1) in zip(pts, pts[1:]):
+        if b0 < 0.5 <= b1:
+            return float(s0 + (0.5 - b0) * (s1 - s0) / (b1 - b0)) if b1 > b0 else float(s1)
+    return None
 
 
 def swcc_characteristics(series: Series) -> Dict[str, object]:

@@ -173,6 +173,12 @@ def shoot(r: float, theta: float, alpha2: float, suction: float) -> Optional[_Sh
 
     turns_back.terminal = True  # type: ignore[attr-defined]
 
+    def loops(_s: float, u: np.ndarray) -> float:  # heads straight back to sphere 2: a nodoid's loop, no pendular bridge
+        return u[2] + math.pi
+
+    loops.terminal = True  # type: ignore[attr-defined]
+    loops.direction = -1  # type: ignore[attr-defined]
+
     def neck(_s: float, u: np.ndarray) -> float:
         return u[2]
 
@@ -182,7 +188,7 @@ def shoot(r: float, theta: float, alpha2: float, suction: float) -> Optional[_Sh
     # that has not by then winds on (an unduloid) and is no bridge
     s_max = 3.0 * (1.0 + y0)
     sol = solve_ivp(rhs, (0.0, s_max), [x0, y0, phi0, 0.0], method="DOP853", rtol=RTOL, atol=ATOL,
-                    events=(meets_sphere1, pinches, turns_back, neck))
+                    events=(meets_sphere1, pinches, turns_back, neck, loops))
     if sol.status != 1 or len(sol.t_events[0]) == 0:
         return None
     x, y, phi, vint = sol.y_events[0][0]

@@ -318,7 +318,7 @@ inline double range_gap(const BondGeometry &g, const BondParams &p) {
  *  unwetted instead of stopping the run for want of a table that holds it. */
 inline bool beyond_smallest_exact(const BondGeometry &g, double V, const BondParams &p) {
   const double R2 = g.R2(), vmin = std::exp(p.exact->lnv_axis().lo) * R2 * R2 * R2;
-  if (!(V < vmin) || !p.exact->q_axis().covers(R2 / g.R1())) return false;
+  if (!(V < vmin) || !p.exact->p_axis().covers(BridgeTable::p_of_q(R2 / g.R1()))) return false;
   return g.h > exact_rupture_gap(p, g.R1(), R2, vmin);
 }
 

@@ -5,14 +5,18 @@
  * unsatpost.young_laplace; format in post/unsatpost/bridge_table.py and
  * docs/model.md Sec. 9).  It is dimensionless: lengths in R2 (the smaller
  * radius), forces in gamma R2, suction in gamma / R2, angles in radians.
- * Axes: theta; q = R2/R1; ln(V/R2^3); and one gap coordinate on each side
- * of contact (where the lens of an overlap makes the bridges' second
- * derivatives jump): w in [0, 1] with h = h_r(V) (1 - w^2)^2 for separated
- * spheres (w = 0 at rupture, 1 at contact), u in [0, 1] with h = u h_min(V) for
- * overlapping ones, h_min(V) = -min(a sqrt(V), b).
+ * Axes: theta; p = sqrt(1 - q) with q = R2/R1 (nodes that crowd towards
+ * equal spheres, where large bridges change fastest with q; every quantity
+ * is even in p, a bridge being smooth in q through q = 1); ln(V/R2^3); and
+ * one gap coordinate on each side of contact (where the lens of an overlap
+ * makes the bridges' second derivatives jump): w in [0, 1] with
+ * h = h_r(V) (1 - w^2)^2 for separated spheres (w = 0 at rupture, 1 at
+ * contact), u in [0, 1] with h = u h_min(V) for overlapping ones,
+ * h_min(V) = -min(a sqrt(V), b).
  *
  * Interpolation: cubic Lagrange on the four nearest nodes of each axis
- * (the stencil moved inwards at the ends), of quantities scaled by their
+ * (the stencil moved inwards at the ends, except at p = 0, where it reaches
+ * the nodes' mirror images f(-p) = f(p)), of quantities scaled by their
  * small-volume power of V so that they vary slowly along ln V
  * (h_r / V^(1/3) [L93 eq. 24]; suction V^(1/2), alpha V^(-1/4) and
  * neck V^(-1/4) [W00, the small-volume limit]; the force as it is).  A run
@@ -48,16 +52,18 @@ struct TableAxis {
   }
 };
 
-/** The nodes and weights of one axis' interpolation at x. */
+/** The nodes and weights of one axis' interpolation at x.  With mirror,
+ *  the axis' values are even about its first node (the p axis at q = 1):
+ *  the stencil there reaches the nodes' images below it, node(-k) = node(k). */
 struct Stencil {
   int i0 = 0, m = 1;
   double w[4] = {1.0, 0.0, 0.0, 0.0};
   Stencil() = default;
-  Stencil(const TableAxis &a, double x) {
+  Stencil(const TableAxis &a, double x, bool mirror = false) {
     if (a.n == 1) return;  // a single node: its value
     const double dx = (a.hi - a.lo) / (a.n - 1);
     const double tg = (x - a.lo) / dx;
-    i0 = std::min(std::max(static_cast<int>(std::floor(tg)) - 1, 0), a.n - 4);
+    i0 = std::min(std::max(static_cast<int>(std::floor(tg)) - 1, mirror ? -1 : 0), a.n - 4);
     const double t = tg - i0;  // in [0, 3] inside the axis
     m = 4;  // cubic Lagrange weights on nodes i0 .. i0 + 3
     w[0] = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
@@ -65,6 +71,8 @@ struct Stencil {
     w[2] = -t * (t - 1.0) * (t - 3.0) / 2.0;
     w[3] = t * (t - 1.0) * (t - 2.0) / 6.0;
   }
+  /** The node of the stencil's e-th weight (a mirrored image is its node). */
+  int node(int e) const { return std::abs(i0 + e); }
 };
 
 /** The cell of x on axis a over which Stencil(a, x) is one polynomial:
@@ -123,8 +131,11 @@ class BridgeTable {
     while (std::getline(in, line)) {
       ++lineno;
       if (lineno == 1) {
-        magic = line == "unsat-bridge-table 1";
-        if (!magic) throw std::runtime_error(path + ":1: not a bridge table (expected 'unsat-bridge-table 1')");
+        magic = line == "unsat-bridge-table 2";
+        if (line == "unsat-bridge-table 1")
+          throw std::runtime_error(path + ":1: a version 1 bridge table (nodes regular in q): make it again with "
+                                          "'unsatpost bridge-table' (version 2, nodes regular in p = sqrt(1 - q))");
+        if (!magic) throw std::runtime_error(path + ":1: not a bridge table (expected 'unsat-bridge-table 2')");
         continue;
       }
       if (line.empty() || line[0] == '#') continue;
@@ -139,11 +150,11 @@ class BridgeTable {
         TableAxis a;
         if (!(ss >> name >> a.lo >> a.hi >> a.n) || a.n < 1 || !(a.hi >= a.lo))
           throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected 'axis NAME LO HI N', got '" + line + "'");
-        const char *names[5] = {"theta", "q", "lnV", "w", "u"};
+        const char *names[5] = {"theta", "p", "lnV", "w", "u"};
         int k = 0;
         while (k < 5 && name != names[k]) ++k;
         if (k == 5) throw std::runtime_error(path + ":" + std::to_string(lineno) + ": unknown axis '" + name + "'");
-        (k == 0 ? t.theta_ : k == 1 ? t.q_ : k == 2 ? t.lnv_ : k == 3 ? t.w_ : t.u_) = a;
+        (k == 0 ? t.theta_ : k == 1 ? t.p_ : k == 2 ? t.lnv_ : k == 3 ? t.w_ : t.u_) = a;
         have[k] = true;
       } else if (key == "h_min") {
         if (!(ss >> t.a_ >> t.b_)) throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected 'h_min A B'");
@@ -157,12 +168,14 @@ class BridgeTable {
       }
     }
     if (!end || !fields || !hmin || !have[0] || !have[1] || !have[2] || !have[3] || !have[4])
-      throw std::runtime_error(path + ": incomplete header (axis theta, q, lnV, w, u, h_min, fields, end_header)");
-    for (const TableAxis *a : {&t.q_, &t.lnv_, &t.theta_})
+      throw std::runtime_error(path + ": incomplete header (axis theta, p, lnV, w, u, h_min, fields, end_header)");
+    if (!(t.p_.lo >= 0.0 && t.p_.hi < 1.0))
+      throw std::runtime_error(path + ": the p axis (p = sqrt(1 - R2/R1)) must lie in [0, 1)");
+    for (const TableAxis *a : {&t.p_, &t.lnv_, &t.theta_})
       if (a->n > 1 && a->n < 4) throw std::runtime_error(path + ": an axis needs 1 or at least 4 nodes");
     if (t.w_.n < 4 || t.w_.lo != 0.0 || t.w_.hi != 1.0 || t.u_.n < 4 || t.u_.lo != 0.0 || t.u_.hi != 1.0 || t.lnv_.n < 4)
       throw std::runtime_error(path + ": the lnV, w and u axes need at least 4 nodes, w and u from 0 to 1");
-    const size_t nhr = static_cast<size_t>(t.theta_.n) * t.q_.n * t.lnv_.n;
+    const size_t nhr = static_cast<size_t>(t.theta_.n) * t.p_.n * t.lnv_.n;
     t.hr_.resize(nhr);
     t.val_.resize(nhr * t.rows() * NFIELD);
     in.read(reinterpret_cast<char *>(t.hr_.data()), static_cast<std::streamsize>(nhr * sizeof(double)));
@@ -180,7 +193,12 @@ class BridgeTable {
 
   const std::string &path() const { return path_; }
   const TableAxis &theta_axis() const { return theta_; }
-  const TableAxis &q_axis() const { return q_; }
+  const TableAxis &p_axis() const { return p_; }
+  /** The radius ratios q = R2/R1 the table holds, lo to hi. */
+  double q_lo() const { return 1.0 - p_.hi * p_.hi; }
+  double q_hi() const { return 1.0 - p_.lo * p_.lo; }
+  /** The p coordinate of a radius ratio q = R2/R1. */
+  static double p_of_q(double q) { return std::sqrt(std::max(0.0, 1.0 - q)); }
   const TableAxis &lnv_axis() const { return lnv_; }
 
   /** The table at one contact angle [rad] (cubic in theta); throws when
@@ -195,12 +213,12 @@ class BridgeTable {
     BridgeTable t(*this);
     t.theta_ = TableAxis{theta, theta, 1};
     const Stencil s(theta_, theta);
-    const size_t nhr = static_cast<size_t>(q_.n) * lnv_.n, nval = nhr * rows() * NFIELD;
+    const size_t nhr = static_cast<size_t>(p_.n) * lnv_.n, nval = nhr * rows() * NFIELD;
     t.hr_.assign(nhr, 0.0);
     t.val_.assign(nval, 0.0);
     for (int k = 0; k < s.m; ++k) {
-      for (size_t i = 0; i < nhr; ++i) t.hr_[i] += s.w[k] * hr_[(s.i0 + k) * nhr + i];
-      for (size_t i = 0; i < nval; ++i) t.val_[i] += s.w[k] * val_[(s.i0 + k) * nval + i];
+      for (size_t i = 0; i < nhr; ++i) t.hr_[i] += s.w[k] * hr_[s.node(k) * nhr + i];
+      for (size_t i = 0; i < nval; ++i) t.val_[i] += s.w[k] * val_[s.node(k) * nval + i];
     }
     return t;
   }
@@ -252,17 +270,17 @@ class BridgeTable {
   double h_min(double V) const { return -std::min(a_ * std::sqrt(V), b_); }
 
   /** Whether the table (at one theta) holds this radius ratio q = R2/R1 and volume V/R2^3. */
-  bool covers(double q, double V) const { return q_.covers(q) && V > 0.0 && lnv_.covers(std::log(V)); }
+  bool covers(double q, double V) const { return p_.covers(p_of_q(q)) && V > 0.0 && lnv_.covers(std::log(V)); }
 
   /** The exact bridge of volume V/R2^3 at gap h/R2 between spheres of
    *  radius ratio q = R2/R1 (a table at one theta; the caller checks covers()). */
   TableBridge bridge(double q, double V, double h) const {
     TableBridge b;
     const double lnv = std::log(V), v3 = std::cbrt(V);
-    const Stencil sq(q_, q), sv(lnv_, lnv);
+    const Stencil sq(p_, p_of_q(q), p_.lo == 0.0), sv(lnv_, lnv);
     double hr = 0.0;
     for (int a = 0; a < sq.m; ++a)
-      for (int c = 0; c < sv.m; ++c) hr += sq.w[a] * sv.w[c] * hr_[(sq.i0 + a) * lnv_.n + sv.i0 + c];
+      for (int c = 0; c < sv.m; ++c) hr += sq.w[a] * sv.w[c] * hr_[sq.node(a) * lnv_.n + sv.node(c)];
     b.rupture_gap = hr * v3;
     if (h > b.rupture_gap) return b;  // ruptured
     // the side of contact: w rows (separated), or u rows after them (overlap)
@@ -278,10 +296,10 @@ class BridgeTable {
     for (int a = 0; a < sq.m; ++a)
       for (int c = 0; c < sv.m; ++c) {
         const double wac = sq.w[a] * sv.w[c];
-        const double *row = &val_[((static_cast<size_t>(sq.i0 + a) * lnv_.n + sv.i0 + c) * rows() + row0) * NFIELD];
+        const double *row = &val_[((static_cast<size_t>(sq.node(a)) * lnv_.n + sv.node(c)) * rows() + row0) * NFIELD];
         for (int e = 0; e < sw.m; ++e) {
           const double wt = wac * sw.w[e];
-          const double *p = row + (sw.i0 + e) * NFIELD;
+          const double *p = row + sw.node(e) * NFIELD;
           for (int k = 0; k < NFIELD; ++k) f[k] += wt * p[k];
         }
       }
@@ -298,7 +316,7 @@ class BridgeTable {
  private:
   /** Scale the stored quantities by their small-volume powers of V (header comment). */
   void scale_in() {
-    const size_t nqv = static_cast<size_t>(theta_.n) * q_.n;
+    const size_t nqv = static_cast<size_t>(theta_.n) * p_.n;
     for (size_t i = 0; i < nqv; ++i)
       for (int c = 0; c < lnv_.n; ++c) {
         const double V = std::exp(lnv_.node(c)), v4 = std::sqrt(std::sqrt(V));
@@ -316,7 +334,7 @@ class BridgeTable {
 
   int rows() const { return w_.n + u_.n; }  // gap nodes per (theta, q, V): w, then u
 
-  TableAxis theta_, q_, lnv_, w_, u_;
+  TableAxis theta_, p_, lnv_, w_, u_;
   double a_ = 0.0, b_ = 0.0;
   std::vector<double> hr_, val_;
   std::string path_;
@@ -338,9 +356,9 @@ struct ExactBridgeSI {
 inline void check_covers(const BridgeTable &t, double R1, double R2, double V) {
   const double q = R2 / R1, Vs = V / (R2 * R2 * R2);
   char m[320];
-  if (!t.q_axis().covers(q)) {
+  if (!t.p_axis().covers(BridgeTable::p_of_q(q))) {
     std::snprintf(m, sizeof m, ": does not cover the radius ratio R2/R1 = %.6g (the table has %.6g to %.6g)", q,
-                  t.q_axis().lo, t.q_axis().hi);
+                  t.q_lo(), t.q_hi());
     throw std::runtime_error(t.path() + m);
   }
   if (!(Vs > 0.0) || !t.lnv_axis().covers(std::log(Vs))) {

@@ -36,7 +36,7 @@ FixUnsatBridgeTable::FixUnsatBridgeTable(LAMMPS *lmp, int narg, char **arg) : Fi
     char m[512];
     snprintf(m, sizeof m, "fix unsat/bridge_table: %s: theta %g..%g deg, R2/R1 %g..%g, V/R2^3 %g..%g\n", arg[3],
              unsat::rad2deg(table_.theta_axis().lo), unsat::rad2deg(table_.theta_axis().hi),
-             table_.q_axis().lo, table_.q_axis().hi, std::exp(table_.lnv_axis().lo), std::exp(table_.lnv_axis().hi));
+             table_.q_lo(), table_.q_hi(), std::exp(table_.lnv_axis().lo), std::exp(table_.lnv_axis().hi));
     unsat::tell(screen, logfile, m);
   }
 }

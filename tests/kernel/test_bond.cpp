@@ -471,13 +471,16 @@ TEST(Bond, WettingBelowTheTableAtAGapLeavesThePairDry) {
   p.exact = &table;
   const double R = 1e-3, vmin = std::exp(table.lnv_axis().lo) * R * R * R;
   const double far = 1.2 * exact_rupture_gap(p, R, R, vmin);
-  const Bridge thread = bridge_from_neck_ratio(R, R, far, 0.015, p.liquid);
+  // neck ratios whose toroidal bridges hold less than the table's smallest
+  // volume (1e-7 R^3) at that gap and at contact
+  const double n_far = 0.001, n_contact = 0.01;
+  const Bridge thread = bridge_from_neck_ratio(R, R, far, n_far, p.liquid);
   ASSERT_TRUE(thread.exists());
   ASSERT_LT(thread.volume, vmin);
   BondHistory b;
   BondStep st;
-  EXPECT_FALSE(wet_bond(b, BondGeometry{R, R, far}, 0.015, p, 1, st));
+  EXPECT_FALSE(wet_bond(b, BondGeometry{R, R, far}, n_far, p, 1, st));
   EXPECT_EQ(b.state, BOND_NONE);
-  ASSERT_LT(bridge_from_neck_ratio(R, R, 0.0, 0.05, p.liquid).volume, vmin);
-  EXPECT_THROW(wet_bond(b, BondGeometry{R, R, 0.0}, 0.05, p, 1, st), std::runtime_error);
+  ASSERT_LT(bridge_from_neck_ratio(R, R, 0.0, n_contact, p.liquid).volume, vmin);
+  EXPECT_THROW(wet_bond(b, BondGeometry{R, R, 0.0}, n_contact, p, 1, st), std::runtime_error);
 }

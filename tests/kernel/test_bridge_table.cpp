@@ -21,52 +21,53 @@ using namespace unsat;
 namespace {
 
 struct Spec {
-  TableAxis theta{0.0, 0.6, 4}, q{0.25, 1.0, 5}, lnv{std::log(1e-3), std::log(1.0), 6}, w{0.0, 1.0, 5}, u{0.0, 1.0, 4};
+  TableAxis theta{0.0, 0.6, 4}, p{0.0, std::sqrt(0.75), 5}, lnv{std::log(1e-3), std::log(1.0), 6}, w{0.0, 1.0, 5}, u{0.0, 1.0, 4};
   double a = 0.1, b = 0.05;
 };
 
 // h_r(q, V) / V^(1/3) and each scaled field (header comment of the table):
-// cubic polynomials in (theta, q, lnV, w), which the interpolation must
-// reproduce; with in_gap, cubic in x = h / h_r = (1 - w^2)^2 instead of w,
+// cubic polynomials in (theta, lnV, w) and linear in q = 1 - p^2 (an even
+// quadratic in p, which the stencil mirrored at p = 0 holds too), which the
+// interpolation must reproduce; with in_gap, cubic in x = h / h_r = (1 - w^2)^2 instead of w,
 // which the cell next to contact must reproduce (BridgeTable::gap_stencil).
 bool in_gap = false;
-double hr_scaled(double th, double q, double lv) { return 1.0 + 0.1 * th + 0.05 * q * q * q - 0.01 * lv * lv; }
+double hr_scaled(double th, double q, double lv) { return 1.0 + 0.1 * th + 0.05 * q - 0.01 * lv * lv; }
 double field_scaled(int f, double th, double q, double lv, double w) {  // separated: w
   const double y = in_gap ? (1.0 - w * w) * (1.0 - w * w) : w;
-  return 1.0 + f + 0.3 * th * th * th + 0.2 * q * q - 0.02 * lv * lv * lv + 0.4 * y * y * y - 0.1 * q * y * lv;
+  return 1.0 + f + 0.3 * th * th * th + 0.2 * q - 0.02 * lv * lv * lv + 0.4 * y * y * y - 0.1 * q * y * lv;
 }
 double field_overlap(int f, double th, double q, double lv, double u) {  // overlapping: u (0 at contact)
   return field_scaled(f, th, q, lv, 1.0) + 0.7 * u - 0.2 * u * u * u + 0.05 * u * q;
 }
 
 std::string write_table(const Spec &s, const std::string &name, const std::string &header_extra = "",
-                        long drop_numbers = 0) {
+                        long drop_numbers = 0, int version = 2) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream out(path, std::ios::binary);
-  out << "unsat-bridge-table 1\n# synthetic (tests/kernel/test_bridge_table.cpp)\n";
+  out << "unsat-bridge-table " << version << "\n# synthetic (tests/kernel/test_bridge_table.cpp)\n";
   auto ax = [&](const char *n, const TableAxis &a) {
     char m[160];
     std::snprintf(m, sizeof m, "axis %s %.17g %.17g %d\n", n, a.lo, a.hi, a.n);
     out << m;
   };
   ax("theta", s.theta);
-  ax("q", s.q);
+  ax("p", s.p);
   ax("lnV", s.lnv);
   ax("w", s.w);
   ax("u", s.u);
   out << "h_min " << s.a << " " << s.b << "\n" << header_extra << "fields force suction alpha1 alpha2 neck\nend_header\n";
   std::vector<double> data;
   for (int i = 0; i < s.theta.n; ++i)
-    for (int j = 0; j < s.q.n; ++j)
+    for (int j = 0; j < s.p.n; ++j)
       for (int k = 0; k < s.lnv.n; ++k)
-        data.push_back(hr_scaled(s.theta.node(i), s.q.node(j), s.lnv.node(k)) * std::cbrt(std::exp(s.lnv.node(k))));
+        data.push_back(hr_scaled(s.theta.node(i), 1.0 - s.p.node(j) * s.p.node(j), s.lnv.node(k)) * std::cbrt(std::exp(s.lnv.node(k))));
   for (int i = 0; i < s.theta.n; ++i)
-    for (int j = 0; j < s.q.n; ++j)
+    for (int j = 0; j < s.p.n; ++j)
       for (int k = 0; k < s.lnv.n; ++k)
         for (int e = 0; e < s.w.n + s.u.n; ++e) {  // the w rows, then the u rows
           const double V = std::exp(s.lnv.node(k)), v4 = std::sqrt(std::sqrt(V));
           const double unscale[5] = {1.0, 1.0 / std::sqrt(V), v4, v4, v4};  // stored unscaled, as the solver gives them
-          const double th = s.theta.node(i), q = s.q.node(j), lv = s.lnv.node(k);
+          const double th = s.theta.node(i), q = 1.0 - s.p.node(j) * s.p.node(j), lv = s.lnv.node(k);
           for (int f = 0; f < 5; ++f)
             data.push_back((e < s.w.n ? field_scaled(f, th, q, lv, s.w.node(e)) : field_overlap(f, th, q, lv, s.u.node(e - s.w.n))) *
                            unscale[f]);
@@ -89,7 +90,7 @@ TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
   const double th = 0.37;  // between theta nodes
   const BridgeTable t = all.at_theta(th);
   const std::vector<double> ws = in_gap ? std::vector<double>{0.55, 0.8, 0.97} : std::vector<double>{0.05, 0.33, 0.49};
-  for (double q : {0.3, 0.61, 0.97})
+  for (double q : {0.3, 0.61, 0.97, 0.995, 1.0})
     for (double V : {1.3e-3, 0.02, 0.7}) {
       const double lv = std::log(V), hr = hr_scaled(th, q, lv) * std::cbrt(V);
       const double hm = t.h_min(V);
@@ -149,6 +150,9 @@ TEST(BridgeTable, BadFilesAndUncoveredValuesNameTheFile) {
   EXPECT_NE(message([&] { BridgeTable::read(missing); }).find(missing + ": cannot open"), std::string::npos);
   const std::string shortp = write_table(s, "short.table", "", 3);
   EXPECT_NE(message([&] { BridgeTable::read(shortp); }).find(shortp + ": the data do not match"), std::string::npos);
+  const std::string v1 = write_table(s, "v1.table", "", 0, 1);
+  EXPECT_NE(message([&] { BridgeTable::read(v1); }).find(v1 + ":1: a version 1 bridge table (nodes regular in q): make it again"),
+            std::string::npos);
   const std::string badh = write_table(s, "badheader.table", "colour blue\n");
   EXPECT_NE(message([&] { BridgeTable::read(badh); }).find(badh + ":9: unexpected header line 'colour blue'"),
             std::string::npos);
@@ -160,4 +164,31 @@ TEST(BridgeTable, BadFilesAndUncoveredValuesNameTheFile) {
   EXPECT_NE(message([&] { check_covers(t, 1e-3, 1e-3, 2e-9); }).find("does not cover the volume V/R2^3 = 2 "),
             std::string::npos);
   EXPECT_EQ(message([&] { check_covers(t, 1e-3, 1e-3, 1e-11); }), "no error");
+}
+
+// The p axis' stencil next to q = 1 (p = 0) reaches the nodes' mirror
+// images: on nodes -1, 0, 1, 2 (images of 1, 0, 1, 2) it is centred, so
+// an even function (cos p) is interpolated with the error of cubic Lagrange
+// on those nodes, f''''(xi) |prod (x - x_k)| / 24 = cos(xi) 2.344e-6 at
+// x = 0.05, xi in (-0.1, 0.2), while the clamped stencil (nodes 0-3) errs
+// by cos(xi) 3.906e-6.
+TEST(BridgeTable, TheStencilMirrorsAtEqualSpheres) {
+  const TableAxis a{0.0, 0.9, 10};  // dx = 0.1
+  const Stencil m(a, 0.05, true), c(a, 0.05, false);
+  EXPECT_EQ(m.i0, -1);
+  EXPECT_EQ(m.node(0), 1);
+  EXPECT_EQ(m.node(1), 0);
+  EXPECT_EQ(c.i0, 0);
+  double fm = 0.0, fc = 0.0;
+  for (int e = 0; e < 4; ++e) {
+    fm += m.w[e] * std::cos(a.node(m.node(e)));
+    fc += c.w[e] * std::cos(a.node(c.node(e)));
+  }
+  const double em = std::fabs(fm - std::cos(0.05)), ec = std::fabs(fc - std::cos(0.05));
+  EXPECT_GT(em, std::cos(0.2) * 2.344e-6);
+  EXPECT_LT(em, 2.344e-6);
+  EXPECT_GT(ec, std::cos(0.3) * 3.906e-6);
+  EXPECT_LT(ec, 3.906e-6);
+  const Stencil interior(a, 0.45, true);  // away from p = 0 the mirror changes nothing
+  EXPECT_EQ(interior.i0, 3);
 }

@@ -29,12 +29,14 @@ DEFAULT = ROOT / "inputs" / "bridge_tables" / "exact_theta0.table"
 
 
 def test_write_read_round_trip_and_bad_files(tmp_path):
-    t = bt.BridgeTable(bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("q", 0.5, 1.0, 4), bt.Axis("lnV", -7.0, 0.0, 4),
+    t = bt.BridgeTable(bt.Axis("theta", 0.0, 0.0, 1), bt.p_axis(0.5, 1.0, 4), bt.Axis("lnV", -7.0, 0.0, 4),
                        bt.Axis("w", 0.0, 1.0, 5), bt.Axis("u", 0.0, 1.0, 4), 0.1, 0.05, np.arange(16.0).reshape(1, 4, 4),
                        np.arange(720.0).reshape(1, 4, 4, 9, 5))
+    assert t.p.lo == 0.0 and t.p.hi == pytest.approx(math.sqrt(0.5))
+    assert t.q_nodes() == pytest.approx([1.0, 1 - 0.5 / 9, 1 - 2.0 / 9, 0.5])
     p = bt.write(t, tmp_path / "t.table", comments=["a test"])
     back = bt.read(p)
-    assert back.q == t.q and back.w == t.w and back.u == t.u and back.comments == ("a test",)
+    assert back.p == t.p and back.w == t.w and back.u == t.u and back.comments == ("a test",)
     assert np.array_equal(back.h_r, t.h_r) and np.array_equal(back.values, t.values)
     raw = p.read_bytes()
     (tmp_path / "short.table").write_bytes(raw[:-8])
@@ -43,6 +45,9 @@ def test_write_read_round_trip_and_bad_files(tmp_path):
     (tmp_path / "bad.table").write_bytes(raw.replace(b"h_min", b"hmin!"))
     with pytest.raises(MalformedFileError, match=r"bad.table:8.*unexpected header line"):
         bt.read(tmp_path / "bad.table")
+    (tmp_path / "v1.table").write_bytes(raw.replace(b"unsat-bridge-table 2", b"unsat-bridge-table 1"))
+    with pytest.raises(MalformedFileError, match=r"v1.table:1.*version 1 bridge table.*make it again"):
+        bt.read(tmp_path / "v1.table")
 
 
 def table_bridge(table: Path, q: float, V: float, h: float) -> dict:
@@ -53,32 +58,39 @@ def table_bridge(table: Path, q: float, V: float, h: float) -> dict:
     return json.loads(out)["young_laplace"]
 
 
-# the worst interpolation errors measured on the shipped table (docs/model.md
-# Sec. 9), for small bridges and for large ones; the test holds the table to
-# them (rounded up)
+# (p, ln V) cells of the shipped table (16 p nodes, q 1 to 0.15; 48 volumes,
+# 1e-7 to 1.5) the test samples: from the smallest volumes to the largest,
+# next to equal spheres (p cell 0, where the stencil is mirrored) and at the
+# smallest radius ratio (cell 14)
+CELLS = [(0, 2), (3, 8), (7, 14), (12, 20), (14, 26), (5, 32), (0, 38), (2, 42), (1, 45), (9, 46)]
+# the worst interpolation errors measured on the shipped table over CELLS
+# (docs/model.md Sec. 9), for small bridges and for large ones; the test
+# holds the table to them (rounded up)
 BOUNDS = {
-    "V <= 0.1": {"rupture_gap": 2e-5, "force": 1e-4, "suction": 2e-5, "suction_of_1/Y": 3e-4, "alpha": 5e-4,
-                 "neck": 1e-4},
-    "V > 0.1": {"rupture_gap": 3e-3, "force": 5e-3, "suction": 1e-3, "suction_of_1/Y": 2e-3, "alpha": 8e-3,
-                "neck": 5e-3},
+    "V <= 0.1": {"rupture_gap": 1e-6, "force": 8e-4, "suction": 1e-4, "suction_of_1/Y": 1e-3, "alpha": 1e-4,
+                 "neck": 3e-5},
+    "V > 0.1": {"rupture_gap": 2e-5, "force": 6e-4, "suction": 3e-4, "suction_of_1/Y": 6e-4, "alpha": 6e-4,
+                "neck": 6e-4},
 }
 
 
 def test_default_table_interpolates_the_solver_between_its_nodes():
-    """Points halfway between the nodes of q, ln V, w and u at once (the
+    """Points halfway between the nodes of p, ln V, w and u at once (the
     worst place for cubic interpolation), against the solver.  Suction
     errors are taken over gamma (1/R_a + 1/Y) with 1/R_a = |s/gamma + 1/Y|
     (the exact meridian's curvature at the neck): the scale of
     unsat::bridge_error, as for the toroid; and over 1/Y alone.  Issue 22's
-    target, 1e-4 for all, holds for small bridges except the half-filling
-    angles; large ones (V/R2^3 up to 1.2 here) err by up to 0.4 % in the
-    force (docs/model.md Sec. 9 has the measured figures)."""
+    target, 1e-4 for all, is not met everywhere: the force of the smallest
+    bridges errs by up to 7.5e-4 at mid-gap (the w axis, too coarse where
+    the force falls over gaps of sqrt(V) << h_r), large bridges by up to
+    5.6e-4 (the deepest overlaps of V ~ 0.3, where h_min(V) has a kink, and
+    rupture next to q = 1); docs/model.md Sec. 9 has the figures."""
     t = bt.read(DEFAULT)
-    qn, vn, wn, un = t.q.nodes(), t.lnv.nodes(), t.w.nodes(), t.u.nodes()
+    pn, vn, wn, un = t.p.nodes(), t.lnv.nodes(), t.w.nodes(), t.u.nodes()
     keys = ("rupture_gap", "force", "suction", "suction_of_1/Y", "alpha", "neck")
     worst = {region: dict.fromkeys(keys, 0.0) for region in BOUNDS}
-    for iq, iv in [(1, 2), (3, 6), (5, 10), (6, 13), (2, 17), (4, 20), (6, 21)]:
-        q, lv = 0.5 * (qn[iq] + qn[iq + 1]), 0.5 * (vn[iv] + vn[iv + 1])
+    for ip, iv in CELLS:
+        q, lv = 1.0 - (0.5 * (pn[ip] + pn[ip + 1])) ** 2, 0.5 * (vn[iv] + vn[iv + 1])
         V = math.exp(lv)
         w_ = worst["V <= 0.1" if V <= 0.1 else "V > 0.1"]
         ws = np.array([0.5 * (wn[k] + wn[k + 1]) for k in (0, len(wn) // 3, 2 * len(wn) // 3, len(wn) - 2)])
@@ -108,7 +120,7 @@ def test_uncovered_values_stop_with_the_file_and_value(tmp_path):
     unsat-bridge with exit 2 and a message naming the file and the value."""
     exe = str(executable("unsat-bridge"))
     base = [exe, "--r2", "1", "--gap", "0", "--gamma", "1"]
-    t = bt.BridgeTable(bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("q", 0.5, 1.0, 4), bt.Axis("lnV", -7.0, 0.0, 4),
+    t = bt.BridgeTable(bt.Axis("theta", 0.0, 0.0, 1), bt.p_axis(0.5, 1.0, 4), bt.Axis("lnV", -7.0, 0.0, 4),
                        bt.Axis("w", 0.0, 1.0, 5), bt.Axis("u", 0.0, 1.0, 4), 0.1, 0.05, np.ones((1, 4, 4)),
                        np.ones((1, 4, 4, 9, 5)))
     p = bt.write(t, tmp_path / "small.table")

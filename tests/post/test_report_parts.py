@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 from unsatpost.readers import MalformedFileError, read_vtk
-from unsatpost.report import _crossover, displacement_by_direction, sequence_peak_targets, water_drift
+from unsatpost.report import displacement_by_direction, sequence_peak_targets, water_drift
 from unsatpost.specimen import DataFileError, scale_data, scale_specimen_json
+from unsatpost.swcc import bulk_crossover_sr
 
 
 def _dump(path, ids, types, x):
@@ -106,8 +107,39 @@ def test_history_peak_targets_and_water_drift(tmp_path):
 
 def test_crossover_interpolates():
     recs = [{"Sr": 10.0, "bulk_fraction": 0.0}, {"Sr": 20.0, "bulk_fraction": 0.25}, {"Sr": 30.0, "bulk_fraction": 0.75}]
-    assert _crossover(recs) == pytest.approx(25.0)
-    assert _crossover(recs[:2]) is None
+    assert bulk_crossover_sr(recs) == pytest.approx(25.0)
+    assert bulk_crossover_sr(recs[:2]) is None
+
+
+def test_bridge_models_pair_the_two_runs(tmp_path):
+    """The toroidal and exact runs paired by neck ratio and by case and
+    deviator stress (numbers made up here; crossovers by hand: linear
+    between the two series points, 3 + 13 (0.5 / 0.6) and 3 + 13 (0.5 / 0.8))."""
+    from unsatpost.bridge_models import compare_bridge_models, draw_bridge_models, markdown_bridge_models
+
+    tor = [{"N": 0.4, "Sr": 3.0, "suction_kPa": 1.0, "bulk_fraction": 0.0},
+           {"N": 0.6, "Sr": 16.0, "suction_kPa": 0.2, "bulk_fraction": 0.6},
+           {"N": 0.9, "Sr": 80.0, "suction_kPa": -0.05, "bulk_fraction": 0.8}]
+    ex = [{"N": 0.4, "Sr": 3.0, "suction_kPa": 1.1, "bulk_fraction": 0.0},
+          {"N": 0.6, "Sr": 16.0, "suction_kPa": 0.25, "bulk_fraction": 0.8}]
+    tor_mr = [{"case": "mr_Sr40", "Sr": 40.1, "sigma_d_kPa": 13.8, "Mr_MPa": 2.0, "cycle": 5},
+              {"case": "mr_Sr40", "Sr": 40.1, "sigma_d_kPa": 41.4, "Mr_MPa": 1.8, "cycle": 5},
+              {"case": "mr_Sr05", "Sr": 5.0, "sigma_d_kPa": 13.8, "Mr_MPa": 3.0, "cycle": 5}]
+    ex_mr = [{"case": "mr_Sr40_exact", "Sr": 40.0, "sigma_d_kPa": 13.8, "Mr_MPa": 2.1, "cycle": 5},
+             {"case": "mr_Sr40_exact", "Sr": 40.0, "sigma_d_kPa": 41.4, "Mr_MPa": 1.71, "cycle": 5}]
+    m = compare_bridge_models(tor, ex, tor_mr, ex_mr)
+    assert [r["N"] for r in m["swcc"]] == [0.4, 0.6]  # the exact series' points
+    assert m["swcc"][1]["suction_exact_over_toroidal"] == pytest.approx(1.25)
+    assert m["swcc"][1]["bulk_fraction_toroidal"] == 0.6 and m["swcc"][1]["bulk_fraction_exact"] == 0.8
+    assert m["crossover_Sr"]["toroidal"] == pytest.approx(3 + 13 * 0.5 / 0.6)
+    assert m["crossover_Sr"]["exact"] == pytest.approx(3 + 13 * 0.5 / 0.8)
+    assert [(r["case"], r["sigma_d_kPa"]) for r in m["mr"]] == [("mr_Sr40", 13.8), ("mr_Sr40", 41.4)]
+    assert [r["Mr_exact_over_toroidal"] for r in m["mr"]] == pytest.approx([1.05, 0.95])
+    md = "\n".join(markdown_bridge_models(m))
+    assert "| 0.6 | 16 | 16 | 0.2 | 0.25 | 1.250 | 0.600 | 0.800 |" in md
+    assert "| mr_Sr40 | 41.4 | 5 | 40.1 | 40.0 | 1.800 | 1.710 | 0.950 |" in md
+    (fig, _), = draw_bridge_models(tmp_path, m)
+    assert (tmp_path / fig).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_scale_specimen_data(tmp_path):
@@ -214,7 +246,15 @@ def test_mr_run_count_matches_the_deck():
     assert mr_runs(1, 3, 2) == 14
     assert mr_runs(1, 3, 5) == 23
     assert mr_runs(0, 3, 5) == 1 + 1 + 18       # 3 x (0.9 + 5) = 17.7 -> 18 chunks
-    assert [c.chunks for c in MainJob().cases()][1:] == [15] + [23] * 6
+    # swcc (run 0 + 14 neck ratios), six Mr cases, swcc_exact (run 0 + 6), mr_Sr40_exact
+    assert [c.chunks for c in MainJob().cases()][1:] == [15] + [23] * 6 + [7, 23]
+    assert [c.name for c in MainJob().cases()][-2:] == ["swcc_exact", "mr_Sr40_exact"]
+    exact = MainJob().cases()[-1].variables
+    assert exact["yl"] == "1" and exact["Nmax"] == "0.85" and exact["Sr"] == "0.4"
+    with pytest.raises(ValueError, match="exact_saturations: 0.3 is not one of the saturations"):
+        MainJob(exact_saturations=(0.3,)).cases()
+    with pytest.raises(ValueError, match="exact_swcc: neck ratios up to 0.85"):
+        MainJob(exact_swcc="0.5 0.9").cases()
 
 
 def test_recorded_runs_from_done_json(tmp_path):
