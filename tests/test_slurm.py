@@ -132,7 +132,7 @@ def test_study_array_on_slurm(slurm, tiny_specimen, tmp_path):
     out = tmp_path / "study"
     shutil.copytree(tiny_specimen, out / "specimen")
     job = tmp_path / "job.json"
-    job.write_text(json.dumps({**TINY_JOB, "saturations": [0.05]}))
+    job.write_text(json.dumps({**TINY_JOB, "saturations": [0.05], "exact_saturations": None}))  # no exact Mr case
     cli = [sys.executable, "-m", "unsatpost.cli"]
     p = subprocess.run(cli + ["study", "--slurm", "--np", "1", "--out", str(out), "--job", str(job), "--lmp", str(LMP)],
                        env=env, capture_output=True, text=True, cwd=tmp_path)

@@ -46,6 +46,7 @@ CONTACT_LAWS = ("pfc", "hertz")
 # largest are larger, below 0.3 a neck just wider than the circle where two overlapping grains intersect holds
 # less (N 0.2: 7e-8; docs/model.md Sec. 9)
 EXACT_NMAX = 0.85
+EXACT_DEFAULT_SR = 0.40  # the exact-bridge Mr case's saturation by default (the paper's Sec. 4 middle level)
 EXACT_NECK_RATIOS = "0.3 0.4 0.5 0.6 0.7 0.8"
 
 
@@ -83,9 +84,16 @@ class MainJob:
     contact: str = "pfc"            # contact law of the specimen and Mr decks: pfc (the paper's) or hertz
     # exact (Young-Laplace) bridges beside the toroidal ones (young_laplace on, the shipped table): the
     # wetting series at these neck ratios ("": none; up to 0.85, where the table's V/R2^3 = 1.5 ends)
-    # and the Mr test at these saturations (fractions; (): none)
+    # and the Mr test at these saturations (fractions, each one of the job's; (): none; None: 0.40 if the
+    # job runs it, else none)
     exact_swcc: str = EXACT_NECK_RATIOS
-    exact_saturations: Tuple[float, ...] = (0.40,)
+    exact_saturations: Optional[Tuple[float, ...]] = None
+
+    def exact_mr_saturations(self) -> Tuple[float, ...]:
+        """The saturations of the exact-bridge Mr cases (``exact_saturations``; by default Sr 40 %, if run)."""
+        if self.exact_saturations is None:
+            return tuple(s for s in self.saturations if s == EXACT_DEFAULT_SR)
+        return self.exact_saturations
 
     def cases(self) -> List[Case]:
         """The cases of the job, in order: specimen, swcc, one Mr case per
@@ -141,7 +149,7 @@ class MainJob:
             swcc = cs[1]
             cs.append(Case(swcc.name + EXACT_SUFFIX, swcc.deck, dict(swcc.variables, Nlist=self.exact_swcc, **exact),
                            chunks=1 + len(self.exact_swcc.split())))
-        for sr in self.exact_saturations:
+        for sr in self.exact_mr_saturations():
             if sr not in self.saturations:
                 raise ValueError(f"exact_saturations: {sr:g} is not one of the saturations {self.saturations}")
             mr = next(c for c in cs if c.name == mr_case_name(sr))
@@ -226,7 +234,7 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
             "job": asdict(job)}
     summary = build_report(out, [mr_case_name(s) for s in job.saturations], meta, confining_kpa=job.P / 1e3,
                            exact_swcc_case="swcc" + EXACT_SUFFIX if job.exact_swcc else None,
-                           exact_mr_cases=[mr_case_name(s) + EXACT_SUFFIX for s in job.exact_saturations])
+                           exact_mr_cases=[mr_case_name(s) + EXACT_SUFFIX for s in job.exact_mr_saturations()])
     print(f"  wrote {out}/report.md, summary.json, CSV tables and figures "
           f"({summary['particles']} particles, water conservation error {summary['water_conservation_rel_error']:.1e})")
     return summary
@@ -291,6 +299,6 @@ def load_job(path: Path) -> MainJob:
     """A :class:`MainJob` from a JSON file of its fields (unknown keys are an error)."""
     d = json.loads(Path(path).read_text())
     for k in ("saturations", "exact_saturations"):
-        if k in d:
+        if d.get(k) is not None:
             d[k] = tuple(float(s) for s in d[k])
     return MainJob(**d)

@@ -251,6 +251,8 @@ def test_mr_run_count_matches_the_deck():
     assert [c.name for c in MainJob().cases()][-2:] == ["swcc_exact", "mr_Sr40_exact"]
     exact = MainJob().cases()[-1].variables
     assert exact["yl"] == "1" and exact["Nmax"] == "0.85" and exact["Sr"] == "0.4"
+    # by default the exact Mr case is Sr 40 %'s, when the job runs that saturation
+    assert [c.name for c in MainJob(saturations=(0.05,)).cases()][-1] == "swcc_exact"
     with pytest.raises(ValueError, match="exact_saturations: 0.3 is not one of the saturations"):
         MainJob(exact_saturations=(0.3,)).cases()
     with pytest.raises(ValueError, match="exact_swcc: neck ratios up to 0.85"):
