@@ -609,6 +609,9 @@ def branch(r: float, volume: float, theta: float, ws: np.ndarray, us: np.ndarray
             try:
                 b = _newton(r, h, volume, theta, (b.alpha2, b.suction), 1e-12)
             except NoExactBridge:  # next to the fold Newton's Jacobian is near-singular
-                b = _on_branch(r, volume, theta, h, b, top)
+                try:
+                    b = _on_branch(r, volume, theta, h, b, top)
+                except NoExactBridge:  # a target far from the last (sparse gaps): followed out from contact
+                    b = solve(r, h, volume, theta)
         out[j] = [b.force, b.suction, b.alpha1, b.alpha2, b.neck]
     return top.h, out_w, out_u, start

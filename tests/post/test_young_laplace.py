@@ -177,3 +177,22 @@ def test_cli_gives_the_exact_bridge_beside_the_toroidal_one(capsys):
     assert stop.value.code == 2 and "--exact needs --volume" in capsys.readouterr().err
     assert main(["bridge", "--r1", "1e-3", "--r2", "1e-3", "--gap", "0.5e-3", "--volume", "1e-11", "--exact"]) == 2
     assert "the stable bridge ruptures before h/R2 = 0.2" in capsys.readouterr().err  # exact rupture: 0.219
+
+
+def test_branch_at_sparse_gaps_is_the_branch_at_dense_ones():
+    """A tiny bridge (V = 2.02e-7 between nearly equal spheres, a point of
+    tests/post/test_bridge_table.py's checks) asked only at gaps far out
+    from contact: the jump from the overlap is too long for Newton's method
+    and for the search along the suction, so the bridge is followed out
+    from contact (solve); the same bridges as with every gap of a 36-node
+    w axis in between (to the solver's 1e-12)."""
+    import numpy as np
+
+    r, V = 1.0 / 0.9990555555555556, 2.0200661230623784e-07
+    h_min = -0.1 * math.sqrt(V)
+    w = np.linspace(0.0, 1.0, 36)
+    far = [20, 22, 24, 26, 28]
+    h_r, sparse, _, _ = yl.branch(r, V, 0.0, w[far], np.array([]), h_min)
+    h_r2, dense, _, _ = yl.branch(r, V, 0.0, w, np.array([]), h_min)
+    assert h_r == h_r2
+    np.testing.assert_allclose(sparse, dense[far], rtol=1e-10)
