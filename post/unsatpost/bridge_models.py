@@ -19,6 +19,11 @@ from .swcc import bulk_crossover_sr
 EXACT_SUFFIX = "_exact"  # an exact-bridge case's directory: its toroidal case's name and this
 
 
+def exact_case(name: str) -> str:
+    """The directory of the exact-bridge twin of case ``name`` (``swcc`` -> ``swcc_exact``)."""
+    return name + EXACT_SUFFIX
+
+
 def compare_bridge_models(toroidal_swcc: Sequence[Dict[str, float]], exact_swcc: Sequence[Dict[str, float]],
                           toroidal_mr: Sequence[Dict[str, object]], exact_mr: Sequence[Dict[str, object]]
                           ) -> Dict[str, object]:

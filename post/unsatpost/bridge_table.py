@@ -13,14 +13,17 @@ angles in radians):
   stencil there); ``ln(V/R2^3)``;
   two gap coordinates, one for each side of contact (the lens of an
   overlap makes the bridges' second derivatives in h jump there): ``w``
-  in ``[0, 1]`` for separated spheres, ``h = h_r(V) (1 - w^2)^2`` (``w = 0``
-  at rupture, where every quantity varies as ``sqrt(h_r - h)``, so linearly
-  in ``w``; ``w = 1`` at contact, where the nodes crowd: the force falls
-  over gaps of about ``sqrt(V)``), and ``u`` in ``[0, 1]`` for overlapping
-  ones, ``h = u h_min(V)`` with ``h_min(V) = -min(a sqrt(V), b)`` (the
-  overlap the table reaches scales with the bridge's own size, ``sqrt(V)``
-  for the radius of its wetted caps; a deeper overlap is read at
-  ``h_min``);
+  in ``[0, 1]`` for separated spheres, ``h = h_r x(w)`` with
+  ``x = eps ((1 + 1/eps)^(1 - w^2) - 1)``, ``eps = kappa sqrt(V) / h_r``
+  (:func:`unsatpost.young_laplace.gap_at`: ``w = 0`` at rupture, where
+  every quantity varies as ``sqrt(h_r - h)``, so linearly in ``w``;
+  ``w = 1`` at contact; nodes regular in ``ln(1 + x/eps)`` between, because
+  the force falls from contact over gaps of about ``sqrt(V)``, far less
+  than ``h_r`` for small bridges), and ``u`` in ``[0, 1]`` for overlapping
+  ones, ``h = u h_min(V)`` with ``h_min(V) = -a sqrt(V) / sqrt(1 + (a/b)^2 V)``
+  (the overlap the table reaches scales with the bridge's own size,
+  ``sqrt(V)`` for the radius of its wetted caps, and tends to ``b`` for
+  large bridges, smoothly in ``V``; a deeper overlap is read at ``h_min``);
 - for each (theta, p, V): the rupture gap ``h_r``;
 - for each (theta, p, V) and each w node, then each u node: the FIELDS
   force, suction, alpha1 (on the larger sphere), alpha2, neck (the
@@ -29,7 +32,7 @@ angles in radians):
 File format (``docs/model.md`` Sec. 9): an ASCII header, then the data as
 little-endian float64::
 
-    unsat-bridge-table 2
+    unsat-bridge-table 3
     # comment lines
     axis theta LO HI N        (nodes LO + k (HI - LO) / (N - 1); one node: LO = HI)
     axis p LO HI N            (p = sqrt(1 - R2/R1), 0 <= LO, HI < 1)
@@ -37,11 +40,13 @@ little-endian float64::
     axis w 0 1 N
     axis u 0 1 N
     h_min A B
+    w_map KAPPA
     fields force suction alpha1 alpha2 neck
     end_header
     <h_r: N_theta x N_p x N_lnV> <values: N_theta x N_p x N_lnV x (N_w + N_u) x 5>   (C order)
 
-(Version 1, with an axis regular in q, is no longer read.)
+(Versions 1, with an axis regular in q, and 2, with ``h = h_r (1 - w^2)^2``
+and ``h_min = -min(a sqrt(V), b)``, are no longer read.)
 
 The C++ model reads it with ``unsat::BridgeTable``
 (``src_ext/kernel/unsat_bridge_table.h``), which also interpolates; this
@@ -61,7 +66,8 @@ import numpy as np
 from . import young_laplace as yl
 from .readers import MalformedFileError
 
-MAGIC = "unsat-bridge-table 2"
+MAGIC = "unsat-bridge-table 3"
+KAPPA = 0.25  # the default crowding scale of the w axis, eps = KAPPA sqrt(V) / h_r (docs/model.md Sec. 9)
 AXES = ("theta", "p", "lnV", "w", "u")
 PathLike = Union[str, Path]
 
@@ -93,6 +99,7 @@ class BridgeTable:
     u: Axis
     hmin_a: float
     hmin_b: float
+    kappa: float  # the w axis' crowding scale (module docstring)
     h_r: np.ndarray  # (n_theta, n_p, n_lnV)
     values: np.ndarray  # (n_theta, n_p, n_lnV, n_w + n_u, 5)
     comments: Tuple[str, ...] = ()
@@ -104,6 +111,10 @@ class BridgeTable:
     def h_min(self, volume: float) -> float:
         """The smallest gap the table holds for this volume (V/R2^3)."""
         return h_min(volume, self.hmin_a, self.hmin_b)
+
+    def gap_at(self, h_r: float, w: float, volume: float) -> float:
+        """The gap of w node coordinate w for a bridge of this volume whose rupture gap is h_r."""
+        return yl.gap_at(h_r, w, volume, self.kappa)
 
 
 def p_axis(q_lo: float, q_hi: float, n: int) -> Axis:
@@ -119,14 +130,15 @@ def q_of_p(p: np.ndarray) -> np.ndarray:
 
 
 def h_min(volume: float, a: float, b: float) -> float:
-    """h_min(V) = -min(a sqrt(V), b) [R2] (module docstring)."""
-    return -min(a * math.sqrt(volume), b)
+    """h_min(V) = -a sqrt(V) / sqrt(1 + (a/b)^2 V) [R2] (module docstring):
+    -a sqrt(V) for small bridges, -b for large ones."""
+    return -a * math.sqrt(volume) / math.sqrt(1.0 + (a / b) ** 2 * volume)
 
 
-def _slab(args: Tuple[float, float, np.ndarray, np.ndarray, np.ndarray, float, float]) -> Tuple[np.ndarray, np.ndarray]:
+def _slab(args: Tuple[float, float, np.ndarray, np.ndarray, np.ndarray, float, float, float]) -> Tuple[np.ndarray, np.ndarray]:
     """One (theta, q) slab (q = 1 - p^2 of a p node): every volume, from
     the smallest up (each starts from the last one's bridge at h_min)."""
-    theta, q, lnvs, ws, us, a, b = args
+    theta, q, lnvs, ws, us, a, b, kappa = args
     r = 1.0 / q
     h_r = np.empty(len(lnvs))
     vals = np.empty((len(lnvs), len(ws) + len(us), len(yl.FIELDS)))
@@ -135,7 +147,7 @@ def _slab(args: Tuple[float, float, np.ndarray, np.ndarray, np.ndarray, float, f
         volume = math.exp(lv)
         try:
             h_r[i], vals[i, :len(ws)], vals[i, len(ws):], start = yl.branch(r, volume, theta, ws, us, h_min(volume, a, b),
-                                                                            guess=guess)
+                                                                            kappa, guess=guess)
         except (yl.NoExactBridge, ValueError) as exc:
             raise yl.NoExactBridge(f"theta = {math.degrees(theta):g} deg, R1/R2 = {r:g}, V/R2^3 = {volume:g}: {exc}") from None
         guess = (start.alpha2, start.suction)
@@ -146,8 +158,8 @@ def _say(line: str) -> None:
     print(line, flush=True)
 
 
-def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1, hmin_b: float = 0.05, jobs: int = 1,
-         progress: Optional[Callable[[str], None]] = _say) -> BridgeTable:
+def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1, hmin_b: float = 0.05,
+         kappa: float = KAPPA, jobs: int = 1, progress: Optional[Callable[[str], None]] = _say) -> BridgeTable:
     """Solve every node of a table (one process per (theta, p) slab); ``p``
     from :func:`p_axis`.
 
@@ -164,9 +176,11 @@ def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1,
         raise ValueError(f"p = sqrt(1 - R2/R1) must lie in [0, 1), got {p.lo}..{p.hi}")
     if not (w.lo == 0.0 and w.hi == 1.0 and w.n >= 4 and u.lo == 0.0 and u.hi == 1.0 and u.n >= 4):
         raise ValueError("the w and u axes run from 0 to 1 with at least 4 nodes")
+    if not (hmin_a > 0.0 and hmin_b > 0.0 and kappa > 0.0):
+        raise ValueError(f"h_min's A, B and the w axis' kappa must be > 0, got {hmin_a}, {hmin_b}, {kappa}")
     if lnv.n < 4 or (p.n not in (1,) and p.n < 4) or (theta.n not in (1,) and theta.n < 4):
         raise ValueError("each axis needs 1 node (theta, p only) or at least 4 (cubic interpolation)")
-    slabs = [(t, float(qq), lnv.nodes(), w.nodes(), u.nodes(), hmin_a, hmin_b) for t in theta.nodes()
+    slabs = [(t, float(qq), lnv.nodes(), w.nodes(), u.nodes(), hmin_a, hmin_b, kappa) for t in theta.nodes()
              for qq in q_of_p(p.nodes())]
     h_r = np.empty((theta.n, p.n, lnv.n))
     vals = np.empty((theta.n, p.n, lnv.n, w.n + u.n, len(yl.FIELDS)))
@@ -180,7 +194,7 @@ def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1,
                 rate = (time.monotonic() - t0) / done
                 progress(f"bridge-table: slab {done}/{len(slabs)} (theta {math.degrees(slabs[k][0]):g} deg, "
                          f"q {slabs[k][1]:g}) done, {rate * (len(slabs) - done):.0f} s to go")
-    return BridgeTable(theta, p, lnv, w, u, hmin_a, hmin_b, h_r, vals)
+    return BridgeTable(theta, p, lnv, w, u, hmin_a, hmin_b, kappa, h_r, vals)
 
 
 def write(table: BridgeTable, path: PathLike, comments: Iterable[str] = ()) -> Path:
@@ -189,7 +203,7 @@ def write(table: BridgeTable, path: PathLike, comments: Iterable[str] = ()) -> P
     lines = [MAGIC] + [f"# {c}" for c in list(table.comments) + list(comments)]
     for ax in (table.theta, table.p, table.lnv, table.w, table.u):
         lines.append(f"axis {ax.name} {ax.lo!r} {ax.hi!r} {ax.n}")
-    lines += [f"h_min {table.hmin_a!r} {table.hmin_b!r}", "fields " + " ".join(yl.FIELDS), "end_header"]
+    lines += [f"h_min {table.hmin_a!r} {table.hmin_b!r}", f"w_map {table.kappa!r}", "fields " + " ".join(yl.FIELDS), "end_header"]
     with open(path, "wb") as fh:
         fh.write(("\n".join(lines) + "\n").encode("ascii"))
         fh.write(np.ascontiguousarray(table.h_r, dtype="<f8").tobytes())
@@ -208,14 +222,16 @@ def read(path: PathLike) -> BridgeTable:
     path = Path(path)
     raw = path.read_bytes()
     end = raw.find(b"end_header\n")
-    if raw.startswith(b"unsat-bridge-table 1\n"):
-        raise MalformedFileError(path, 1, "a version 1 bridge table (nodes regular in q): make it again with "
-                                          "'unsatpost bridge-table' (version 2, nodes regular in p = sqrt(1 - q))")
+    for old, what in ((b"1", "nodes regular in q"), (b"2", "the gap map h = h_r (1 - w^2)^2")):
+        if raw.startswith(b"unsat-bridge-table " + old + b"\n"):
+            raise MalformedFileError(path, 1, f"a version {old.decode()} bridge table ({what}): make it again with "
+                                              f"'unsatpost bridge-table' ({MAGIC})")
     if not raw.startswith(MAGIC.encode()) or end < 0:
         raise MalformedFileError(path, 1, f"not a bridge table (expected a first line '{MAGIC}' and an 'end_header' line)")
     head = raw[:end].decode("ascii", errors="replace").splitlines()
     axes: dict = {}
     hmin: Optional[Tuple[float, float]] = None
+    kappa: Optional[float] = None
     comments: List[str] = []
     for lineno, line in enumerate(head[1:], 2):
         parts = line.split()
@@ -229,15 +245,25 @@ def read(path: PathLike) -> BridgeTable:
             except ValueError:
                 raise MalformedFileError(path, lineno, f"axis expects 'axis NAME LO HI N', got {line!r}") from None
         elif parts[0] == "h_min" and len(parts) == 3:
-            hmin = (float(parts[1]), float(parts[2]))
+            try:
+                hmin = (float(parts[1]), float(parts[2]))
+            except ValueError:
+                raise MalformedFileError(path, lineno, f"h_min expects 'h_min A B', got {line!r}") from None
+        elif parts[0] == "w_map" and len(parts) == 2:
+            try:
+                kappa = float(parts[1])
+            except ValueError:
+                raise MalformedFileError(path, lineno, f"w_map expects 'w_map KAPPA', got {line!r}") from None
         elif parts[0] == "fields":
             if tuple(parts[1:]) != yl.FIELDS:
                 raise MalformedFileError(path, lineno, f"fields must be {' '.join(yl.FIELDS)}, got {line!r}")
         else:
             raise MalformedFileError(path, lineno, f"unexpected header line {line!r}")
     missing = [a for a in AXES if a not in axes]
-    if missing or hmin is None:
-        raise MalformedFileError(path, len(head), f"header lacks {', '.join(missing + ([] if hmin else ['h_min']))}")
+    missing += [] if hmin else ["h_min"]
+    missing += [] if kappa is not None else ["w_map"]
+    if missing:
+        raise MalformedFileError(path, len(head), f"header lacks {', '.join(missing)}")
     shape = (axes["theta"].n, axes["p"].n, axes["lnV"].n)
     data = np.frombuffer(raw[end + len(b"end_header\n"):], dtype="<f8")
     nwu = axes["w"].n + axes["u"].n
@@ -245,6 +271,6 @@ def read(path: PathLike) -> BridgeTable:
     if data.size != want:
         raise MalformedFileError(path, 0, f"data holds {data.size} numbers, the header's axes need {want}")
     n_hr = int(np.prod(shape))
-    return BridgeTable(axes["theta"], axes["p"], axes["lnV"], axes["w"], axes["u"], hmin[0], hmin[1],
+    return BridgeTable(axes["theta"], axes["p"], axes["lnV"], axes["w"], axes["u"], hmin[0], hmin[1], kappa,
                        data[:n_hr].reshape(shape).copy(),
                        data[n_hr:].reshape(shape + (nwu, len(yl.FIELDS))).copy(), tuple(comments))

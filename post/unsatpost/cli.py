@@ -71,14 +71,16 @@ def main(argv: Optional[List[str]] = None) -> int:
     bt.add_argument("--out", type=Path, required=True, help="table file to write (docs/model.md Sec. 9)")
     bt.add_argument("--theta", type=float, nargs=3, default=[0.0, 0.0, 1], metavar=("LO", "HI", "N"),
                     help="contact angles [degrees]: N nodes from LO to HI (default: 0 only)")
-    bt.add_argument("--q", type=float, nargs=3, default=[0.15, 1.0, 16], metavar=("LO", "HI", "N"),
-                    help="radius ratios R2/R1 (smaller over larger): N nodes from LO to HI, regular in p = sqrt(1 - R2/R1) (default 0.15 1 16)")
-    bt.add_argument("--volume", type=float, nargs=3, default=[1e-7, 1.5, 48], metavar=("LO", "HI", "N"),
-                    help="volumes V/R2^3, N nodes even in ln V (default 1e-7 1.5 48)")
-    bt.add_argument("--w", type=int, default=36, help="gap nodes from rupture to contact (default 36)")
+    bt.add_argument("--q", type=float, nargs=3, default=[0.15, 1.0, 18], metavar=("LO", "HI", "N"),
+                    help="radius ratios R2/R1 (smaller over larger): N nodes from LO to HI, regular in p = sqrt(1 - R2/R1) (default 0.15 1 18)")
+    bt.add_argument("--volume", type=float, nargs=3, default=[1e-8, 1.5, 50], metavar=("LO", "HI", "N"),
+                    help="volumes V/R2^3, N nodes even in ln V (default 1e-8 1.5 50)")
+    bt.add_argument("--w", type=int, default=44, help="gap nodes from rupture to contact (default 44)")
+    bt.add_argument("--w-map", type=float, default=0.25, metavar="KAPPA",
+                    help="the w nodes' crowding at contact, over gaps of KAPPA sqrt(V) [R2] (default 0.25)")
     bt.add_argument("--u", type=int, default=8, help="gap nodes from contact to h_min, the deepest overlap (default 8)")
     bt.add_argument("--h-min", type=float, nargs=2, default=[0.1, 0.05], metavar=("A", "B"),
-                    help="the table's smallest gap h_min(V) = -min(A sqrt(V), B) [R2] (default 0.1 0.05)")
+                    help="the table's smallest gap h_min(V) = -A sqrt(V) / sqrt(1 + (A/B)^2 V) [R2] (default 0.1 0.05)")
     bt.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes (default: the cores)")
     a = p.parse_args(argv)
     try:
@@ -119,11 +121,11 @@ def main(argv: Optional[List[str]] = None) -> int:
             from .pipeline import recorded_runs
             from .report import build_report
 
-            from .bridge_models import EXACT_SUFFIX
+            from .bridge_models import EXACT_SUFFIX, exact_case
 
             done = sorted(p.name for p in a.out.glob("mr_Sr*") if (p / "cycles.txt").exists())
             mr_cases = [c for c in done if not c.endswith(EXACT_SUFFIX)]
-            exact_swcc = "swcc" + EXACT_SUFFIX
+            exact_swcc = exact_case("swcc")
             s = build_report(a.out, mr_cases, recorded_runs(a.out),
                              exact_swcc_case=exact_swcc if (a.out / exact_swcc / "log.liggghts").exists() else None,
                              exact_mr_cases=[c for c in done if c.endswith(EXACT_SUFFIX)])
@@ -181,10 +183,12 @@ def main(argv: Optional[List[str]] = None) -> int:
             vol = a.volume
             if not 0 < vol[0] < vol[1]:
                 p.error("--volume needs 0 < LO < HI")
-            if not 0 < a.q[0] <= a.q[1] <= 1:
-                p.error("--q needs 0 < LO <= HI <= 1")
-            table = bt_.make(th, bt_.p_axis(a.q[0], a.q[1], axis("q", *a.q).n), axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
-                             axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], jobs=a.jobs)
+            try:
+                p_ax = bt_.p_axis(a.q[0], a.q[1], axis("q", *a.q).n)
+            except ValueError as exc:
+                p.error(f"--q: {exc}")
+            table = bt_.make(th, p_ax, axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
+                             axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], kappa=a.w_map, jobs=a.jobs)
             bt_.write(table, a.out, comments=["made by: unsatpost " + " ".join(argv or sys.argv[1:])])
             print(json.dumps({"table": str(a.out), "nodes": int(table.values.size // len(bt_.yl.FIELDS)),
                               "bytes": a.out.stat().st_size}, indent=2))

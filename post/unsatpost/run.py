@@ -34,20 +34,20 @@ from functools import partial
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
-from .bridge_models import EXACT_SUFFIX  # the exact-bridge cases' directories: swcc_exact, mr_Sr40_exact
+from .bridge_models import EXACT_SUFFIX, exact_case  # the exact-bridge cases' directories: swcc_exact, mr_Sr40_exact
 from .locate import executable, inputs_dir
 from .pipeline import Case, run_cases
 
 
 # the contact laws of inputs/contact_law.in (docs/contact_law.md)
 CONTACT_LAWS = ("pfc", "hertz")
-# the exact-bridge wetting series' neck ratios: the toroidal series' (inputs/swcc_series.in) from 0.3 to 0.8,
-# those whose bridges the shipped table (V/R2^3 1e-7 to 1.5) holds on the main job's specimen: above 0.85 the
-# largest are larger, below 0.3 a neck just wider than the circle where two overlapping grains intersect holds
-# less (N 0.2: 7e-8; docs/model.md Sec. 9)
+# the exact-bridge wetting series' neck ratios: the toroidal series' (inputs/swcc_series.in) from 0.2 to 0.8,
+# those whose bridges the shipped table (V/R2^3 1e-8 to 1.5) holds on the main job's specimen: above 0.85 the
+# largest are larger, below 0.2 a neck just wider than the circle where two overlapping grains intersect holds
+# less (N 0.15: 1.9e-9; docs/model.md Sec. 9)
 EXACT_NMAX = 0.85
 EXACT_DEFAULT_SR = 0.40  # the exact-bridge Mr case's saturation by default (the paper's Sec. 4 middle level)
-EXACT_NECK_RATIOS = "0.3 0.4 0.5 0.6 0.7 0.8"
+EXACT_NECK_RATIOS = "0.2 0.3 0.4 0.5 0.6 0.7 0.8"
 
 
 @dataclass
@@ -147,13 +147,13 @@ class MainJob:
                 raise ValueError(f"exact_swcc: neck ratios up to {EXACT_NMAX:g} (the shipped table's largest bridges), "
                                  f"got {self.exact_swcc!r}")
             swcc = cs[1]
-            cs.append(Case(swcc.name + EXACT_SUFFIX, swcc.deck, dict(swcc.variables, Nlist=self.exact_swcc, **exact),
+            cs.append(Case(exact_case(swcc.name), swcc.deck, dict(swcc.variables, Nlist=self.exact_swcc, **exact),
                            chunks=1 + len(self.exact_swcc.split())))
         for sr in self.exact_mr_saturations():
             if sr not in self.saturations:
                 raise ValueError(f"exact_saturations: {sr:g} is not one of the saturations {self.saturations}")
             mr = next(c for c in cs if c.name == mr_case_name(sr))
-            cs.append(Case(mr.name + EXACT_SUFFIX, mr.deck, dict(mr.variables), chunks=mr.chunks,
+            cs.append(Case(exact_case(mr.name), mr.deck, dict(mr.variables), chunks=mr.chunks,
                            done_text=mr.done_text, restarts=mr.restarts))
         for c in cs:
             if c.name.startswith("mr_"):
@@ -233,8 +233,8 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
     meta = {"mpi_ranks": np_ranks, "wall_seconds": round(sum(walls.values()), 1), "case_wall_seconds": walls,
             "job": asdict(job)}
     summary = build_report(out, [mr_case_name(s) for s in job.saturations], meta, confining_kpa=job.P / 1e3,
-                           exact_swcc_case="swcc" + EXACT_SUFFIX if job.exact_swcc else None,
-                           exact_mr_cases=[mr_case_name(s) + EXACT_SUFFIX for s in job.exact_mr_saturations()])
+                           exact_swcc_case=exact_case("swcc") if job.exact_swcc else None,
+                           exact_mr_cases=[exact_case(mr_case_name(s)) for s in job.exact_mr_saturations()])
     print(f"  wrote {out}/report.md, summary.json, CSV tables and figures "
           f"({summary['particles']} particles, water conservation error {summary['water_conservation_rel_error']:.1e})")
     return summary

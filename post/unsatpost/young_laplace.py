@@ -362,11 +362,18 @@ def _alpha_at(r: float, theta: float, volume: float, sc: float, near: Optional[f
     return brentq(dv_strict, lo, a, xtol=1e-15, rtol=1e-15)
 
 
+FOLD_CHECK = 1e-7  # _is_fold's reach beyond a fold, relative to its gap
+
+
 def _is_fold(r: float, volume: float, theta: float, top: ExactBridge) -> bool:
-    """No bridge of this volume a little beyond ``top``'s gap (1e-4
-    relative): ``top`` is the end of the branch, not a point short of it."""
+    """No bridge of this volume a little beyond ``top``'s gap (FOLD_CHECK
+    relative): ``top`` is the end of the branch, not a point short of it.
+    Near rupture a bridge varies as sqrt(h_r - h), so a fold found short by
+    delta h_r errs by about sqrt(delta) there: the check must reach far
+    less than the tables' 1e-4 (a search that stopped 9e-5 short, which a
+    check at 1e-4 let pass, erred by 1e-2 in the force)."""
     try:
-        _newton(r, top.h * (1.0 + 1e-4), volume, theta, (top.alpha2, top.suction), 1e-12)
+        _newton(r, top.h * (1.0 + FOLD_CHECK), volume, theta, (top.alpha2, top.suction), 1e-12)
     except NoExactBridge:
         return True
     return False
@@ -398,8 +405,8 @@ def fold(r: float, volume: float, theta: float, start: ExactBridge) -> ExactBrid
     rises to a maximum and falls again where the suction falls
     monotonically through the fold: the maximum is bracketed by stepping the
     suction down and found by Brent's bounded search, from ``start``.  Where
-    that search does not end at the fold (no bridge may exist 1e-4 beyond
-    it: the suction of large bridges first rises along the branch), the
+    that search does not end at the fold (no bridge may exist FOLD_CHECK
+    beyond it: the suction of large bridges first rises along the branch), the
     branch is followed in the gap to next to the fold first
     (:func:`_near_fold`) and the search made from there.
 
@@ -561,14 +568,29 @@ def bridge_si(r1: float, r2: float, gap: float, volume: float, theta_deg: float 
 FIELDS = ("force", "suction", "alpha1", "alpha2", "neck")  # the values a table holds at each node
 
 
-def gap_at(h_r: float, w: float) -> float:
+def gap_at(h_r: float, w: float, volume: float, kappa: float) -> float:
     """The gap of table coordinate w in [0, 1] on the side of separated
-    spheres: h = h_r (1 - w^2)^2, w = 0 at rupture, 1 at contact.  Near the
-    fold every quantity varies as sqrt(h_r - h), so linearly in w; near
-    contact, where the force falls over gaps of the order of sqrt(V) (much
-    less than h_r ~ V^(1/3) for small bridges [W00]), the nodes crowd as
-    (1 - w)^2."""
-    return h_r * (1.0 - w * w) ** 2
+    spheres (docs/model.md Sec. 9): with x = h / h_r and the crowding scale
+    eps = kappa sqrt(V) / h_r,
+
+        x = eps ((1 + 1/eps)^(1 - w^2) - 1)
+
+    (w = 0 at rupture, 1 at contact).  Nodes regular in w are regular in
+    ln(1 + x / eps) away from rupture: the force of a small bridge falls
+    from contact over gaps of the order of sqrt(V) [W00], far less than
+    h_r ~ V^(1/3) [L93 eq. 24], roughly as a power of 1 + h / sqrt(V), so
+    the nodes crowd on the scale eps h_r at contact and spread
+    logarithmically beyond; next to contact x is linear in 1 - w, so a
+    bridge smooth in h is smooth in w.  At rupture 1 - x ~ w^2: every
+    quantity varies as sqrt(h_r - h), so linearly in w."""
+    eps = kappa * math.sqrt(volume) / h_r
+    return h_r * eps * math.expm1((1.0 - w * w) * math.log1p(1.0 / eps))
+
+
+def w_of_gap(h_r: float, h: float, volume: float, kappa: float) -> float:
+    """The inverse of :func:`gap_at`: w of a gap 0 <= h <= h_r."""
+    eps = kappa * math.sqrt(volume) / h_r
+    return math.sqrt(max(0.0, 1.0 - math.log1p(max(0.0, h / h_r) / eps) / math.log1p(1.0 / eps)))
 
 
 def overlap_at(h_min: float, u: float) -> float:
@@ -580,10 +602,10 @@ def overlap_at(h_min: float, u: float) -> float:
     return u * h_min
 
 
-def branch(r: float, volume: float, theta: float, ws: np.ndarray, us: np.ndarray, h_min: float,
+def branch(r: float, volume: float, theta: float, ws: np.ndarray, us: np.ndarray, h_min: float, kappa: float,
            guess: Optional[Tuple[float, float]] = None) -> Tuple[float, np.ndarray, np.ndarray, ExactBridge]:
     """The stable bridges of one volume at the table's gaps: the rupture
-    gap h_r; the FIELDS of the bridges at gap_at(h_r, w) for each w of
+    gap h_r; the FIELDS of the bridges at gap_at(h_r, w, volume, kappa) for each w of
     ``ws`` and at overlap_at(h_min, u) for each u of ``us``; and the bridge
     at h_min (the next volume's ``guess``: (alpha2, suction) to start from;
     without one, the toroidal bridge).
@@ -600,7 +622,7 @@ def branch(r: float, volume: float, theta: float, ws: np.ndarray, us: np.ndarray
     out_u = np.empty((len(us), len(FIELDS)))
     # from h_min towards rupture, each solve from the last
     targets = [(overlap_at(h_min, float(u)), out_u, j) for j, u in enumerate(us)]
-    targets += [(gap_at(top.h, float(w)), out_w, j) if w > 0.0 else (top.h, out_w, j) for j, w in enumerate(ws)]
+    targets += [(gap_at(top.h, float(w), volume, kappa), out_w, j) if w > 0.0 else (top.h, out_w, j) for j, w in enumerate(ws)]
     b = start
     for h, out, j in sorted(targets, key=lambda t: t[0]):
         if h == top.h:

@@ -9,18 +9,23 @@
  * equal spheres, where large bridges change fastest with q; every quantity
  * is even in p, a bridge being smooth in q through q = 1); ln(V/R2^3); and
  * one gap coordinate on each side of contact (where the lens of an overlap
- * makes the bridges' second derivatives jump): w in [0, 1] with
- * h = h_r(V) (1 - w^2)^2 for separated spheres (w = 0 at rupture, 1 at
- * contact), u in [0, 1] with h = u h_min(V) for overlapping ones,
- * h_min(V) = -min(a sqrt(V), b).
+ * makes the bridges' second derivatives jump): w in [0, 1] for separated
+ * spheres, h = h_r x(w) with x = eps ((1 + 1/eps)^(1 - w^2) - 1) and
+ * eps = kappa sqrt(V) / h_r (w = 0 at rupture, 1 at contact; nodes
+ * regular in ln(1 + x / eps) between: unsatpost.young_laplace.gap_at), and
+ * u in [0, 1] with h = u h_min(V) for overlapping ones,
+ * h_min(V) = -a sqrt(V) / sqrt(1 + (a/b)^2 V).
  *
  * Interpolation: cubic Lagrange on the four nearest nodes of each axis
  * (the stencil moved inwards at the ends, except at p = 0, where it reaches
  * the nodes' mirror images f(-p) = f(p)), of quantities scaled by their
  * small-volume power of V so that they vary slowly along ln V
  * (h_r / V^(1/3) [L93 eq. 24]; suction V^(1/2), alpha V^(-1/4) and
- * neck V^(-1/4) [W00, the small-volume limit]; the force as it is).  A run
- * uses one contact angle: at_theta() interpolates the theta axis once.
+ * neck V^(-1/4) [W00, the small-volume limit]), and of ln F for the force
+ * (positive for every pendular bridge the table holds; it falls from
+ * contact roughly as a power of 1 + h / sqrt(V) [W00 eq. 12], so its
+ * logarithm is nearly linear in the w coordinate).  A run uses one contact
+ * angle: at_theta() interpolates the theta axis once.
  */
 #ifndef LIGGGHTS_UNSAT_BRIDGE_TABLE_H
 #define LIGGGHTS_UNSAT_BRIDGE_TABLE_H
@@ -95,8 +100,7 @@ inline AxisCell stencil_cell(const TableAxis &a, double x) {
 /** Where a table's bridge of one volume is one smooth function of the gap
  *  (dimensionless, as the table): gaps lo <= h < hi.  smooth is false in the
  *  w axis' end cell at rupture (w = 0), where every quantity varies as
- *  sqrt(h_r - h) (next to contact the table interpolates in h itself:
- *  BridgeTable::gap_stencil). */
+ *  sqrt(h_r - h); next to contact the w map is linear in the gap. */
 struct GapPiece {
   double lo, hi;
   bool smooth;
@@ -126,16 +130,17 @@ class BridgeTable {
     t.path_ = path;
     std::string line;
     int lineno = 0;
-    bool magic = false, fields = false, end = false, hmin = false;
+    bool magic = false, fields = false, end = false, hmin = false, wmap = false;
     bool have[5] = {false, false, false, false, false};
     while (std::getline(in, line)) {
       ++lineno;
       if (lineno == 1) {
-        magic = line == "unsat-bridge-table 2";
-        if (line == "unsat-bridge-table 1")
-          throw std::runtime_error(path + ":1: a version 1 bridge table (nodes regular in q): make it again with "
-                                          "'unsatpost bridge-table' (version 2, nodes regular in p = sqrt(1 - q))");
-        if (!magic) throw std::runtime_error(path + ":1: not a bridge table (expected 'unsat-bridge-table 2')");
+        magic = line == "unsat-bridge-table 3";
+        if (line == "unsat-bridge-table 1" || line == "unsat-bridge-table 2")
+          throw std::runtime_error(path + ":1: a version " + line.substr(19) + " bridge table (" +
+                                   (line.back() == '1' ? "nodes regular in q" : "the gap map h = h_r (1 - w^2)^2") +
+                                   "): make it again with 'unsatpost bridge-table' (unsat-bridge-table 3)");
+        if (!magic) throw std::runtime_error(path + ":1: not a bridge table (expected 'unsat-bridge-table 3')");
         continue;
       }
       if (line.empty() || line[0] == '#') continue;
@@ -157,8 +162,13 @@ class BridgeTable {
         (k == 0 ? t.theta_ : k == 1 ? t.p_ : k == 2 ? t.lnv_ : k == 3 ? t.w_ : t.u_) = a;
         have[k] = true;
       } else if (key == "h_min") {
-        if (!(ss >> t.a_ >> t.b_)) throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected 'h_min A B'");
+        if (!(ss >> t.a_ >> t.b_) || !(t.a_ > 0.0) || !(t.b_ > 0.0))
+          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected 'h_min A B' with A, B > 0, got '" + line + "'");
         hmin = true;
+      } else if (key == "w_map") {
+        if (!(ss >> t.kappa_) || !(t.kappa_ > 0.0))
+          throw std::runtime_error(path + ":" + std::to_string(lineno) + ": expected 'w_map KAPPA' with KAPPA > 0, got '" + line + "'");
+        wmap = true;
       } else if (key == "fields") {
         fields = line == "fields force suction alpha1 alpha2 neck";
         if (!fields)
@@ -167,8 +177,8 @@ class BridgeTable {
         throw std::runtime_error(path + ":" + std::to_string(lineno) + ": unexpected header line '" + line + "'");
       }
     }
-    if (!end || !fields || !hmin || !have[0] || !have[1] || !have[2] || !have[3] || !have[4])
-      throw std::runtime_error(path + ": incomplete header (axis theta, p, lnV, w, u, h_min, fields, end_header)");
+    if (!end || !fields || !hmin || !wmap || !have[0] || !have[1] || !have[2] || !have[3] || !have[4])
+      throw std::runtime_error(path + ": incomplete header (axis theta, p, lnV, w, u, h_min, w_map, fields, end_header)");
     if (!(t.p_.lo >= 0.0 && t.p_.hi < 1.0))
       throw std::runtime_error(path + ": the p axis (p = sqrt(1 - R2/R1)) must lie in [0, 1)");
     for (const TableAxis *a : {&t.p_, &t.lnv_, &t.theta_})
@@ -226,7 +236,7 @@ class BridgeTable {
   /** The piece of gaps holding h (all in R2) for volume V/R2^3 whose
    *  rupture gap is h_r (TableBridge::rupture_gap), 0 <= ... < h_r: below
    *  h_min(V) the bridge is constant (read at h_min); the u and w cells
-   *  (stencil_cell) map to gaps by h = u h_min(V) and h = h_r (1 - w^2)^2. */
+   *  (stencil_cell) map to gaps by h = u h_min(V) and h = h_r x(w) (gap_of_w). */
   GapPiece piece(double V, double h_r, double h) const {
     const double inf = std::numeric_limits<double>::infinity(), hm = h_min(V);
     if (h < hm) return GapPiece{-inf, hm, true};
@@ -234,40 +244,28 @@ class BridgeTable {
       const AxisCell c = stencil_cell(u_, h / hm);
       return GapPiece{c.hi * hm, c.lo * hm, true};
     }
-    const AxisCell c = stencil_cell(w_, w_of_gap(h / h_r));
-    return GapPiece{c.at_hi ? 0.0 : h_r * gap_of_w(c.hi), c.at_lo ? inf : h_r * gap_of_w(c.lo), !c.at_lo};
-  }
-
-  /** The stencil of the w rows at gap x = h / h_r in [0, 1]: cubic
-   *  Lagrange in w, except in the cell next to contact (the last three
-   *  intervals, where the stencil is clamped to the last four nodes):
-   *  there cubic Lagrange in the gap itself, on the nodes' gaps
-   *  (1 - w_k^2)^2.  A cubic in w is a series in sqrt(h) there
-   *  (w = sqrt(1 - sqrt(h / h_r))), whose slope in h is unbounded at
-   *  contact, while the exact bridge is smooth in h across it; a cubic in h
-   *  keeps the table's bridge smooth out to contact, so that the line
-   *  between reads (unsat_bond.h) holds its accuracy there. */
-  Stencil gap_stencil(double x) const {
-    Stencil s(w_, w_of_gap(x));
-    if (w_.n < 5 || s.i0 != w_.n - 4) return s;
-    double xn[4];
-    for (int e = 0; e < 4; ++e) xn[e] = gap_of_w(w_.node(s.i0 + e));
-    for (int e = 0; e < 4; ++e) {
-      double l = 1.0;
-      for (int m = 0; m < 4; ++m)
-        if (m != e) l *= (x - xn[m]) / (xn[e] - xn[m]);
-      s.w[e] = l;
-    }
-    return s;
+    const double e = eps(V, h_r);
+    const AxisCell c = stencil_cell(w_, w_of_gap(h / h_r, e));
+    return GapPiece{c.at_hi ? 0.0 : h_r * gap_of_w(c.hi, e), c.at_lo ? inf : h_r * gap_of_w(c.lo, e), !c.at_lo};
   }
 
   /** The w axis' map (unsatpost.young_laplace.gap_at): the gap over the
-   *  rupture gap, x = h / h_r = (1 - w^2)^2, and its inverse. */
-  static double gap_of_w(double w) { return (1.0 - w * w) * (1.0 - w * w); }
-  static double w_of_gap(double x) { return std::sqrt(std::max(0.0, 1.0 - std::sqrt(x))); }
+   *  rupture gap x = h / h_r = eps ((1 + 1/eps)^(1 - w^2) - 1) at
+   *  crowding scale eps (eps()), and its inverse. */
+  static double gap_of_w(double w, double eps) { return eps * std::expm1((1.0 - w * w) * std::log1p(1.0 / eps)); }
+  static double w_of_gap(double x, double eps) {
+    return std::sqrt(std::max(0.0, 1.0 - std::log1p(std::max(0.0, x) / eps) / std::log1p(1.0 / eps)));
+  }
+  /** The w map's crowding scale for volume V/R2^3 of rupture gap h_r/R2:
+   *  eps = kappa sqrt(V) / h_r (the force falls from contact over gaps of
+   *  about sqrt(V) [W00]). */
+  double eps(double V, double h_r) const { return kappa_ * std::sqrt(V) / h_r; }
+
+  /** The table's w map crowding parameter kappa (header line w_map). */
+  double kappa() const { return kappa_; }
 
   /** h_min(V) [R2] of the table. */
-  double h_min(double V) const { return -std::min(a_ * std::sqrt(V), b_); }
+  double h_min(double V) const { return -a_ * std::sqrt(V) / std::sqrt(1.0 + (a_ / b_) * (a_ / b_) * V); }
 
   /** Whether the table (at one theta) holds this radius ratio q = R2/R1 and volume V/R2^3. */
   bool covers(double q, double V) const { return p_.covers(p_of_q(q)) && V > 0.0 && lnv_.covers(std::log(V)); }
@@ -290,7 +288,7 @@ class BridgeTable {
       b.clamped = true;
     }
     const bool apart = h >= 0.0;
-    const Stencil sw = apart ? gap_stencil(h / b.rupture_gap) : Stencil(u_, h / hm);
+    const Stencil sw = apart ? Stencil(w_, w_of_gap(h / b.rupture_gap, eps(V, b.rupture_gap))) : Stencil(u_, h / hm);
     const int row0 = apart ? 0 : w_.n;
     double f[NFIELD] = {0, 0, 0, 0, 0};
     for (int a = 0; a < sq.m; ++a)
@@ -305,7 +303,7 @@ class BridgeTable {
       }
     const double v4 = std::sqrt(std::sqrt(V));
     b.exists = true;
-    b.force = f[FORCE];
+    b.force = std::exp(f[FORCE]);
     b.suction = f[SUCTION] / std::sqrt(V);
     b.alpha1 = f[ALPHA1] * v4;
     b.alpha2 = f[ALPHA2] * v4;
@@ -324,6 +322,9 @@ class BridgeTable {
         double *row = &val_[(i * lnv_.n + c) * rows() * NFIELD];
         for (int e = 0; e < rows(); ++e) {
           double *p = row + e * NFIELD;
+          if (!(p[FORCE] > 0.0))
+            throw std::runtime_error(path_ + ": a bridge force is not positive (the table interpolates ln F)");
+          p[FORCE] = std::log(p[FORCE]);
           p[SUCTION] *= std::sqrt(V);
           p[ALPHA1] /= v4;
           p[ALPHA2] /= v4;
@@ -335,7 +336,7 @@ class BridgeTable {
   int rows() const { return w_.n + u_.n; }  // gap nodes per (theta, q, V): w, then u
 
   TableAxis theta_, p_, lnv_, w_, u_;
-  double a_ = 0.0, b_ = 0.0;
+  double a_ = 0.0, b_ = 0.0, kappa_ = 0.0;
   std::vector<double> hr_, val_;
   std::string path_;
 };

@@ -472,8 +472,8 @@ TEST(Bond, WettingBelowTheTableAtAGapLeavesThePairDry) {
   const double R = 1e-3, vmin = std::exp(table.lnv_axis().lo) * R * R * R;
   const double far = 1.2 * exact_rupture_gap(p, R, R, vmin);
   // neck ratios whose toroidal bridges hold less than the table's smallest
-  // volume (1e-7 R^3) at that gap and at contact
-  const double n_far = 0.001, n_contact = 0.01;
+  // volume (1e-8 R^3) at that gap and at contact
+  const double n_far = 0.0005, n_contact = 0.005;
   const Bridge thread = bridge_from_neck_ratio(R, R, far, n_far, p.liquid);
   ASSERT_TRUE(thread.exists());
   ASSERT_LT(thread.volume, vmin);

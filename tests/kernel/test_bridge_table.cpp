@@ -22,26 +22,23 @@ namespace {
 
 struct Spec {
   TableAxis theta{0.0, 0.6, 4}, p{0.0, std::sqrt(0.75), 5}, lnv{std::log(1e-3), std::log(1.0), 6}, w{0.0, 1.0, 5}, u{0.0, 1.0, 4};
-  double a = 0.1, b = 0.05;
+  double a = 0.1, b = 0.05, kappa = 0.25;
 };
 
-// h_r(q, V) / V^(1/3) and each scaled field (header comment of the table):
-// cubic polynomials in (theta, lnV, w) and linear in q = 1 - p^2 (an even
-// quadratic in p, which the stencil mirrored at p = 0 holds too), which the
-// interpolation must reproduce; with in_gap, cubic in x = h / h_r = (1 - w^2)^2 instead of w,
-// which the cell next to contact must reproduce (BridgeTable::gap_stencil).
-bool in_gap = false;
+// h_r(q, V) / V^(1/3) and each scaled field (header comment of the table;
+// for the force, ln F): cubic polynomials in (theta, lnV, w) and linear in
+// q = 1 - p^2 (an even quadratic in p, which the stencil mirrored at p = 0
+// holds too), which the interpolation must reproduce.
 double hr_scaled(double th, double q, double lv) { return 1.0 + 0.1 * th + 0.05 * q - 0.01 * lv * lv; }
 double field_scaled(int f, double th, double q, double lv, double w) {  // separated: w
-  const double y = in_gap ? (1.0 - w * w) * (1.0 - w * w) : w;
-  return 1.0 + f + 0.3 * th * th * th + 0.2 * q - 0.02 * lv * lv * lv + 0.4 * y * y * y - 0.1 * q * y * lv;
+  return 1.0 + f + 0.3 * th * th * th + 0.2 * q - 0.02 * lv * lv * lv + 0.4 * w * w * w - 0.1 * q * w * lv;
 }
 double field_overlap(int f, double th, double q, double lv, double u) {  // overlapping: u (0 at contact)
   return field_scaled(f, th, q, lv, 1.0) + 0.7 * u - 0.2 * u * u * u + 0.05 * u * q;
 }
 
 std::string write_table(const Spec &s, const std::string &name, const std::string &header_extra = "",
-                        long drop_numbers = 0, int version = 2) {
+                        long drop_numbers = 0, int version = 3) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream out(path, std::ios::binary);
   out << "unsat-bridge-table " << version << "\n# synthetic (tests/kernel/test_bridge_table.cpp)\n";
@@ -55,7 +52,7 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
   ax("lnV", s.lnv);
   ax("w", s.w);
   ax("u", s.u);
-  out << "h_min " << s.a << " " << s.b << "\n" << header_extra << "fields force suction alpha1 alpha2 neck\nend_header\n";
+  out << "h_min " << s.a << " " << s.b << "\nw_map " << s.kappa << "\n" << header_extra << "fields force suction alpha1 alpha2 neck\nend_header\n";
   std::vector<double> data;
   for (int i = 0; i < s.theta.n; ++i)
     for (int j = 0; j < s.p.n; ++j)
@@ -68,9 +65,10 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
           const double V = std::exp(s.lnv.node(k)), v4 = std::sqrt(std::sqrt(V));
           const double unscale[5] = {1.0, 1.0 / std::sqrt(V), v4, v4, v4};  // stored unscaled, as the solver gives them
           const double th = s.theta.node(i), q = 1.0 - s.p.node(j) * s.p.node(j), lv = s.lnv.node(k);
-          for (int f = 0; f < 5; ++f)
-            data.push_back((e < s.w.n ? field_scaled(f, th, q, lv, s.w.node(e)) : field_overlap(f, th, q, lv, s.u.node(e - s.w.n))) *
-                           unscale[f]);
+          for (int f = 0; f < 5; ++f) {
+            const double g = e < s.w.n ? field_scaled(f, th, q, lv, s.w.node(e)) : field_overlap(f, th, q, lv, s.u.node(e - s.w.n));
+            data.push_back(f == 0 ? std::exp(g) : g * unscale[f]);  // the force: ln F is the cubic
+          }
         }
   data.resize(data.size() - drop_numbers);
   out.write(reinterpret_cast<const char *>(data.data()), static_cast<std::streamsize>(data.size() * sizeof(double)));
@@ -79,29 +77,25 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
 
 }  // namespace
 
-// Separated spheres: cubic in w away from contact (the 5-node w axis'
-// first cell, w < 0.5), cubic in the gap in the cell next to contact
-// (w >= 0.5: the last four nodes).
+// Between the nodes of every axis at once, on both sides of contact; the
+// gaps of separated spheres from the w map (BridgeTable::gap_of_w).
 TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
-  for (int gap_mode = 0; gap_mode < 2; ++gap_mode) {
-  in_gap = gap_mode == 1;
   const Spec s;
-  const BridgeTable all = BridgeTable::read(write_table(s, in_gap ? "cubic_gap.table" : "cubic.table"));
+  const BridgeTable all = BridgeTable::read(write_table(s, "cubic.table"));
   const double th = 0.37;  // between theta nodes
   const BridgeTable t = all.at_theta(th);
-  const std::vector<double> ws = in_gap ? std::vector<double>{0.55, 0.8, 0.97} : std::vector<double>{0.05, 0.33, 0.49};
   for (double q : {0.3, 0.61, 0.97, 0.995, 1.0})
     for (double V : {1.3e-3, 0.02, 0.7}) {
       const double lv = std::log(V), hr = hr_scaled(th, q, lv) * std::cbrt(V);
       const double hm = t.h_min(V);
-      EXPECT_DOUBLE_EQ(hm, -std::min(0.1 * std::sqrt(V), 0.05));
-      for (double w : ws) {
-        const double h = hr * (1.0 - w * w) * (1.0 - w * w);
+      EXPECT_DOUBLE_EQ(hm, -0.1 * std::sqrt(V) / std::sqrt(1.0 + 4.0 * V));  // a = 0.1, b = 0.05
+      for (double w : {0.05, 0.33, 0.49, 0.61, 0.8, 0.97}) {
+        const double h = hr * BridgeTable::gap_of_w(w, 0.25 * std::sqrt(V) / hr);
         const TableBridge b = t.bridge(q, V, h);
         ASSERT_TRUE(b.exists);
         EXPECT_NEAR(b.rupture_gap, hr, 1e-12 * hr);
         const double v4 = std::sqrt(std::sqrt(V));
-        EXPECT_NEAR(b.force, field_scaled(0, th, q, lv, w), 1e-11);
+        EXPECT_NEAR(std::log(b.force), field_scaled(0, th, q, lv, w), 1e-11);
         EXPECT_NEAR(b.suction * std::sqrt(V), field_scaled(1, th, q, lv, w), 1e-11);
         EXPECT_NEAR(b.alpha1 / v4, field_scaled(2, th, q, lv, w), 1e-11);
         EXPECT_NEAR(b.alpha2 / v4, field_scaled(3, th, q, lv, w), 1e-11);
@@ -110,16 +104,30 @@ TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
       for (double u : {0.1, 0.45, 0.93}) {  // overlapping: the u rows
         const TableBridge b = t.bridge(q, V, u * hm);
         ASSERT_TRUE(b.exists);
-        EXPECT_NEAR(b.force, field_overlap(0, th, q, lv, u), 1e-11);
+        EXPECT_NEAR(std::log(b.force), field_overlap(0, th, q, lv, u), 1e-11);
         EXPECT_NEAR(b.neck / std::sqrt(std::sqrt(V)), field_overlap(4, th, q, lv, u), 1e-11);
       }
       EXPECT_FALSE(t.bridge(q, V, hr * (1 + 1e-9) + 1e-15).exists);  // past the rupture gap
       const TableBridge c = t.bridge(q, V, hm - 0.01);                 // below h_min: read at h_min
       EXPECT_TRUE(c.clamped);
-      EXPECT_NEAR(c.force, field_overlap(0, th, q, lv, 1.0), 1e-11);
+      EXPECT_NEAR(std::log(c.force), field_overlap(0, th, q, lv, 1.0), 1e-11);
     }
+}
+
+// The w map: x = eps ((1 + 1/eps)^(1 - w^2) - 1) runs from rupture (w = 0,
+// x = 1) to contact (w = 1, x = 0), is regular in ln(1 + x / eps) (w^2
+// steps of 0.25 are steps of ln(1 + 1/eps) / 4 in it), and w_of_gap inverts it.
+TEST(BridgeTable, TheWMapCrowdsOnTheScaleEps) {
+  for (double eps : {0.01, 0.2, 3.0}) {
+    EXPECT_NEAR(BridgeTable::gap_of_w(0.0, eps), 1.0, 1e-14);
+    EXPECT_EQ(BridgeTable::gap_of_w(1.0, eps), 0.0);
+    for (int k = 0; k < 4; ++k) {
+      const double w0 = std::sqrt(0.25 * k), w1 = std::sqrt(0.25 * (k + 1));
+      const double d = std::log1p(BridgeTable::gap_of_w(w0, eps) / eps) - std::log1p(BridgeTable::gap_of_w(w1, eps) / eps);
+      EXPECT_NEAR(d, 0.25 * std::log1p(1.0 / eps), 1e-13);
+    }
+    for (double w : {0.0, 0.1, 0.5, 0.9, 1.0}) EXPECT_NEAR(BridgeTable::w_of_gap(BridgeTable::gap_of_w(w, eps), eps), w, 1e-7);
   }
-  in_gap = false;
 }
 
 TEST(BridgeTable, SiUnitsScaleBySmallerRadius) {
@@ -153,8 +161,15 @@ TEST(BridgeTable, BadFilesAndUncoveredValuesNameTheFile) {
   const std::string v1 = write_table(s, "v1.table", "", 0, 1);
   EXPECT_NE(message([&] { BridgeTable::read(v1); }).find(v1 + ":1: a version 1 bridge table (nodes regular in q): make it again"),
             std::string::npos);
+  const std::string v2 = write_table(s, "v2.table", "", 0, 2);
+  EXPECT_NE(message([&] { BridgeTable::read(v2); })
+                .find(v2 + ":1: a version 2 bridge table (the gap map h = h_r (1 - w^2)^2): make it again"),
+            std::string::npos);
+  const std::string badk = write_table(s, "badkappa.table", "w_map -1\n");
+  EXPECT_NE(message([&] { BridgeTable::read(badk); }).find(badk + ":10: expected 'w_map KAPPA' with KAPPA > 0, got 'w_map -1'"),
+            std::string::npos);
   const std::string badh = write_table(s, "badheader.table", "colour blue\n");
-  EXPECT_NE(message([&] { BridgeTable::read(badh); }).find(badh + ":9: unexpected header line 'colour blue'"),
+  EXPECT_NE(message([&] { BridgeTable::read(badh); }).find(badh + ":10: unexpected header line 'colour blue'"),
             std::string::npos);
   const BridgeTable all = BridgeTable::read(write_table(s, "cover.table"));
   EXPECT_NE(message([&] { all.at_theta(0.7); }).find("does not cover the contact angle 40.107"), std::string::npos);

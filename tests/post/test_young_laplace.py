@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from unsatpost import young_laplace as yl
@@ -185,14 +186,45 @@ def test_branch_at_sparse_gaps_is_the_branch_at_dense_ones():
     from contact: the jump from the overlap is too long for Newton's method
     and for the search along the suction, so the bridge is followed out
     from contact (solve); the same bridges as with every gap of a 36-node
-    w axis in between (to the solver's 1e-12)."""
-    import numpy as np
+    axis in between (to the solver's 1e-12)."""
 
-    r, V = 1.0 / 0.9990555555555556, 2.0200661230623784e-07
+    r, V, kappa = 1.0 / 0.9990555555555556, 2.0200661230623784e-07, 0.25
     h_min = -0.1 * math.sqrt(V)
-    w = np.linspace(0.0, 1.0, 36)
+    # the gaps h_r (1 - w^2)^2 of 36 nodes regular in w, where this was
+    # found, in the w coordinate of gap_at
+    h_r0, _ = yl.rupture_gap(r, V)
+    w = np.array([yl.w_of_gap(h_r0, h_r0 * (1.0 - x * x) ** 2, V, kappa) for x in np.linspace(0.0, 1.0, 36)])
     far = [20, 22, 24, 26, 28]
-    h_r, sparse, _, _ = yl.branch(r, V, 0.0, w[far], np.array([]), h_min)
-    h_r2, dense, _, _ = yl.branch(r, V, 0.0, w, np.array([]), h_min)
+    h_r, sparse, _, _ = yl.branch(r, V, 0.0, w[far], np.array([]), h_min, kappa)
+    h_r2, dense, _, _ = yl.branch(r, V, 0.0, w, np.array([]), h_min, kappa)
     assert h_r == h_r2
     np.testing.assert_allclose(sparse, dense[far], rtol=1e-10)
+
+
+def test_the_w_map_runs_from_rupture_to_contact_and_inverts():
+    """gap_at: w = 0 at rupture (h = h_r), w = 1 at contact; steps of w^2 are
+    equal steps of ln(1 + h / (kappa sqrt(V))) (docs/model.md Sec. 9);
+    w_of_gap inverts it (to 1e-7, the square root at rupture)."""
+    h_r, V, kappa = 0.02, 1e-5, 0.25
+    eps_h = kappa * math.sqrt(V)  # the crowding scale eps h_r
+    assert yl.gap_at(h_r, 0.0, V, kappa) == pytest.approx(h_r, rel=1e-14)
+    assert yl.gap_at(h_r, 1.0, V, kappa) == 0.0
+    steps = [math.log1p(yl.gap_at(h_r, math.sqrt(k / 4), V, kappa) / eps_h) for k in range(5)]
+    assert np.diff(steps) == pytest.approx([-0.25 * math.log1p(h_r / eps_h)] * 4, rel=1e-12)
+    for w in (0.0, 0.2, 0.7, 0.99, 1.0):
+        assert yl.w_of_gap(h_r, yl.gap_at(h_r, w, V, kappa), V, kappa) == pytest.approx(w, abs=1e-7)
+
+
+def test_the_fold_check_refuses_a_search_that_stopped_short():
+    """A rupture search's result is taken only if no bridge of its volume
+    exists FOLD_CHECK (1e-7) beyond it.  Near rupture a bridge varies as
+    sqrt(h_r - h), so a bridge 1e-5 h_r short of the fold (V = 0.01, equal
+    spheres) has a force 0.3 % off the fold's, and the check must refuse it
+    (at the 1e-4 it had before, it let through searches 9e-5 short); the
+    fold itself passes."""
+    V = 0.01
+    h_r, top = yl.rupture_gap(1.0, V)
+    assert yl._is_fold(1.0, V, 0.0, top)
+    short = yl.solve(1.0, h_r * (1.0 - 1e-5), V, 0.0)
+    assert abs(short.force_neck / top.force_neck - 1.0) > 1e-3
+    assert not yl._is_fold(1.0, V, 0.0, short)
