@@ -242,12 +242,13 @@ def test_mr_run_count_matches_the_deck():
     default's six cases reached T307's strain limit in sequence 10 and
     ended after 20, the progress lines' estimate then being an upper
     bound)."""
-    from unsatpost.run import MainJob, mr_runs
+    from unsatpost.run import EXACT_NECK_RATIOS, MainJob, mr_runs
     assert mr_runs(1, 3, 2) == 14
     assert mr_runs(1, 3, 5) == 23
     assert mr_runs(0, 3, 5) == 1 + 1 + 18       # 3 x (0.9 + 5) = 17.7 -> 18 chunks
     # swcc (run 0 + 14 neck ratios), six Mr cases, swcc_exact (run 0 + 6), mr_Sr40_exact
-    assert [c.chunks for c in MainJob().cases()][1:] == [15] + [23] * 6 + [7, 23]
+    # swcc_exact: run 0 + one per neck ratio
+    assert [c.chunks for c in MainJob().cases()][1:] == [15] + [23] * 6 + [1 + len(EXACT_NECK_RATIOS.split()), 23]
     assert [c.name for c in MainJob().cases()][-2:] == ["swcc_exact", "mr_Sr40_exact"]
     exact = MainJob().cases()[-1].variables
     assert exact["yl"] == "1" and exact["Nmax"] == "0.85" and exact["Sr"] == "0.4"
