@@ -76,7 +76,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     bt.add_argument("--volume", type=float, nargs=3, default=[1e-8, 1.5, 50], metavar=("LO", "HI", "N"),
                     help="volumes V/R2^3, N nodes even in ln V (default 1e-8 1.5 50)")
     bt.add_argument("--w", type=int, default=44, help="gap nodes from rupture to contact (default 44)")
-    bt.add_argument("--w-map", type=float, default=0.25, metavar="KAPPA",
+    bt.add_argument("--w-map", type=float, default=None, metavar="KAPPA",
                     help="the w nodes' crowding at contact, over gaps of KAPPA sqrt(V) [R2] (default 0.25)")
     bt.add_argument("--u", type=int, default=8, help="gap nodes from contact to h_min, the deepest overlap (default 8)")
     bt.add_argument("--h-min", type=float, nargs=2, default=[0.1, 0.05], metavar=("A", "B"),
@@ -188,7 +188,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             except ValueError as exc:
                 p.error(f"--q: {exc}")
             table = bt_.make(th, p_ax, axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
-                             axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], kappa=a.w_map, jobs=a.jobs)
+                             axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], kappa=bt_.KAPPA if a.w_map is None else a.w_map, jobs=a.jobs)
             bt_.write(table, a.out, comments=["made by: unsatpost " + " ".join(argv or sys.argv[1:])])
             print(json.dumps({"table": str(a.out), "nodes": int(table.values.size // len(bt_.yl.FIELDS)),
                               "bytes": a.out.stat().st_size}, indent=2))

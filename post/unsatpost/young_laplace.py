@@ -568,6 +568,11 @@ def bridge_si(r1: float, r2: float, gap: float, volume: float, theta_deg: float 
 FIELDS = ("force", "suction", "alpha1", "alpha2", "neck")  # the values a table holds at each node
 
 
+def _crowding(h_r: float, volume: float, kappa: float) -> float:
+    """The w map's crowding scale eps = kappa sqrt(V) / h_r (:func:`gap_at`)."""
+    return kappa * math.sqrt(volume) / h_r
+
+
 def gap_at(h_r: float, w: float, volume: float, kappa: float) -> float:
     """The gap of table coordinate w in [0, 1] on the side of separated
     spheres (docs/model.md Sec. 9): with x = h / h_r and the crowding scale
@@ -583,13 +588,13 @@ def gap_at(h_r: float, w: float, volume: float, kappa: float) -> float:
     logarithmically beyond; next to contact x is linear in 1 - w, so a
     bridge smooth in h is smooth in w.  At rupture 1 - x ~ w^2: every
     quantity varies as sqrt(h_r - h), so linearly in w."""
-    eps = kappa * math.sqrt(volume) / h_r
+    eps = _crowding(h_r, volume, kappa)
     return h_r * eps * math.expm1((1.0 - w * w) * math.log1p(1.0 / eps))
 
 
 def w_of_gap(h_r: float, h: float, volume: float, kappa: float) -> float:
     """The inverse of :func:`gap_at`: w of a gap 0 <= h <= h_r."""
-    eps = kappa * math.sqrt(volume) / h_r
+    eps = _crowding(h_r, volume, kappa)
     return math.sqrt(max(0.0, 1.0 - math.log1p(max(0.0, h / h_r) / eps) / math.log1p(1.0 / eps)))
 
 

@@ -261,9 +261,6 @@ class BridgeTable {
    *  about sqrt(V) [W00]). */
   double eps(double V, double h_r) const { return kappa_ * std::sqrt(V) / h_r; }
 
-  /** The table's w map crowding parameter kappa (header line w_map). */
-  double kappa() const { return kappa_; }
-
   /** h_min(V) [R2] of the table. */
   double h_min(double V) const { return -a_ * std::sqrt(V) / std::sqrt(1.0 + (a_ / b_) * (a_ / b_) * V); }
 
