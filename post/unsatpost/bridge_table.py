@@ -36,7 +36,7 @@ little-endian float64::
     # comment lines
     axis theta LO HI N        (nodes LO + k (HI - LO) / (N - 1); one node: LO = HI)
     axis p LO HI N            (p = sqrt(1 - R2/R1), 0 <= LO, HI < 1)
-    axis lnV LO HI N
+    axis lnV LO HI N          (or, for theta, p and lnV: nodes NAME X0 X1 ..., rising)
     axis w 0 1 N
     axis u 0 1 N
     h_min A B
@@ -74,18 +74,42 @@ PathLike = Union[str, Path]
 
 @dataclass(frozen=True)
 class Axis:
-    """A regular axis: ``n`` nodes from ``lo`` to ``hi`` (one node: lo = hi)."""
+    """An axis: ``n`` nodes from ``lo`` to ``hi``, regular (one node: lo =
+    hi), or at the rising ``values`` (:meth:`listed`; theta, p and lnV)."""
 
     name: str
     lo: float
     hi: float
     n: int
+    values: Optional[Tuple[float, ...]] = None
+
+    @classmethod
+    def listed(cls, name: str, values: Iterable[float]) -> "Axis":
+        """An axis at the given nodes (at least 2, rising).
+
+        Raises
+        ------
+        ValueError
+            For fewer than 2 values or values that do not rise.
+        """
+        v = tuple(float(x) for x in values)
+        if len(v) < 2 or any(b <= a for a, b in zip(v, v[1:])):
+            raise ValueError(f"axis {name}: listed nodes must be at least 2 rising values, got {list(v)}")
+        return cls(name, v[0], v[-1], len(v), v)
 
     def nodes(self) -> np.ndarray:
         """The node values, as the C++ reader computes them."""
+        if self.values is not None:
+            return np.array(self.values)
         if self.n == 1:
             return np.array([self.lo])
         return np.array([self.lo + k * (self.hi - self.lo) / (self.n - 1) for k in range(self.n)])
+
+    def header_line(self) -> str:
+        """The axis' line in a table's header."""
+        if self.values is not None:
+            return f"nodes {self.name} " + " ".join(repr(x) for x in self.values)
+        return f"axis {self.name} {self.lo!r} {self.hi!r} {self.n}"
 
 
 @dataclass
@@ -124,6 +148,14 @@ def p_axis(q_lo: float, q_hi: float, n: int) -> Axis:
     return Axis("p", math.sqrt(1.0 - q_hi), math.sqrt(1.0 - q_lo), n)
 
 
+def with_nodes(axis: Axis, extra: Iterable[float]) -> Axis:
+    """The axis with more nodes (listed; the axis itself when there are none)."""
+    extra = [float(x) for x in extra]
+    if not extra:
+        return axis
+    return Axis.listed(axis.name, sorted(set(axis.nodes().tolist()) | set(extra)))
+
+
 def q_of_p(p: np.ndarray) -> np.ndarray:
     """q = 1 - p^2."""
     return 1.0 - np.asarray(p) ** 2
@@ -135,16 +167,24 @@ def h_min(volume: float, a: float, b: float) -> float:
     return -a * math.sqrt(volume) / math.sqrt(1.0 + (a / b) ** 2 * volume)
 
 
-def _slab(args: Tuple[float, float, np.ndarray, np.ndarray, np.ndarray, float, float, float]) -> Tuple[np.ndarray, np.ndarray]:
+_Known = Optional[Tuple[np.ndarray, np.ndarray]]  # a slab's bridges already solved: h_r, values (NaN where not)
+
+
+def _slab(args: Tuple[float, float, np.ndarray, np.ndarray, np.ndarray, float, float, float, _Known]) -> Tuple[np.ndarray, np.ndarray]:
     """One (theta, q) slab (q = 1 - p^2 of a p node): every volume, from
-    the smallest up (each starts from the last one's bridge at h_min)."""
-    theta, q, lnvs, ws, us, a, b, kappa = args
+    the smallest up (each starts from the last one's bridge at h_min, the
+    last u row); volumes whose bridges are known are taken as they are."""
+    theta, q, lnvs, ws, us, a, b, kappa, known = args
     r = 1.0 / q
     h_r = np.empty(len(lnvs))
     vals = np.empty((len(lnvs), len(ws) + len(us), len(yl.FIELDS)))
     guess = None
     for i, lv in enumerate(lnvs):
         volume = math.exp(lv)
+        if known is not None and not math.isnan(known[0][i]):
+            h_r[i], vals[i] = known[0][i], known[1][i]
+            guess = (vals[i, -1, yl.FIELDS.index("alpha2")], vals[i, -1, yl.FIELDS.index("suction")])
+            continue
         try:
             h_r[i], vals[i, :len(ws)], vals[i, len(ws):], start = yl.branch(r, volume, theta, ws, us, h_min(volume, a, b),
                                                                             kappa, guess=guess)
@@ -174,14 +214,24 @@ def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1,
         raise ValueError(f"theta must lie in [0, pi/2) rad, got {theta.lo}..{theta.hi}")
     if not (0.0 <= p.lo <= p.hi < 1.0):
         raise ValueError(f"p = sqrt(1 - R2/R1) must lie in [0, 1), got {p.lo}..{p.hi}")
-    if not (w.lo == 0.0 and w.hi == 1.0 and w.n >= 4 and u.lo == 0.0 and u.hi == 1.0 and u.n >= 4):
-        raise ValueError("the w and u axes run from 0 to 1 with at least 4 nodes")
+    if not (w.values is None and u.values is None and w.lo == 0.0 and w.hi == 1.0 and w.n >= 4 and u.lo == 0.0
+            and u.hi == 1.0 and u.n >= 4):
+        raise ValueError("the w and u axes are regular from 0 to 1 with at least 4 nodes")
     if not (hmin_a > 0.0 and hmin_b > 0.0 and kappa > 0.0):
         raise ValueError(f"h_min's A, B and the w axis' kappa must be > 0, got {hmin_a}, {hmin_b}, {kappa}")
     if lnv.n < 4 or (p.n not in (1,) and p.n < 4) or (theta.n not in (1,) and theta.n < 4):
         raise ValueError("each axis needs 1 node (theta, p only) or at least 4 (cubic interpolation)")
-    slabs = [(t, float(qq), lnv.nodes(), w.nodes(), u.nodes(), hmin_a, hmin_b, kappa) for t in theta.nodes()
-             for qq in q_of_p(p.nodes())]
+    return _solve(theta, p, lnv, w, u, hmin_a, hmin_b, kappa, None, jobs, progress)
+
+
+def _solve(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float, hmin_b: float, kappa: float,
+           known: Optional[Tuple[np.ndarray, np.ndarray]], jobs: int,
+           progress: Optional[Callable[[str], None]]) -> BridgeTable:
+    """make() and extend(): every slab, taking the ``known`` bridges (h_r
+    and values on the table's axes, NaN where unknown) as they are."""
+    slabs = [(t, float(qq), lnv.nodes(), w.nodes(), u.nodes(), hmin_a, hmin_b, kappa,
+              None if known is None else (known[0][i, j], known[1][i, j]))
+             for i, t in enumerate(theta.nodes()) for j, qq in enumerate(q_of_p(p.nodes()))]
     h_r = np.empty((theta.n, p.n, lnv.n))
     vals = np.empty((theta.n, p.n, lnv.n, w.n + u.n, len(yl.FIELDS)))
     t0 = time.monotonic()
@@ -197,12 +247,49 @@ def make(theta: Axis, p: Axis, lnv: Axis, w: Axis, u: Axis, hmin_a: float = 0.1,
     return BridgeTable(theta, p, lnv, w, u, hmin_a, hmin_b, kappa, h_r, vals)
 
 
+def _merge(name: str, new: Axis, old: Axis) -> List[int]:
+    """The indices on ``new`` of every node of ``old`` (which it must hold, within 1e-12)."""
+    nn, have = new.nodes(), old.nodes()
+    where = [int(np.argmin(np.abs(nn - x))) for x in have]
+    if any(abs(nn[k] - x) > 1e-12 * max(1.0, abs(x)) for k, x in zip(where, have)):
+        raise ValueError(f"the new {name} axis must hold every {name} node of the old table ({', '.join(f'{x:.6g}' for x in have)})")
+    return where
+
+
+def extend(old: BridgeTable, lnv: Optional[Axis] = None, p: Optional[Axis] = None, jobs: int = 1,
+           progress: Optional[Callable[[str], None]] = _say) -> BridgeTable:
+    """The table ``old`` on a volume axis ``lnv`` and a p axis ``p`` (None:
+    old's), each holding every node of old's (within 1e-12): old's bridges
+    are kept, those of the new nodes solved as make() solves them (each
+    volume from the bridge at h_min of the volume node below it; a new p
+    node is a whole new slab).  Theta, w, u, h_min and the w map are old's.
+
+    Raises
+    ------
+    ValueError
+        If an axis lacks a node of old's, or has fewer than 4.
+    NoExactBridge
+        Naming the node, when the solver finds no bridge there.
+    """
+    lnv = old.lnv if lnv is None else lnv
+    p = old.p if p is None else p
+    if lnv.n < 4 or (p.n != 1 and p.n < 4) or not (0.0 <= p.lo and p.hi < 1.0):
+        raise ValueError("the volume axis needs at least 4 nodes, the p axis 1 or at least 4, p = sqrt(1 - R2/R1) in [0, 1)")
+    iv, ip = _merge("volume (ln V)", lnv, old.lnv), _merge("p", p, old.p)
+    h_r = np.full((old.theta.n, p.n, lnv.n), np.nan)
+    vals = np.full((old.theta.n, p.n, lnv.n) + old.values.shape[3:], np.nan)
+    h_r[np.ix_(range(old.theta.n), ip, iv)] = old.h_r
+    vals[np.ix_(range(old.theta.n), ip, iv)] = old.values
+    t = _solve(old.theta, p, lnv, old.w, old.u, old.hmin_a, old.hmin_b, old.kappa, (h_r, vals), jobs, progress)
+    t.comments = old.comments
+    return t
+
+
 def write(table: BridgeTable, path: PathLike, comments: Iterable[str] = ()) -> Path:
     """Write a table (module docstring's format)."""
     path = Path(path)
     lines = [MAGIC] + [f"# {c}" for c in list(table.comments) + list(comments)]
-    for ax in (table.theta, table.p, table.lnv, table.w, table.u):
-        lines.append(f"axis {ax.name} {ax.lo!r} {ax.hi!r} {ax.n}")
+    lines += [ax.header_line() for ax in (table.theta, table.p, table.lnv, table.w, table.u)]
     lines += [f"h_min {table.hmin_a!r} {table.hmin_b!r}", f"w_map {table.kappa!r}", "fields " + " ".join(yl.FIELDS), "end_header"]
     with open(path, "wb") as fh:
         fh.write(("\n".join(lines) + "\n").encode("ascii"))
@@ -244,6 +331,12 @@ def read(path: PathLike) -> BridgeTable:
                 axes[parts[1]] = Axis(parts[1], float(parts[2]), float(parts[3]), int(parts[4]))
             except ValueError:
                 raise MalformedFileError(path, lineno, f"axis expects 'axis NAME LO HI N', got {line!r}") from None
+        elif parts[0] == "nodes" and len(parts) >= 3 and parts[1] in AXES[:3]:
+            try:
+                axes[parts[1]] = Axis.listed(parts[1], (float(x) for x in parts[2:]))
+            except ValueError:
+                raise MalformedFileError(path, lineno, f"nodes expects 'nodes NAME X0 X1 ...' with rising values, "
+                                                       f"got {line!r}") from None
         elif parts[0] == "h_min" and len(parts) == 3:
             try:
                 hmin = (float(parts[1]), float(parts[2]))

@@ -69,18 +69,28 @@ def main(argv: Optional[List[str]] = None) -> int:
                    help="also the exact (Young-Laplace) bridge of that volume, under the key 'exact' (needs --volume)")
     bt = sub.add_parser("bridge-table", help="a table of exact (Young-Laplace) bridges for the young-laplace bridge model")
     bt.add_argument("--out", type=Path, required=True, help="table file to write (docs/model.md Sec. 9)")
-    bt.add_argument("--theta", type=float, nargs=3, default=[0.0, 0.0, 1], metavar=("LO", "HI", "N"),
+    bt.add_argument("--theta", type=float, nargs=3, default=None, metavar=("LO", "HI", "N"),
                     help="contact angles [degrees]: N nodes from LO to HI (default: 0 only)")
-    bt.add_argument("--q", type=float, nargs=3, default=[0.15, 1.0, 18], metavar=("LO", "HI", "N"),
+    bt.add_argument("--q", type=float, nargs=3, default=None, metavar=("LO", "HI", "N"),
                     help="radius ratios R2/R1 (smaller over larger): N nodes from LO to HI, regular in p = sqrt(1 - R2/R1) (default 0.15 1 18)")
+    bt.add_argument("--q-extra", type=float, nargs="+", default=[], metavar="Q",
+                    help="more radius-ratio nodes R2/R1 (default: none; the shipped table adds 0.9816, halving the "
+                         "third p interval, docs/model.md Sec. 9)")
     bt.add_argument("--volume", type=float, nargs=3, default=[1e-8, 1.5, 50], metavar=("LO", "HI", "N"),
                     help="volumes V/R2^3, N nodes even in ln V (default 1e-8 1.5 50)")
-    bt.add_argument("--w", type=int, default=44, help="gap nodes from rupture to contact (default 44)")
+    bt.add_argument("--volume-extra", type=float, nargs="+", default=[], metavar="V",
+                    help="more volume nodes V/R2^3, between LO and HI (default: none; the shipped table adds 0.843 1.238, "
+                         "halving the last two intervals, docs/model.md Sec. 9)")
+    bt.add_argument("--w", type=int, default=None, help="gap nodes from rupture to contact (default 44)")
     bt.add_argument("--w-map", type=float, default=None, metavar="KAPPA",
                     help="the w nodes' crowding at contact, over gaps of KAPPA sqrt(V) [R2] (default 0.25)")
-    bt.add_argument("--u", type=int, default=8, help="gap nodes from contact to h_min, the deepest overlap (default 8)")
-    bt.add_argument("--h-min", type=float, nargs=2, default=[0.1, 0.05], metavar=("A", "B"),
+    bt.add_argument("--u", type=int, default=None, help="gap nodes from contact to h_min, the deepest overlap (default 8)")
+    bt.add_argument("--h-min", type=float, nargs=2, default=None, metavar=("A", "B"),
                     help="the table's smallest gap h_min(V) = -A sqrt(V) / sqrt(1 + (A/B)^2 V) [R2] (default 0.1 0.05)")
+    bt.add_argument("--extend", type=Path, default=None, metavar="OLD",
+                    help="take every axis but the volume's, and every bridge, from table OLD; solve only the volume "
+                         "nodes OLD lacks (--volume and --volume-extra must hold OLD's; not with --theta, --q, --w, --u, "
+                         "--h-min, --w-map)")
     bt.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes (default: the cores)")
     a = p.parse_args(argv)
     try:
@@ -179,17 +189,41 @@ def main(argv: Optional[List[str]] = None) -> int:
                     p.error(f"--{name} N must be a whole number >= 1, got {n}")
                 return bt_.Axis(name, lo, hi, int(n))
 
-            th = axis("theta", math.radians(a.theta[0]), math.radians(a.theta[1]), a.theta[2])
             vol = a.volume
             if not 0 < vol[0] < vol[1]:
                 p.error("--volume needs 0 < LO < HI")
-            try:
-                p_ax = bt_.p_axis(a.q[0], a.q[1], axis("q", *a.q).n)
-            except ValueError as exc:
-                p.error(f"--q: {exc}")
-            table = bt_.make(th, p_ax, axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2]),
-                             axis("w", 0.0, 1.0, a.w), axis("u", 0.0, 1.0, a.u), a.h_min[0], a.h_min[1], kappa=bt_.KAPPA if a.w_map is None else a.w_map, jobs=a.jobs)
-            bt_.write(table, a.out, comments=["made by: unsatpost " + " ".join(argv or sys.argv[1:])])
+            lnv = axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2])
+            if a.volume_extra:
+                if not all(vol[0] < x < vol[1] for x in a.volume_extra):
+                    p.error(f"--volume-extra: each volume must lie between --volume's LO and HI ({vol[0]:g}, {vol[1]:g})")
+                lnv = bt_.with_nodes(lnv, [math.log(x) for x in a.volume_extra])
+            if not all(0.0 < x <= 1.0 for x in a.q_extra):
+                p.error("--q-extra: each radius ratio R2/R1 must lie in (0, 1]")
+            p_extra = [math.sqrt(1.0 - x) for x in a.q_extra]
+            said = "made by: unsatpost " + " ".join(argv or sys.argv[1:])
+            if a.extend is not None:
+                fixed = [o for o, v in (("--theta", a.theta), ("--q", a.q), ("--w", a.w), ("--u", a.u), ("--h-min", a.h_min),
+                                        ("--w-map", a.w_map)) if v is not None]
+                if fixed:
+                    p.error(f"--extend takes the table's own axes: {', '.join(fixed)} cannot be given with it")
+                try:
+                    old = bt_.read(a.extend)
+                    table = bt_.extend(old, lnv, bt_.with_nodes(old.p, p_extra), jobs=a.jobs)
+                except ValueError as exc:
+                    p.error(f"--extend {a.extend}: {exc}")
+                said = said.replace("made by:", "extended by:")
+            else:
+                theta = a.theta or [0.0, 0.0, 1]
+                th = axis("theta", math.radians(theta[0]), math.radians(theta[1]), theta[2])
+                q = a.q or [0.15, 1.0, 18]
+                try:
+                    p_ax = bt_.with_nodes(bt_.p_axis(q[0], q[1], axis("q", *q).n), p_extra)
+                except ValueError as exc:
+                    p.error(f"--q: {exc}")
+                h_min = a.h_min or [0.1, 0.05]
+                table = bt_.make(th, p_ax, lnv, axis("w", 0.0, 1.0, 44 if a.w is None else a.w), axis("u", 0.0, 1.0, 8 if a.u is None else a.u), h_min[0],
+                                 h_min[1], kappa=bt_.KAPPA if a.w_map is None else a.w_map, jobs=a.jobs)
+            bt_.write(table, a.out, comments=[said])
             print(json.dumps({"table": str(a.out), "nodes": int(table.values.size // len(bt_.yl.FIELDS)),
                               "bytes": a.out.stat().st_size}, indent=2))
         elif a.cmd == "water":

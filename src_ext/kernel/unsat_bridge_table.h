@@ -14,14 +14,21 @@
  * eps = kappa sqrt(V) / h_r (w = 0 at rupture, 1 at contact; nodes
  * regular in ln(1 + x / eps) between: unsatpost.young_laplace.gap_at), and
  * u in [0, 1] with h = u h_min(V) for overlapping ones,
- * h_min(V) = -a sqrt(V) / sqrt(1 + (a/b)^2 V).
+ * h_min(V) = -a sqrt(V) / sqrt(1 + (a/b)^2 V).  The theta, p and lnV
+ * axes are regular or at listed nodes (a 'nodes' header line: the shipped
+ * table's lnV axis is regular with its last two intervals halved, where
+ * large bridges change fastest).
  *
  * Interpolation: cubic Lagrange on the four nearest nodes of each axis
  * (the stencil moved inwards at the ends, except at p = 0, where it reaches
  * the nodes' mirror images f(-p) = f(p)), of quantities scaled by their
  * small-volume power of V so that they vary slowly along ln V
  * (h_r / V^(1/3) [L93 eq. 24]; suction V^(1/2), alpha V^(-1/4) and
- * neck V^(-1/4) [W00, the small-volume limit]), and of ln F for the force
+ * neck V^(-1/4) [W00, the small-volume limit]; alpha1, on the larger
+ * sphere, also over q: both contact circles lie near the neck, so
+ * R1 alpha1 ~ R2 alpha2, and alpha1 itself changes by 2 p dp / q, 0.67 per
+ * node at the shipped table's smallest q, where the cubic in p erred by
+ * 1.5e-4), and of ln F for the force
  * (positive for every pendular bridge the table holds; it falls from
  * contact roughly as a power of 1 + h / sqrt(V) [W00 eq. 12], so its
  * logarithm is nearly linear in the w coordinate).  A run uses one contact
@@ -45,11 +52,21 @@
 
 namespace unsat {
 
-/** A regular axis: n nodes from lo to hi (one node: lo = hi). */
+/** An axis: n nodes from lo to hi, regular (nodes empty; one node: lo = hi)
+ *  or at the listed, rising values (a table's 'nodes NAME ...' line, at least 2). */
 struct TableAxis {
   double lo = 0.0, hi = 0.0;
   int n = 0;
-  double node(int k) const { return n == 1 ? lo : lo + k * (hi - lo) / (n - 1); }
+  std::vector<double> nodes;  // explicit node values, lo .. hi (empty: regular)
+  TableAxis() = default;
+  TableAxis(double lo_, double hi_, int n_) : lo(lo_), hi(hi_), n(n_) {}  // regular
+  double node(int k) const { return !nodes.empty() ? nodes[k] : n == 1 ? lo : lo + k * (hi - lo) / (n - 1); }
+  /** The node below x: node(k) <= x < node(k + 1), -1 below lo, n - 1 from hi up
+   *  (n >= 2; regular: floor((x - lo) / dx)). */
+  int cell(double x) const {
+    if (nodes.empty()) return static_cast<int>(std::floor((x - lo) / ((hi - lo) / (n - 1))));
+    return static_cast<int>(std::upper_bound(nodes.begin(), nodes.end(), x) - nodes.begin()) - 1;
+  }
   /** Whether x lies on the axis (within a relative 1e-9 of its ends). */
   bool covers(double x) const {
     const double tol = 1e-9 * std::max(1.0, std::max(std::fabs(lo), std::fabs(hi)));
@@ -59,22 +76,32 @@ struct TableAxis {
 
 /** The nodes and weights of one axis' interpolation at x.  With mirror,
  *  the axis' values are even about its first node (the p axis at q = 1):
- *  the stencil there reaches the nodes' images below it, node(-k) = node(k). */
+ *  the stencil there reaches the nodes' images below it, node(-k) = node(k)
+ *  at 2 lo - node(k). */
 struct Stencil {
   int i0 = 0, m = 1;
   double w[4] = {1.0, 0.0, 0.0, 0.0};
   Stencil() = default;
   Stencil(const TableAxis &a, double x, bool mirror = false) {
     if (a.n == 1) return;  // a single node: its value
-    const double dx = (a.hi - a.lo) / (a.n - 1);
-    const double tg = (x - a.lo) / dx;
-    i0 = std::min(std::max(static_cast<int>(std::floor(tg)) - 1, mirror ? -1 : 0), a.n - 4);
-    const double t = tg - i0;  // in [0, 3] inside the axis
+    i0 = std::min(std::max(a.cell(x) - 1, mirror ? -1 : 0), a.n - 4);
     m = 4;  // cubic Lagrange weights on nodes i0 .. i0 + 3
-    w[0] = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
-    w[1] = t * (t - 2.0) * (t - 3.0) / 2.0;
-    w[2] = -t * (t - 1.0) * (t - 3.0) / 2.0;
-    w[3] = t * (t - 1.0) * (t - 2.0) / 6.0;
+    if (a.nodes.empty()) {  // regular: in the node spacing, t in [0, 3] inside the axis
+      const double t = (x - a.lo) / ((a.hi - a.lo) / (a.n - 1)) - i0;
+      w[0] = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
+      w[1] = t * (t - 2.0) * (t - 3.0) / 2.0;
+      w[2] = -t * (t - 1.0) * (t - 3.0) / 2.0;
+      w[3] = t * (t - 1.0) * (t - 2.0) / 6.0;
+      return;
+    }
+    double xs[4];
+    for (int e = 0; e < 4; ++e) xs[e] = i0 + e < 0 ? 2.0 * a.lo - a.node(-(i0 + e)) : a.node(i0 + e);
+    for (int e = 0; e < 4; ++e) {
+      double l = 1.0;
+      for (int f = 0; f < 4; ++f)
+        if (f != e) l *= (x - xs[f]) / (xs[e] - xs[f]);
+      w[e] = l;
+    }
   }
   /** The node of the stencil's e-th weight (a mirrored image is its node). */
   int node(int e) const { return std::abs(i0 + e); }
@@ -90,8 +117,7 @@ struct AxisCell {
 };
 inline AxisCell stencil_cell(const TableAxis &a, double x) {
   if (a.n < 5) return AxisCell{a.lo, a.hi, true, true};
-  const double dx = (a.hi - a.lo) / (a.n - 1);
-  const int k = static_cast<int>(std::floor((x - a.lo) / dx));
+  const int k = a.cell(x);
   const int i0 = std::min(std::max(k - 1, 0), a.n - 4);
   const int klo = i0 == 0 ? 0 : i0 == a.n - 4 ? a.n - 3 : k, khi = i0 == 0 ? 2 : i0 == a.n - 4 ? a.n - 1 : k + 1;
   return AxisCell{a.node(klo), a.node(khi), klo == 0, khi == a.n - 1};
@@ -160,6 +186,25 @@ class BridgeTable {
         while (k < 5 && name != names[k]) ++k;
         if (k == 5) throw std::runtime_error(path + ":" + std::to_string(lineno) + ": unknown axis '" + name + "'");
         (k == 0 ? t.theta_ : k == 1 ? t.p_ : k == 2 ? t.lnv_ : k == 3 ? t.w_ : t.u_) = a;
+        have[k] = true;
+      } else if (key == "nodes") {  // an axis at listed values: 'nodes NAME x0 x1 ...', rising (theta, p, lnV)
+        std::string name;
+        TableAxis a;
+        double x;
+        ss >> name;
+        while (ss >> x) a.nodes.push_back(x);
+        const char *names[3] = {"theta", "p", "lnV"};
+        int k = 0;
+        while (k < 3 && name != names[k]) ++k;
+        bool rising = a.nodes.size() >= 2 && ss.eof();
+        for (size_t i = 1; rising && i < a.nodes.size(); ++i) rising = a.nodes[i] > a.nodes[i - 1];
+        if (k == 3 || !rising)
+          throw std::runtime_error(path + ":" + std::to_string(lineno) +
+                                   ": expected 'nodes NAME x0 x1 ...' with NAME theta, p or lnV and at least 2 rising values, got '" + line + "'");
+        a.n = static_cast<int>(a.nodes.size());
+        a.lo = a.nodes.front();
+        a.hi = a.nodes.back();
+        (k == 0 ? t.theta_ : k == 1 ? t.p_ : t.lnv_) = a;
         have[k] = true;
       } else if (key == "h_min") {
         if (!(ss >> t.a_ >> t.b_) || !(t.a_ > 0.0) || !(t.b_ > 0.0))
@@ -302,7 +347,7 @@ class BridgeTable {
     b.exists = true;
     b.force = std::exp(f[FORCE]);
     b.suction = f[SUCTION] / std::sqrt(V);
-    b.alpha1 = f[ALPHA1] * v4;
+    b.alpha1 = f[ALPHA1] * v4 * q;
     b.alpha2 = f[ALPHA2] * v4;
     b.neck = f[NECK] * v4;
     return b;
@@ -315,6 +360,7 @@ class BridgeTable {
     for (size_t i = 0; i < nqv; ++i)
       for (int c = 0; c < lnv_.n; ++c) {
         const double V = std::exp(lnv_.node(c)), v4 = std::sqrt(std::sqrt(V));
+        const double q = 1.0 - p_.node(static_cast<int>(i % p_.n)) * p_.node(static_cast<int>(i % p_.n));  // R2/R1
         hr_[i * lnv_.n + c] /= std::cbrt(V);
         double *row = &val_[(i * lnv_.n + c) * rows() * NFIELD];
         for (int e = 0; e < rows(); ++e) {
@@ -323,7 +369,7 @@ class BridgeTable {
             throw std::runtime_error(path_ + ": a bridge force is not positive (the table interpolates ln F)");
           p[FORCE] = std::log(p[FORCE]);
           p[SUCTION] *= std::sqrt(V);
-          p[ALPHA1] /= v4;
+          p[ALPHA1] /= v4 * q;
           p[ALPHA2] /= v4;
           p[NECK] /= v4;
         }

@@ -44,8 +44,17 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
   out << "unsat-bridge-table " << version << "\n# synthetic (tests/kernel/test_bridge_table.cpp)\n";
   auto ax = [&](const char *n, const TableAxis &a) {
     char m[160];
-    std::snprintf(m, sizeof m, "axis %s %.17g %.17g %d\n", n, a.lo, a.hi, a.n);
-    out << m;
+    if (a.nodes.empty()) {
+      std::snprintf(m, sizeof m, "axis %s %.17g %.17g %d\n", n, a.lo, a.hi, a.n);
+      out << m;
+      return;
+    }
+    out << "nodes " << n;
+    for (double x : a.nodes) {
+      std::snprintf(m, sizeof m, " %.17g", x);
+      out << m;
+    }
+    out << "\n";
   };
   ax("theta", s.theta);
   ax("p", s.p);
@@ -63,8 +72,8 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
       for (int k = 0; k < s.lnv.n; ++k)
         for (int e = 0; e < s.w.n + s.u.n; ++e) {  // the w rows, then the u rows
           const double V = std::exp(s.lnv.node(k)), v4 = std::sqrt(std::sqrt(V));
-          const double unscale[5] = {1.0, 1.0 / std::sqrt(V), v4, v4, v4};  // stored unscaled, as the solver gives them
           const double th = s.theta.node(i), q = 1.0 - s.p.node(j) * s.p.node(j), lv = s.lnv.node(k);
+          const double unscale[5] = {1.0, 1.0 / std::sqrt(V), v4 * q, v4, v4};  // stored unscaled, as the solver gives them
           for (int f = 0; f < 5; ++f) {
             const double g = e < s.w.n ? field_scaled(f, th, q, lv, s.w.node(e)) : field_overlap(f, th, q, lv, s.u.node(e - s.w.n));
             data.push_back(f == 0 ? std::exp(g) : g * unscale[f]);  // the force: ln F is the cubic
@@ -79,13 +88,12 @@ std::string write_table(const Spec &s, const std::string &name, const std::strin
 
 // Between the nodes of every axis at once, on both sides of contact; the
 // gaps of separated spheres from the w map (BridgeTable::gap_of_w).
-TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
-  const Spec s;
-  const BridgeTable all = BridgeTable::read(write_table(s, "cubic.table"));
+void expect_cubics_between_the_nodes(const Spec &s, const std::string &name, const std::vector<double> &volumes) {
+  const BridgeTable all = BridgeTable::read(write_table(s, name));
   const double th = 0.37;  // between theta nodes
   const BridgeTable t = all.at_theta(th);
   for (double q : {0.3, 0.61, 0.97, 0.995, 1.0})
-    for (double V : {1.3e-3, 0.02, 0.7}) {
+    for (double V : volumes) {
       const double lv = std::log(V), hr = hr_scaled(th, q, lv) * std::cbrt(V);
       const double hm = t.h_min(V);
       EXPECT_DOUBLE_EQ(hm, -0.1 * std::sqrt(V) / std::sqrt(1.0 + 4.0 * V));  // a = 0.1, b = 0.05
@@ -97,7 +105,7 @@ TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
         const double v4 = std::sqrt(std::sqrt(V));
         EXPECT_NEAR(std::log(b.force), field_scaled(0, th, q, lv, w), 1e-11);
         EXPECT_NEAR(b.suction * std::sqrt(V), field_scaled(1, th, q, lv, w), 1e-11);
-        EXPECT_NEAR(b.alpha1 / v4, field_scaled(2, th, q, lv, w), 1e-11);
+        EXPECT_NEAR(b.alpha1 / (v4 * q), field_scaled(2, th, q, lv, w), 1e-11);
         EXPECT_NEAR(b.alpha2 / v4, field_scaled(3, th, q, lv, w), 1e-11);
         EXPECT_NEAR(b.neck / v4, field_scaled(4, th, q, lv, w), 1e-11);
       }
@@ -112,6 +120,27 @@ TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) {
       EXPECT_TRUE(c.clamped);
       EXPECT_NEAR(std::log(c.force), field_overlap(0, th, q, lv, 1.0), 1e-11);
     }
+}
+
+TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) { expect_cubics_between_the_nodes(Spec(), "cubic.table", {1.3e-3, 0.02, 0.7}); }
+
+// Axes at listed nodes ('nodes NAME ...'): lnV crowding to its top and p
+// uneven, including the stencil mirrored at p = 0 (the images of uneven
+// nodes); the same cubics come back, in every lnV interval.
+TEST(BridgeTable, ReproducesCubicsOnListedNodes) {
+  Spec s;
+  s.lnv.nodes = {std::log(1e-3), std::log(0.01), std::log(0.05), std::log(0.2), std::log(0.5), std::log(0.75), std::log(1.0)};
+  s.lnv.n = 7;
+  s.p.nodes = {0.0, 0.1, 0.25, 0.5, 0.7, std::sqrt(0.75)};
+  s.p.n = 6;
+  expect_cubics_between_the_nodes(s, "listed.table", {1.3e-3, 0.02, 0.1, 0.3, 0.6, 0.9, 0.999});
+  const BridgeTable t = BridgeTable::read(write_table(s, "listed.table"));
+  EXPECT_EQ(t.lnv_axis().n, 7);
+  EXPECT_DOUBLE_EQ(t.lnv_axis().node(5), std::log(0.75));
+  EXPECT_DOUBLE_EQ(std::exp(t.lnv_axis().hi), 1.0);
+  EXPECT_EQ(t.lnv_axis().cell(std::log(0.6)), 4);
+  EXPECT_EQ(t.lnv_axis().cell(std::log(1.0)), 6);
+  EXPECT_EQ(t.lnv_axis().cell(std::log(1e-4)), -1);
 }
 
 // The w map: x = eps ((1 + 1/eps)^(1 - w^2) - 1) runs from rupture (w = 0,
@@ -171,6 +200,13 @@ TEST(BridgeTable, BadFilesAndUncoveredValuesNameTheFile) {
   const std::string badh = write_table(s, "badheader.table", "colour blue\n");
   EXPECT_NE(message([&] { BridgeTable::read(badh); }).find(badh + ":10: unexpected header line 'colour blue'"),
             std::string::npos);
+  for (const char *bad : {"nodes lnV -3 -4 -2 -1\n", "nodes w 0 0.5 1\n", "nodes lnV -3 -2 x\n", "nodes p 0\n"}) {
+    const std::string badn = write_table(s, "badnodes.table", bad);
+    EXPECT_NE(message([&] { BridgeTable::read(badn); })
+                  .find(badn + ":10: expected 'nodes NAME x0 x1 ...' with NAME theta, p or lnV and at least 2 rising values"),
+              std::string::npos)
+        << bad;
+  }
   const BridgeTable all = BridgeTable::read(write_table(s, "cover.table"));
   EXPECT_NE(message([&] { all.at_theta(0.7); }).find("does not cover the contact angle 40.107"), std::string::npos);
   const BridgeTable t = all.at_theta(0.3);

@@ -54,6 +54,50 @@ def test_write_read_round_trip_and_bad_files(tmp_path):
             bt.read(tmp_path / "old.table")
 
 
+def test_listed_volume_nodes_round_trip_and_bad_lines(tmp_path):
+    """A volume axis at listed nodes ('nodes lnV ...') is written and read
+    back; a nodes line that does not rise, or for a gap axis, names the
+    file and line."""
+    lnv = bt.Axis.listed("lnV", [-7.0, -5.0, -1.0, -0.5, 0.0])
+    t = bt.BridgeTable(bt.Axis("theta", 0.0, 0.0, 1), bt.p_axis(0.5, 1.0, 4), lnv, bt.Axis("w", 0.0, 1.0, 5),
+                       bt.Axis("u", 0.0, 1.0, 4), 0.1, 0.05, 0.25, np.arange(20.0).reshape(1, 4, 5),
+                       np.arange(900.0).reshape(1, 4, 5, 9, 5))
+    back = bt.read(bt.write(t, tmp_path / "t.table"))
+    assert back.lnv == lnv and back.lnv.nodes().tolist() == [-7.0, -5.0, -1.0, -0.5, 0.0]
+    assert np.array_equal(back.values, t.values)
+    raw = (tmp_path / "t.table").read_bytes()
+    for bad in (b"nodes lnV -7.0 -5.0 -5.0 -0.5 0.0", b"nodes w -7.0 -5.0 -1.0 -0.5 0.0"):
+        (tmp_path / "bad.table").write_bytes(raw.replace(b"nodes lnV -7.0 -5.0 -1.0 -0.5 0.0", bad))
+        with pytest.raises(MalformedFileError, match=r"bad.table:4.*(nodes expects|unexpected header line)"):
+            bt.read(tmp_path / "bad.table")
+    with pytest.raises(ValueError, match="at least 2 rising values"):
+        bt.Axis.listed("lnV", [0.0, -1.0])
+
+
+def test_extend_keeps_the_old_bridges_and_solves_the_new_volumes():
+    """bridge_table.extend on a small table (equal spheres, V/R2^3 1e-4 to
+    1e-2 in 4 nodes, 4 w and 4 u nodes) with one more volume, 3e-3: the
+    old nodes' bridges are kept as they are, the new node's are those the
+    solver gives for that volume alone (yl.branch from the toroidal bridge),
+    within 1e-12 but at w = 0, the fold, where a bridge varies as the square
+    root of the gap's distance to it and so is fixed only to about the root
+    of the fold search's tolerance (3e-7 measured: 1e-6)."""
+    th, p, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.p_axis(1.0, 1.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
+    reg = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
+    old = bt.make(th, p, reg, w, u, progress=None)
+    lv = math.log(3e-3)
+    ext = bt.extend(old, bt.Axis.listed("lnV", sorted(reg.nodes().tolist() + [lv])), progress=None)
+    assert ext.lnv.n == 5 and ext.lnv.nodes()[3] == lv and ext.w == w and ext.kappa == old.kappa
+    assert np.array_equal(ext.values[:, :, [0, 1, 2, 4]], old.values) and np.array_equal(ext.h_r[:, :, [0, 1, 2, 4]], old.h_r)
+    V = math.exp(lv)
+    h_r, ref_w, ref_u, _ = yl.branch(1.0, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
+    assert ext.h_r[0, 0, 3] == pytest.approx(h_r, rel=1e-12)
+    err = np.abs(ext.values[0, 0, 3] / np.vstack([ref_w, ref_u]) - 1)
+    assert err[0].max() < 1e-6 and err[1:].max() < 1e-12, err
+    with pytest.raises(ValueError, match=r"must hold every volume \(ln V\) node of the old table"):
+        bt.extend(old, bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 5))
+
+
 def table_bridge(table: Path, q: float, V: float, h: float) -> dict:
     """The kernel's interpolated bridge (R2 = 1, gamma = 1)."""
     out = subprocess.run([str(executable("unsat-bridge")), "--r1", repr(1.0 / float(q)), "--r2", "1", "--gap", repr(float(h)),
@@ -169,4 +213,13 @@ def test_bridge_table_cli_refuses_bad_axes(tmp_path, capsys):
     assert "--q N must be a whole number >= 1, got 4.5" in capsys.readouterr().err
     assert main(["bridge-table", "--out", out, "--w-map", "-1"]) == 2
     assert "kappa must be > 0, got 0.1, 0.05, -1.0" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["bridge-table", "--out", out, "--volume", "1e-8", "1.5", "50", "--volume-extra", "2"])
+    assert "--volume-extra: each volume must lie between --volume's LO and HI (1e-08, 1.5)" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # --extend takes the old table's axes
+        main(["bridge-table", "--out", out, "--extend", str(DEFAULT), "--q", "0.5", "1", "4"])
+    assert "--extend takes the table's own axes: --q cannot be given with it" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # a volume axis without the old table's nodes
+        main(["bridge-table", "--out", out, "--extend", str(DEFAULT), "--volume", "1e-8", "1.5", "40"])
+    assert "must hold every volume (ln V) node of the old table" in capsys.readouterr().err
     assert not (tmp_path / "t.table").exists()
