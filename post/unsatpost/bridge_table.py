@@ -54,7 +54,9 @@ module makes and reads tables, it does not interpolate them.
 """
 from __future__ import annotations
 
+import json
 import math
+import subprocess
 import time
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
@@ -367,3 +369,55 @@ def read(path: PathLike) -> BridgeTable:
     return BridgeTable(axes["theta"], axes["p"], axes["lnV"], axes["w"], axes["u"], hmin[0], hmin[1], kappa,
                        data[:n_hr].reshape(shape).copy(),
                        data[n_hr:].reshape(shape + (nwu, len(yl.FIELDS))).copy(), tuple(comments))
+
+
+ERROR_KEYS = ("rupture_gap", "force", "suction", "suction_of_1/Y", "alpha", "neck")
+
+
+def kernel_bridge(path: PathLike, q: float, volume: float, h: float, calculator: Optional[Path] = None) -> dict:
+    """The C++ kernel's bridge read from table ``path`` (``unsat-bridge
+    --table``; R2 = 1, gamma = 1, theta = 0): its ``young_laplace`` object."""
+    from .locate import executable
+
+    out = subprocess.run([str(executable("unsat-bridge", calculator)), "--r1", repr(1.0 / float(q)), "--r2", "1",
+                          "--gap", repr(float(h)), "--volume", repr(float(volume)), "--theta", "0", "--gamma", "1",
+                          "--table", str(path)], capture_output=True, text=True, check=True).stdout
+    return json.loads(out)["young_laplace"]
+
+
+def interpolation_errors(path: PathLike, p_cell: int, v_cell: int, w_every: int = 1,
+                         calculator: Optional[Path] = None) -> Tuple[float, dict]:
+    """The worst errors of the kernel's interpolation of table ``path``
+    (theta = 0) against the solver in one (p, ln V) cell, at its centre
+    (halfway between the p and ln V nodes): at the midpoint of every
+    ``w_every``-th w interval (rupture to contact, compared at the same w
+    of the table's rupture gap) and of the first and last u intervals.
+
+    Returns the cell's V/R2^3 and the relative errors (ERROR_KEYS): the
+    rupture gap, force, half-filling angles (the worse of the two), neck;
+    the suction over gamma (1/R_a + 1/Y), 1/R_a = |s/gamma + 1/Y| (the
+    exact meridian's curvature at the neck), and over gamma/Y alone
+    (docs/model.md Sec. 9).
+    """
+    t = read(path)
+    pn, vn, wn, un = t.p.nodes(), t.lnv.nodes(), t.w.nodes(), t.u.nodes()
+    q, volume = 1.0 - (0.5 * (pn[p_cell] + pn[p_cell + 1])) ** 2, math.exp(0.5 * (vn[v_cell] + vn[v_cell + 1]))
+    ws = 0.5 * (wn[:-1] + wn[1:])[::w_every]
+    us = np.array([0.5 * (un[k] + un[k + 1]) for k in (0, len(un) - 2)])
+    hm = t.h_min(volume)
+    h_r, ref_w, ref_u, _ = yl.branch(1.0 / q, volume, 0.0, ws, us, hm, t.kappa)
+    tab_hr = kernel_bridge(path, q, volume, 0.0, calculator)["rupture_gap"]
+    e = dict.fromkeys(ERROR_KEYS, 0.0)
+    e["rupture_gap"] = abs(tab_hr / h_r - 1)
+    gaps = [t.gap_at(tab_hr, float(w), volume) for w in ws] + [yl.overlap_at(hm, float(u)) for u in us]
+    for h, (F, s, a1, a2, neck) in zip(gaps, np.vstack([ref_w, ref_u])):
+        b = kernel_bridge(path, q, volume, h, calculator)
+        if not b["exists"]:
+            raise RuntimeError(f"{path}: no bridge read at q {q:.6g}, V {volume:.6g}, h {h:.6g}, inside the table")
+        e["force"] = max(e["force"], abs(b["force"] / F - 1))
+        e["suction"] = max(e["suction"], abs(b["suction"] - s) / (abs(s + 1.0 / neck) + 1.0 / neck))
+        e["suction_of_1/Y"] = max(e["suction_of_1/Y"], abs(b["suction"] - s) * neck)
+        e["alpha"] = max(e["alpha"], abs(math.radians(b["filling_angle_1"]) / a1 - 1),
+                         abs(math.radians(b["filling_angle_2"]) / a2 - 1))
+        e["neck"] = max(e["neck"], abs(b["neck_radius"] / neck - 1))
+    return volume, e

@@ -17,10 +17,12 @@
  * h_min(V) = -a sqrt(V) / sqrt(1 + (a/b)^2 V).  The theta, p and lnV
  * axes are regular or at listed nodes (a 'nodes' header line: the shipped
  * table's lnV axis is regular with its last two intervals halved, where
- * large bridges change fastest).
+ * large bridges change fastest, and its p axis has a node added at
+ * q = 0.9816, halving the third interval).
  *
- * Interpolation: cubic Lagrange on the four nearest nodes of each axis
- * (the stencil moved inwards at the ends, except at p = 0, where it reaches
+ * Interpolation: cubic Lagrange on the four nearest nodes of each axis,
+ * quintic on the six nearest of the w axis (W_STENCIL; the stencil moved
+ * inwards at the ends, except at p = 0, where it reaches
  * the nodes' mirror images f(-p) = f(p)), of quantities scaled by their
  * small-volume power of V so that they vary slowly along ln V
  * (h_r / V^(1/3) [L93 eq. 24]; suction V^(1/2), alpha V^(-1/4) and
@@ -74,19 +76,22 @@ struct TableAxis {
   }
 };
 
-/** The nodes and weights of one axis' interpolation at x.  With mirror,
- *  the axis' values are even about its first node (the p axis at q = 1):
- *  the stencil there reaches the nodes' images below it, node(-k) = node(k)
- *  at 2 lo - node(k). */
+/** The nodes and weights of one axis' interpolation at x: Lagrange
+ *  polynomials on the m = width nearest nodes (4, cubic, or 6, quintic; at
+ *  most the axis' nodes), the stencil moved inwards at the axis' ends.
+ *  With mirror, the axis' values are even about its first node (the p axis
+ *  at q = 1): the stencil there reaches the nodes' images below it,
+ *  node(-k) = node(k) at 2 lo - node(k). */
 struct Stencil {
+  static constexpr int MAXW = 6;
   int i0 = 0, m = 1;
-  double w[4] = {1.0, 0.0, 0.0, 0.0};
+  double w[MAXW] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   Stencil() = default;
-  Stencil(const TableAxis &a, double x, bool mirror = false) {
+  Stencil(const TableAxis &a, double x, bool mirror = false, int width = 4) {
     if (a.n == 1) return;  // a single node: its value
-    i0 = std::min(std::max(a.cell(x) - 1, mirror ? -1 : 0), a.n - 4);
-    m = 4;  // cubic Lagrange weights on nodes i0 .. i0 + 3
-    if (a.nodes.empty()) {  // regular: in the node spacing, t in [0, 3] inside the axis
+    m = std::min(width, a.n);
+    i0 = std::min(std::max(a.cell(x) - (m / 2 - 1), mirror ? -(m / 2 - 1) : 0), a.n - m);
+    if (m == 4 && a.nodes.empty()) {  // cubic on a regular axis: in the node spacing, t in [0, 3] inside the axis
       const double t = (x - a.lo) / ((a.hi - a.lo) / (a.n - 1)) - i0;
       w[0] = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
       w[1] = t * (t - 2.0) * (t - 3.0) / 2.0;
@@ -94,11 +99,11 @@ struct Stencil {
       w[3] = t * (t - 1.0) * (t - 2.0) / 6.0;
       return;
     }
-    double xs[4];
-    for (int e = 0; e < 4; ++e) xs[e] = i0 + e < 0 ? 2.0 * a.lo - a.node(-(i0 + e)) : a.node(i0 + e);
-    for (int e = 0; e < 4; ++e) {
+    double xs[MAXW];
+    for (int e = 0; e < m; ++e) xs[e] = i0 + e < 0 ? 2.0 * a.lo - a.node(-(i0 + e)) : a.node(i0 + e);
+    for (int e = 0; e < m; ++e) {
       double l = 1.0;
-      for (int f = 0; f < 4; ++f)
+      for (int f = 0; f < m; ++f)
         if (f != e) l *= (x - xs[f]) / (xs[e] - xs[f]);
       w[e] = l;
     }
@@ -107,19 +112,21 @@ struct Stencil {
   int node(int e) const { return std::abs(i0 + e); }
 };
 
-/** The cell of x on axis a over which Stencil(a, x) is one polynomial:
- *  [node k, node k + 1] inside the axis, the first and the last three nodes
- *  at its ends (where the stencil stays clamped); edge: the cell touches an
- *  end of the axis. */
+/** The cell of x on axis a over which Stencil(a, x, false, width) is one
+ *  polynomial: [node k, node k + 1] inside the axis, the first and the last
+ *  m/2 + 1 nodes' span at its ends (where the stencil stays clamped); edge:
+ *  the cell touches an end of the axis. */
 struct AxisCell {
   double lo, hi;
   bool at_lo, at_hi;
 };
-inline AxisCell stencil_cell(const TableAxis &a, double x) {
-  if (a.n < 5) return AxisCell{a.lo, a.hi, true, true};
+inline AxisCell stencil_cell(const TableAxis &a, double x, int width = 4) {
+  const int m = std::min(width, a.n), half = m / 2 - 1;
+  if (a.n <= m) return AxisCell{a.lo, a.hi, true, true};
   const int k = a.cell(x);
-  const int i0 = std::min(std::max(k - 1, 0), a.n - 4);
-  const int klo = i0 == 0 ? 0 : i0 == a.n - 4 ? a.n - 3 : k, khi = i0 == 0 ? 2 : i0 == a.n - 4 ? a.n - 1 : k + 1;
+  const int i0 = std::min(std::max(k - half, 0), a.n - m);
+  const int klo = i0 == 0 ? 0 : i0 == a.n - m ? a.n - m + half : k;
+  const int khi = i0 == 0 ? half + 1 : i0 == a.n - m ? a.n - 1 : k + 1;
   return AxisCell{a.node(klo), a.node(khi), klo == 0, khi == a.n - 1};
 }
 
@@ -147,6 +154,13 @@ struct TableBridge {
 class BridgeTable {
  public:
   enum Field { FORCE, SUCTION, ALPHA1, ALPHA2, NECK, NFIELD };
+  /** Nodes of the w axis' stencil: quintic in w (separated spheres).  Near
+   *  contact a small bridge changes over gaps of about sqrt(V) [W00], and the
+   *  cubic in w erred there by up to 1.1e-4 in force and suction at the
+   *  table's smallest volumes and radius ratios (V/R2^3 1.2e-8, q 0.3; the
+   *  quintic on the same nodes, 8e-6: docs/model.md Sec. 9).  The other axes
+   *  are cubic. */
+  static constexpr int W_STENCIL = 6;
 
   /** Read a table; throws std::runtime_error naming the file and the problem. */
   static BridgeTable read(const std::string &path) {
@@ -290,7 +304,7 @@ class BridgeTable {
       return GapPiece{c.hi * hm, c.lo * hm, true};
     }
     const double e = eps(V, h_r);
-    const AxisCell c = stencil_cell(w_, w_of_gap(h / h_r, e));
+    const AxisCell c = stencil_cell(w_, w_of_gap(h / h_r, e), W_STENCIL);
     return GapPiece{c.at_hi ? 0.0 : h_r * gap_of_w(c.hi, e), c.at_lo ? inf : h_r * gap_of_w(c.lo, e), !c.at_lo};
   }
 
@@ -330,7 +344,7 @@ class BridgeTable {
       b.clamped = true;
     }
     const bool apart = h >= 0.0;
-    const Stencil sw = apart ? Stencil(w_, w_of_gap(h / b.rupture_gap, eps(V, b.rupture_gap))) : Stencil(u_, h / hm);
+    const Stencil sw = apart ? Stencil(w_, w_of_gap(h / b.rupture_gap, eps(V, b.rupture_gap)), false, W_STENCIL) : Stencil(u_, h / hm);
     const int row0 = apart ? 0 : w_.n;
     double f[NFIELD] = {0, 0, 0, 0, 0};
     for (int a = 0; a < sq.m; ++a)

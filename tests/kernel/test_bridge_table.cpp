@@ -1,8 +1,8 @@
 // Unit tests of the exact-bridge table reader and interpolation
 // (src_ext/kernel/unsat_bridge_table.h), on synthetic tables written here:
-// cubic Lagrange interpolation reproduces cubic polynomials exactly (to
-// round-off), so a table filled from one must give it back between the
-// nodes; malformed files stop with a message naming the file.  (The
+// Lagrange interpolation on m nodes reproduces polynomials of degree m - 1
+// exactly (to round-off), so a table filled from cubics (quintics in w)
+// must give them back between the nodes; malformed files stop with a message naming the file.  (The
 // interpolation error on real tables, against the solver, is tested in
 // tests/post/test_bridge_table.py.)
 #include <gtest/gtest.h>
@@ -21,17 +21,18 @@ using namespace unsat;
 namespace {
 
 struct Spec {
-  TableAxis theta{0.0, 0.6, 4}, p{0.0, std::sqrt(0.75), 5}, lnv{std::log(1e-3), std::log(1.0), 6}, w{0.0, 1.0, 5}, u{0.0, 1.0, 4};
+  TableAxis theta{0.0, 0.6, 4}, p{0.0, std::sqrt(0.75), 5}, lnv{std::log(1e-3), std::log(1.0), 6}, w{0.0, 1.0, 7}, u{0.0, 1.0, 4};
   double a = 0.1, b = 0.05, kappa = 0.25;
 };
 
 // h_r(q, V) / V^(1/3) and each scaled field (header comment of the table;
-// for the force, ln F): cubic polynomials in (theta, lnV, w) and linear in
-// q = 1 - p^2 (an even quadratic in p, which the stencil mirrored at p = 0
-// holds too), which the interpolation must reproduce.
+// for the force, ln F): cubic polynomials in (theta, lnV), quintic in w
+// (BridgeTable::W_STENCIL) and linear in q = 1 - p^2 (an even quadratic in
+// p, which the stencil mirrored at p = 0 holds too), which the
+// interpolation must reproduce.
 double hr_scaled(double th, double q, double lv) { return 1.0 + 0.1 * th + 0.05 * q - 0.01 * lv * lv; }
 double field_scaled(int f, double th, double q, double lv, double w) {  // separated: w
-  return 1.0 + f + 0.3 * th * th * th + 0.2 * q - 0.02 * lv * lv * lv + 0.4 * w * w * w - 0.1 * q * w * lv;
+  return 1.0 + f + 0.3 * th * th * th + 0.2 * q - 0.02 * lv * lv * lv + 0.4 * w * w * w + 0.3 * std::pow(w, 5) - 0.2 * w * w * w * w - 0.1 * q * w * lv;
 }
 double field_overlap(int f, double th, double q, double lv, double u) {  // overlapping: u (0 at contact)
   return field_scaled(f, th, q, lv, 1.0) + 0.7 * u - 0.2 * u * u * u + 0.05 * u * q;
@@ -120,6 +121,36 @@ void expect_cubics_between_the_nodes(const Spec &s, const std::string &name, con
       EXPECT_TRUE(c.clamped);
       EXPECT_NEAR(std::log(c.force), field_overlap(0, th, q, lv, 1.0), 1e-11);
     }
+}
+
+// stencil_cell is the span of x over which the stencil keeps its nodes
+// (one polynomial), for cubic and quintic stencils, regular and listed
+// axes: inside it every x has the stencil of x; just outside, another
+// (1e-12 from its ends: at a node itself a regular axis' cell may round
+// either way, where both polynomials give the node's value).
+TEST(BridgeTable, StencilCellIsWhereTheStencilKeepsItsNodes) {
+  TableAxis listed;
+  listed.nodes = {0.0, 0.1, 0.15, 0.3, 0.5, 0.55, 0.7, 0.9, 1.0};
+  listed.n = 9;
+  listed.lo = 0.0;
+  listed.hi = 1.0;
+  for (const TableAxis &a : {TableAxis(0.0, 1.0, 11), listed})
+    for (int width : {4, 6})
+      for (int i = 0; i < 400; ++i) {
+        const double x = (i + 0.5) / 400.0;
+        const AxisCell c = stencil_cell(a, x, width);
+        const int i0 = Stencil(a, x, false, width).i0;
+        ASSERT_TRUE(c.lo <= x && x < c.hi);
+        EXPECT_EQ(c.at_lo, c.lo == a.lo);
+        EXPECT_EQ(c.at_hi, c.hi == a.hi);
+        for (double y : {c.lo + 1e-12, 0.5 * (c.lo + c.hi), c.hi - 1e-12}) EXPECT_EQ(Stencil(a, y, false, width).i0, i0) << x;
+        if (!c.at_lo) {
+          EXPECT_NE(Stencil(a, c.lo - 1e-12, false, width).i0, i0) << x;
+        }
+        if (!c.at_hi) {
+          EXPECT_NE(Stencil(a, c.hi + 1e-12, false, width).i0, i0) << x;
+        }
+      }
 }
 
 TEST(BridgeTable, ReproducesCubicsBetweenTheNodes) { expect_cubics_between_the_nodes(Spec(), "cubic.table", {1.3e-3, 0.02, 0.7}); }

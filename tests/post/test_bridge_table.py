@@ -11,7 +11,6 @@ spheres are compared at the same gap.
 """
 from __future__ import annotations
 
-import json
 import math
 import subprocess
 from pathlib import Path
@@ -98,64 +97,53 @@ def test_extend_keeps_the_old_bridges_and_solves_the_new_volumes():
         bt.extend(old, bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 5))
 
 
-def table_bridge(table: Path, q: float, V: float, h: float) -> dict:
-    """The kernel's interpolated bridge (R2 = 1, gamma = 1)."""
-    out = subprocess.run([str(executable("unsat-bridge")), "--r1", repr(1.0 / float(q)), "--r2", "1", "--gap", repr(float(h)),
-                          "--volume", repr(float(V)), "--theta", "0", "--gamma", "1", "--table", str(table)],
-                         capture_output=True, text=True, check=True).stdout
-    return json.loads(out)["young_laplace"]
+def test_extend_solves_a_new_radius_ratio_as_a_whole_slab():
+    """bridge_table.extend with one more p node (q 0.9, between the old
+    table's 1, 0.95, 0.8 and 0.5): the old slabs are kept as they are (here
+    made-up numbers: extend neither reads nor re-solves them), the new one
+    is solved as make() solves a slab: its first volume is exactly the
+    solver's bridge from the toroidal start (the same solve), and every
+    node is filled."""
+    th, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
+    lnv = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
+    p_old = bt.Axis.listed("p", [math.sqrt(1.0 - q) for q in (1.0, 0.95, 0.8, 0.5)])
+    rng = np.random.default_rng(22)
+    old = bt.BridgeTable(th, p_old, lnv, w, u, 0.1, 0.05, bt.KAPPA, rng.uniform(0.1, 1.0, (1, 4, 4)),
+                         rng.uniform(0.1, 1.0, (1, 4, 4, 8, len(yl.FIELDS))))
+    ext = bt.extend(old, p=bt.with_nodes(p_old, [math.sqrt(0.1)]), progress=None)
+    assert ext.p.n == 5 and ext.p.nodes()[2] == math.sqrt(0.1) and ext.lnv == lnv
+    assert np.array_equal(ext.values[:, [0, 1, 3, 4]], old.values) and np.array_equal(ext.h_r[:, [0, 1, 3, 4]], old.h_r)
+    V = math.exp(lnv.lo)  # the slab's first volume, which make() solves from the toroidal bridge
+    h_r, ref_w, ref_u, _ = yl.branch(1.0 / 0.9, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
+    assert ext.h_r[0, 2, 0] == h_r and np.array_equal(ext.values[0, 2, 0], np.vstack([ref_w, ref_u]))
+    assert np.isfinite(ext.values).all() and np.isfinite(ext.h_r).all()
+    with pytest.raises(ValueError, match=r"must hold every p node of the old table"):
+        bt.extend(old, p=bt.p_axis(0.5, 1.0, 4))
 
 
-# (p, ln V) cells of the shipped table (18 p nodes, q 1 to 0.15; 50 volumes,
+# (p, ln V) cells of the shipped table (19 p nodes, q 1 to 0.15; 52 volumes,
 # 1e-8 to 1.5) the test samples: from the smallest volumes to the largest,
-# next to equal spheres (p cell 0, where the stencil is mirrored) and at the
-# smallest radius ratio (cell 16); in the last volume interval (1.02 to 1.5)
-# the cells of its worst errors over every p cell (docs/model.md Sec. 9)
-CELLS = [(0, 1), (3, 7), (8, 13), (13, 19), (16, 25), (5, 31), (0, 37), (2, 41), (16, 43), (1, 44), (10, 46),
-         (0, 47), (0, 48), (2, 48), (8, 48)]
-# Issue 22's target, 1e-4, holds for every quantity up to V/R2^3 = 1.02 (the
-# suction in the kernel's measure; over 1/Y alone, which for small bridges is
-# about 1/100 of the suction, the error is the suction's relative one times
-# s Y); not in the last volume interval, where large bridges change fastest
-# as their contact lines near the equator.  The bounds: the target, or the
-# worst errors measured on the shipped table (docs/model.md Sec. 9) rounded
-# up, which the test holds it to.
+# next to equal spheres (p cell 0, where the stencil is mirrored), at the
+# smallest radius ratio (cell 17) and beside the added p node (cells 2, 3);
+# the cells of the worst errors of a survey of every p cell in the two
+# smallest volume intervals and the five largest (0.48 to 1.5, nodes added
+# at 0.843 and 1.238; docs/model.md Sec. 9)
+CELLS = [(17, 0), (4, 7), (9, 13), (14, 19), (17, 25), (6, 31), (0, 37), (2, 41), (17, 43), (1, 44), (11, 46),
+         (17, 47), (3, 48), (0, 49), (0, 50), (5, 50)]
+# Issue 22's target, 1e-4, for every quantity over the whole table (the
+# suction in the kernel's measure).  Over 1/Y alone, which for small
+# bridges is about 1/100 of the suction, the error is the suction's
+# relative one times s Y: its bound is the worst measured on the shipped
+# table's survey (docs/model.md Sec. 9) rounded up.
 TARGET = 1e-4
-BOUNDS = {
-    "V <= 1.02": {"rupture_gap": TARGET, "force": TARGET, "suction": TARGET, "suction_of_1/Y": 7e-3,
-                  "alpha": TARGET, "neck": TARGET},
-    "V > 1.02": {"rupture_gap": TARGET, "force": 2e-4, "suction": TARGET, "suction_of_1/Y": TARGET,
-                 "alpha": 2e-4, "neck": 3e-4},
-}
-KEYS = ("rupture_gap", "force", "suction", "suction_of_1/Y", "alpha", "neck")
+BOUNDS = {"rupture_gap": TARGET, "force": TARGET, "suction": TARGET, "suction_of_1/Y": 7e-3, "alpha": TARGET,
+          "neck": TARGET}
+W_EVERY = 3  # the w intervals sampled: every third (docs/model.md Sec. 9's survey: every one)
 
 
 def cell_errors(cell: tuple) -> tuple:
-    """The worst errors of the kernel's interpolation against the solver in
-    one (p, ln V) cell, at its centre: every third w interval's midpoint
-    (rupture to contact) and two u midpoints (overlap)."""
-    ip, iv = cell
-    t = bt.read(DEFAULT)
-    pn, vn, wn, un = t.p.nodes(), t.lnv.nodes(), t.w.nodes(), t.u.nodes()
-    q, V = 1.0 - (0.5 * (pn[ip] + pn[ip + 1])) ** 2, math.exp(0.5 * (vn[iv] + vn[iv + 1]))
-    ws = 0.5 * (wn[:-1] + wn[1:])[::3]
-    us = np.array([0.5 * (un[k] + un[k + 1]) for k in (0, len(un) - 2)])
-    h_min = t.h_min(V)
-    h_r, ref_w, ref_u, _ = yl.branch(1.0 / q, V, 0.0, ws, us, h_min, t.kappa)
-    tab_hr = table_bridge(DEFAULT, q, V, 0.0)["rupture_gap"]
-    e = dict.fromkeys(KEYS, 0.0)
-    e["rupture_gap"] = abs(tab_hr / h_r - 1)
-    gaps = [t.gap_at(tab_hr, float(w), V) for w in ws] + [yl.overlap_at(h_min, float(u)) for u in us]
-    for h, (F, s, a1, a2, neck) in zip(gaps, np.vstack([ref_w, ref_u])):
-        b = table_bridge(DEFAULT, q, V, h)
-        assert b["exists"]
-        e["force"] = max(e["force"], abs(b["force"] / F - 1))
-        e["suction"] = max(e["suction"], abs(b["suction"] - s) / (abs(s + 1.0 / neck) + 1.0 / neck))
-        e["suction_of_1/Y"] = max(e["suction_of_1/Y"], abs(b["suction"] - s) * neck)
-        e["alpha"] = max(e["alpha"], abs(math.radians(b["filling_angle_1"]) / a1 - 1),
-                         abs(math.radians(b["filling_angle_2"]) / a2 - 1))
-        e["neck"] = max(e["neck"], abs(b["neck_radius"] / neck - 1))
-    return V, e
+    """bt.interpolation_errors of the shipped table in one (p, ln V) cell."""
+    return bt.interpolation_errors(DEFAULT, cell[0], cell[1], W_EVERY)
 
 
 def test_default_table_interpolates_the_solver_between_its_nodes():
@@ -167,17 +155,15 @@ def test_default_table_interpolates_the_solver_between_its_nodes():
     alone.  docs/model.md Sec. 9 has the figures."""
     from concurrent.futures import ProcessPoolExecutor
 
-    worst = {region: dict.fromkeys(KEYS, 0.0) for region in BOUNDS}
+    worst = dict.fromkeys(bt.ERROR_KEYS, 0.0)
     with ProcessPoolExecutor(max_workers=2) as pool:
         for V, e in pool.map(cell_errors, CELLS):
-            w_ = worst["V <= 1.02" if V <= 1.02 else "V > 1.02"]
-            for k in KEYS:
-                w_[k] = max(w_[k], e[k])
+            for k in bt.ERROR_KEYS:
+                worst[k] = max(worst[k], e[k])
             print(f"V {V:.3g}: " + ", ".join(f"{k} {v:.2e}" for k, v in e.items()))
     print("worst interpolation errors:", worst)
-    for region, bound in BOUNDS.items():
-        for k, v in worst[region].items():
-            assert v < bound[k], (region, k, v)
+    for k, v in worst.items():
+        assert v < BOUNDS[k], (k, v)
 
 
 def test_uncovered_values_stop_with_the_file_and_value(tmp_path):
