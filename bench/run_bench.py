@@ -20,6 +20,8 @@ bench/cache/):
    1b. the complete model against ``resolve_tol`` (the accuracy of the
    adaptive window of the line between neck solves; 0: the fixed window):
    cost and the share of the bridges on the line;
+   1a. the complete model with toroidal and with exact (``young_laplace``)
+   bridges, the runs alternated, the ratio the median of the pairs' ratios;
    1c. the floor of the physics: the kernel's own work per bridge
    (``build/kernel_floor``, no LIGGGHTS: a bridge on its line, a warm neck
    solve, a bulk-triangle test), and with the settled complete model's
@@ -192,6 +194,18 @@ def repeat(fn, k: int) -> Tuple[List[float], Dict[str, float]]:
     return vals, last
 
 
+def paired(fa, fb, k: int) -> Tuple[List[float], List[float], Dict[str, float]]:
+    """k runs of fa and of fb, alternated (a, b, a, b, ...) so that a drift
+    in the machine's speed falls on both alike; the s/step of each and fb's
+    last result."""
+    va, vb, last = [], [], {}
+    for _ in range(k):
+        va.append(fa()["s_per_step"])
+        last = fb()
+        vb.append(last["s_per_step"])
+    return va, vb, last
+
+
 def git_commit() -> str:
     try:
         return subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
@@ -285,13 +299,13 @@ def main(argv: Optional[List[str]] = None) -> int:
     # neck ratio whose bridges the shipped table holds (V/R2^3 <= 0.1)
     if want("young_laplace"):
         print("1a. complete model (settled, N 0.3): toroidal against young_laplace bridges")
-        tor_vals, _ = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, N=0.3), a.repeat)
-        tor = statistics.median(tor_vals)
+        # the two alternated; the ratio is the median of each pair's (run k of one over run k of the other)
+        tor_vals, yl_vals, last = paired(lambda: cost(a.n, 4, a.np, a.steps, 1000, N=0.3),
+                                         lambda: cost(a.n, 4, a.np, a.steps, 1000, young_laplace=True, N=0.3), a.repeat)
         record("young_laplace", "toroidal bridges, N 0.3 [ms/step]", [1e3 * v for v in tor_vals], {"ratio_to_toroidal": 1.0})
-        yl_vals, last = repeat(lambda: cost(a.n, 4, a.np, a.steps, 1000, young_laplace=True, N=0.3), a.repeat)
         record("young_laplace", "young_laplace bridges, N 0.3 [ms/step]", [1e3 * v for v in yl_vals],
-               {"ratio_to_toroidal": statistics.median(yl_vals) / tor, "ranks": a.np, "atoms": last["atoms"],
-                "bridges": last.get("bridges", float("nan")), "Sr": last.get("Sr", float("nan"))})
+               {"ratio_to_toroidal": statistics.median(y / t for y, t in zip(yl_vals, tor_vals)), "ranks": a.np,
+                "atoms": last["atoms"], "bridges": last.get("bridges", float("nan")), "Sr": last.get("Sr", float("nan"))})
 
     # 1b. the line between solves: cost and share of the bridges on it against
     # resolve_tol (0: the fixed window resolve_gap 5e-5)
