@@ -88,9 +88,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     bt.add_argument("--h-min", type=float, nargs=2, default=None, metavar=("A", "B"),
                     help="the table's smallest gap h_min(V) = -A sqrt(V) / sqrt(1 + (A/B)^2 V) [R2] (default 0.1 0.05)")
     bt.add_argument("--extend", type=Path, default=None, metavar="OLD",
-                    help="take every axis but the volume's, and every bridge, from table OLD; solve only the volume "
-                         "nodes OLD lacks (--volume and --volume-extra must hold OLD's; not with --theta, --q, --w, --u, "
-                         "--h-min, --w-map)")
+                    help="take every axis, and every bridge, from table OLD; solve only the volume nodes (--volume and "
+                         "--volume-extra, which must hold OLD's) and radius-ratio nodes (--q-extra) OLD lacks (not with "
+                         "--theta, --q, --w, --u, --h-min, --w-map)")
     bt.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="processes (default: the cores)")
     a = p.parse_args(argv)
     try:
