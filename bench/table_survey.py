@@ -23,7 +23,7 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 from functools import partial
 from pathlib import Path
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 from unsatpost import bridge_table as bt
 
@@ -43,7 +43,7 @@ def _select(spec: str, n: int, what: str) -> List[int]:
     return cells
 
 
-def main(argv: List[str] = None) -> int:
+def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("table", type=Path)
     ap.add_argument("--cells", nargs="+", required=True, metavar="P V", help="pairs of p and ln V cell selections")
