@@ -457,9 +457,10 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
  *  the gorge force for meniscus water, the boundary method [H74] (mean of
  *  the two contact lines, floored at zero: unsat::bulk_water_force) for
  *  bulk water. */
-inline double bond_force(const BondHistory &b, bool bulk) {
-  return bulk ? bulk_water_force(b.f_boundary()) : b.now.force_gorge;
+inline double bond_force(double f_gorge, double f_boundary, bool bulk) {
+  return bulk ? bulk_water_force(f_boundary) : f_gorge;
 }
+inline double bond_force(const BondHistory &b, bool bulk) { return bond_force(b.now.force_gorge, b.f_boundary(), bulk); }
 
 }  // namespace unsat
 

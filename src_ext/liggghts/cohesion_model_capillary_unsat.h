@@ -379,9 +379,12 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const bool reuse = !graph_stale();
     wet_partner_prev_.swap(wet_partner_);
     wet_partner_.clear();
+    wet_.clear();
+    fix_bonds_->begin_rows();
     size_t old = 0;
     for (int i = 0; i < nlocal; ++i) {
       std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
+      fix_bonds_->start_row(i);
       for (size_t k = 0; k < v.size();) {
         unsat::BondHistory &b = v[k].h;
         const bool was_wet = b.wet() && b.pass != pass_;
@@ -394,7 +397,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           j = partner_index(i, v[k].partner);
         }
         if (b.pass == pass_) {  // made in this pass: not advanced again
-          if (b.wet()) wet_partner_.push_back(j);
+          if (b.wet()) add_wet(i, j, v[k]);
           ++k;
           count_pending(b);
           continue;
@@ -426,11 +429,22 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           if (was_wet) graph_changed_ = true;  // a pending bond that lapsed had no row
           continue;
         }
-        if (b.wet()) wet_partner_.push_back(j);
+        if (b.wet()) add_wet(i, j, v[k]);
         count_pending(b);
         ++k;
       }
     }
+  }
+
+  /* An owned wet bond after its step: its row entry, and what the
+   * classification and the force take from it, in the order of the bonds
+   * (the bond itself stays where it is: a later bond of the same atom may
+   * be erased, which moves only the bonds after it). */
+  void add_wet(int i, int j, unsat::Bond &bd) {
+    const unsat::BondHistory &b = bd.h;
+    wet_partner_.push_back(j);
+    wet_.push_back(WetBond{&bd, i, j, b.alpha_a(), b.alpha_b(), b.now.force_gorge, b.f_boundary()});
+    fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(), b.alpha_b(), b.now.neck, b.volume);
   }
 
   void count_pending(const unsat::BondHistory &b) {
@@ -533,29 +547,28 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     alpha_ref_.assign(R, R + fix_bonds_->rows_size());
   }
 
-  /* Since the graph's refresh: the largest displacement of an atom this rank
-   * holds (local or ghost: every corner of its candidates) [m] and the
-   * largest change of a half-filling angle in the rows [rad] (the owned
-   * bonds' own angles are in the rows too).  Indices of atoms and rows are
-   * those of the refresh until the next one. */
-  void drift_bounds(double &dd, double &da) const {
+  /* Since the graph's refresh, per atom this rank holds (local or ghost:
+   * every corner of its candidates) its displacement [m] (disp_), and per
+   * row entry the larger change of its two half-filling angles [rad]
+   * (angle_drift_; the owned bonds' own angles are the local entries, in
+   * the order of the wet bonds).  Indices of atoms and rows are those of
+   * the refresh until the next one. */
+  void drift_bounds() {
     const int nall = atom->nlocal + atom->nghost;
     double **x = atom->x;
-    double d2 = 0.0;
+    disp_.resize(nall);
     for (int k = 0; k < nall; ++k) {
       const double dx = x[k][0] - x_ref_[3 * k], dy = x[k][1] - x_ref_[3 * k + 1], dz = x[k][2] - x_ref_[3 * k + 2];
-      d2 = std::max(d2, dx * dx + dy * dy + dz * dz);
+      disp_[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
     }
-    dd = std::sqrt(d2);
     const double *R = fix_bonds_->rows();
     const size_t n = fix_bonds_->rows_size();
     if (n != alpha_ref_.size())
       error->one(FLERR, "cohesion model capillary/unsat: internal error, bond rows out of step with the graph");
-    da = 0.0;
-    for (size_t e = 0; e < n; e += FixUnsatBonds::ROW_COUNT) {
-      da = std::max(da, std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_A]));
-      da = std::max(da, std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_B]));
-    }
+    angle_drift_.resize(n / FixUnsatBonds::ROW_COUNT);
+    for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, ++m)
+      angle_drift_[m] = std::max(std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_A]),
+                                 std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_B]));
   }
 
   /* The candidate triangles of every owned wet bond (i, j): the particles c
@@ -607,63 +620,65 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const bool tally = pg && pg->evflag;
     const bool want_tri = state_.collect_triangles;
     const bool classify = state_.params.bulk;
-    if (classify && tri_off_.size() != wet_partner_.size() + 1)
+    if (classify && tri_off_.size() != wet_.size() + 1)
       error->one(FLERR, "cohesion model capillary/unsat: internal error, triangle list out of step with the bonds");
     const double *R = fix_bonds_->rows();
-    double dd = 0.0, da = 0.0;
-    if (classify) drift_bounds(dd, da);
-    size_t w = 0;  // the wet bonds in advance_bonds' order: their partners' images and candidate triangles
-    for (int i = 0; i < nlocal; ++i) {
-      std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
-      for (size_t k = 0; k < v.size(); ++k) {
-        unsat::BondHistory &b = v[k].h;
-        if (!b.wet()) continue;
-        const size_t wb = w++;
-        const int j = wet_partner_[wb];
-        bool bulk = false;
-        if (classify) {
-          // candidates c in tag order: bulk if the water overlaps at all three corners
-          // a candidate keeps its last result while the drift since that
-          // test cannot have crossed its margin (unsat::triangle_holds):
-          // the same result as a test, without the trigonometry
-          for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
-            Triangle &T = tris_[t];
-            if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
-              T.last = unsat::triangle_test(x[i], x[j], x[T.c], b.alpha_a(), R[T.alpha_ic], b.alpha_b(), R[T.alpha_jc],
-                                            R[T.alpha_ci], R[T.alpha_cj]);
-              T.dd0 = dd;
-              T.da0 = da;
-            }
-            if (T.last.bulk) {
-              bulk = true;
-              // each triangle once: from the bond of its two smallest tags
-              if (want_tri && v[k].partner < T.tag_c) {
-                state_.triangles.push_back(tag[i]);
-                state_.triangles.push_back(v[k].partner);
-                state_.triangles.push_back(T.tag_c);
-              }
+    if (classify) drift_bounds();
+    const int rc = FixUnsatBonds::ROW_COUNT;
+    for (size_t wb = 0; wb < wet_.size(); ++wb) {  // the wet bonds in advance_bonds' order
+      const WetBond &W = wet_[wb];
+      const int i = W.i, j = W.j;
+      bool bulk = false;
+      if (classify) {
+        // candidates c in tag order: bulk if the water overlaps at all three
+        // corners.  A candidate keeps its last result while the drift of
+        // its corners since that test cannot have crossed its margin
+        // (unsat::triangle_holds): the same result as a test, without the
+        // trigonometry.  Since the test a corner moved by at most its
+        // displacement since the refresh now plus that at the test, an
+        // angle likewise; the bound takes the largest over the three
+        // corners and over the three bonds' angles.
+        const double dd_ij = std::max(disp_[i], disp_[j]), da_ij = angle_drift_[wb];
+        for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
+          Triangle &T = tris_[t];
+          const double dd = std::max(dd_ij, disp_[T.c]);
+          const double da = std::max({da_ij, angle_drift_[T.alpha_ic / rc], angle_drift_[T.alpha_jc / rc]});
+          if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
+            T.last = unsat::triangle_test(x[i], x[j], x[T.c], W.alpha_a, R[T.alpha_ic], W.alpha_b, R[T.alpha_jc],
+                                          R[T.alpha_ci], R[T.alpha_cj]);
+            T.dd0 = dd;
+            T.da0 = da;
+          }
+          if (T.last.bulk) {
+            bulk = true;
+            // each triangle once: from the bond of its two smallest tags
+            if (want_tri && W.bond->partner < T.tag_c) {
+              state_.triangles.push_back(tag[i]);
+              state_.triangles.push_back(W.bond->partner);
+              state_.triangles.push_back(T.tag_c);
             }
           }
         }
-        const double F = unsat::bond_force(b, bulk);
-        b.type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
-        b.force = F;
-        if (!bulk) b.cluster = 0.0;
-        if (want_tri) {
-          state_.bond_hist.push_back(&b);
-          state_.bond_key.push_back(unsat::bond_key(tag[i], v[k].partner));
-        }
-        double *aj = j < nlocal ? NULL : fix_bonds_->acc(j);
-        // attractive, along the line of centres
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-        const double s = F / std::sqrt(dx * dx + dy * dy + dz * dz);
-        const double fx = -s * dx, fy = -s * dy, fz = -s * dz;  // force on i
-        f[i][0] += fx; f[i][1] += fy; f[i][2] += fz;
-        if (aj) { aj[FixUnsatBonds::ACC_FX] -= fx; aj[FixUnsatBonds::ACC_FY] -= fy; aj[FixUnsatBonds::ACC_FZ] -= fz; }
-        else { f[j][0] -= fx; f[j][1] -= fy; f[j][2] -= fz; }
-        // the whole pair's virial here (newton_pair 1): the bond is computed once
-        if (tally) pg->ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
       }
+      const double F = unsat::bond_force(W.f_gorge, W.f_boundary, bulk);
+      unsat::BondHistory &b = W.bond->h;
+      b.type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
+      b.force = F;
+      if (!bulk) b.cluster = 0.0;
+      if (want_tri) {
+        state_.bond_hist.push_back(&b);
+        state_.bond_key.push_back(unsat::bond_key(tag[i], W.bond->partner));
+      }
+      double *aj = j < nlocal ? NULL : fix_bonds_->acc(j);
+      // attractive, along the line of centres
+      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+      const double s = F / std::sqrt(dx * dx + dy * dy + dz * dz);
+      const double fx = -s * dx, fy = -s * dy, fz = -s * dz;  // force on i
+      f[i][0] += fx; f[i][1] += fy; f[i][2] += fz;
+      if (aj) { aj[FixUnsatBonds::ACC_FX] -= fx; aj[FixUnsatBonds::ACC_FY] -= fy; aj[FixUnsatBonds::ACC_FZ] -= fz; }
+      else { f[j][0] -= fx; f[j][1] -= fy; f[j][2] -= fz; }
+      // the whole pair's virial here (newton_pair 1): the bond is computed once
+      if (tally) pg->ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
     }
   }
 
@@ -952,8 +967,20 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
     int64_t tag_c;
     unsat::TriangleTest last; // its last exact test (unsat::kUntested after the graph's refresh)
-    double dd0, da0;          // the drift bounds (since the refresh) at that test [m], [rad]
+    double dd0, da0;          // its drift bounds (since the refresh) at that test [m], [rad]
   };
+  // An owned wet bond of this pass, in order (advance_bonds): the bond, its
+  // atom and its partner's closest image, and what the classification and
+  // the force read (half-filling angles on owner and partner [rad], gorge
+  // force and boundary-method mean [N])
+  struct WetBond {
+    unsat::Bond *bond;
+    int i, j;
+    double alpha_a, alpha_b, f_gorge, f_boundary;
+  };
+  std::vector<WetBond> wet_;
+  std::vector<double> disp_;         // per atom: displacement since the graph's refresh [m] (drift_bounds)
+  std::vector<double> angle_drift_;  // per row entry: its angles' change since the refresh [rad]
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
   std::vector<double> x_ref_;     // positions of the atoms (local and ghost) at the graph's refresh [m]

@@ -107,34 +107,18 @@ int FixUnsatBonds::maxsize_restart() {
 
 /* ---- rows --------------------------------------------------------------- */
 
-int FixUnsatBonds::forward_rows(int flag) {
-  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+void FixUnsatBonds::begin_rows() {
   if (row_off_.size() < static_cast<size_t>(atom->nmax)) {
     row_off_.resize(atom->nmax);
     row_n_.resize(atom->nmax);
   }
-  size_t n = 0;
-  for (int i = 0; i < nlocal; ++i)
-    for (const unsat::Bond &b : bonds_[i]) n += b.h.wet();
-  row_data_.resize(n * ROW_COUNT);  // the ghosts' rows are appended by unpack_comm
-  double *r = row_data_.data();
+  row_data_.clear();  // the ghosts' rows are appended by unpack_comm
+}
+
+int FixUnsatBonds::forward_rows(int flag) {
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
   int longest[2] = {flag, 0};  // the caller's flag and the longest row, over all ranks
-  for (int i = 0; i < nlocal; ++i) {
-    row_off_[i] = static_cast<int>(r - row_data_.data());
-    int m = 0;
-    for (const unsat::Bond &b : bonds_[i]) {
-      if (!b.h.wet()) continue;
-      r[ROW_PARTNER] = static_cast<double>(b.partner);
-      r[ROW_ALPHA_A] = b.h.alpha_a();
-      r[ROW_ALPHA_B] = b.h.alpha_b();
-      r[ROW_NECK] = b.h.now.neck;
-      r[ROW_VOLUME] = b.h.volume;
-      r += ROW_COUNT;
-      ++m;
-    }
-    row_n_[i] = m;
-    longest[1] = std::max(longest[1], m);
-  }
+  for (int i = 0; i < nlocal; ++i) longest[1] = std::max(longest[1], row_n_[i]);
   for (int i = nlocal; i < nall; ++i) row_n_[i] = 0;
   MPI_Allreduce(MPI_IN_PLACE, longest, 2, MPI_INT, MPI_MAX, world);
   // in chunks of kRowChunk entries per atom: the communication buffers are

@@ -77,11 +77,24 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   void set_max_bonds(int m);
   int max_bonds() const { return max_bonds_; }
 
-  /** Rows: filled for the local atoms from their bonds, then sent to the
+  /** Rows: filled for the local atoms, in order of local index, by the
+   *  caller while it advances their bonds (begin_rows, then for each local
+   *  atom start_row and one add_row per owned wet bond), then sent to the
    *  ghosts (forward_rows), kRowChunk entries per atom per forward
    *  communication.  row(i) points at row_size(i) entries of ROW_COUNT
-   *  doubles.  flag: the caller's flag, returned as its maximum over all
+   *  doubles; the local rows are entries 0, 1, ... in the order they were
+   *  added.  flag: the caller's flag, returned as its maximum over all
    *  ranks (the rows' allreduce carries it). */
+  void begin_rows();
+  void start_row(int i) {
+    row_off_[i] = static_cast<int>(row_data_.size());
+    row_n_[i] = 0;
+  }
+  void add_row(int i, double partner, double alpha_a, double alpha_b, double neck, double volume) {
+    const double e[ROW_COUNT] = {partner, alpha_a, alpha_b, neck, volume};
+    row_data_.insert(row_data_.end(), e, e + ROW_COUNT);
+    ++row_n_[i];
+  }
   int forward_rows(int flag);
   static constexpr int kRowChunk = 16;  // row entries per atom per forward communication
   const double *row(int i) const { return &row_data_[row_off_[i]]; }
