@@ -76,8 +76,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     bt.add_argument("--q-extra", type=float, nargs="+", default=[], metavar="Q",
                     help="more radius-ratio nodes R2/R1 (default: none; the shipped table adds 0.9816, halving the "
                          "third p interval, docs/model.md Sec. 9)")
-    bt.add_argument("--volume", type=float, nargs=3, default=[1e-8, 1.5, 50], metavar=("LO", "HI", "N"),
-                    help="volumes V/R2^3, N nodes even in ln V (default 1e-8 1.5 50)")
+    bt.add_argument("--volume", type=float, nargs=3, default=None, metavar=("LO", "HI", "N"),
+                    help="volumes V/R2^3, N nodes even in ln V (default 1e-8 1.5 50; with --extend: OLD's volume axis)")
     bt.add_argument("--volume-extra", type=float, nargs="+", default=[], metavar="V",
                     help="more volume nodes V/R2^3, between LO and HI (default: none; the shipped table adds 0.843 1.238, "
                          "halving the last two intervals, docs/model.md Sec. 9)")
@@ -189,10 +189,20 @@ def main(argv: Optional[List[str]] = None) -> int:
                     p.error(f"--{name} N must be a whole number >= 1, got {n}")
                 return bt_.Axis(name, lo, hi, int(n))
 
-            vol = a.volume
-            if not 0 < vol[0] < vol[1]:
-                p.error("--volume needs 0 < LO < HI")
-            lnv = axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2])
+            old = None
+            if a.extend is not None:
+                try:
+                    old = bt_.read(a.extend)
+                except ValueError as exc:
+                    p.error(f"--extend {a.extend}: {exc}")
+            if a.volume is None and old is not None:
+                lnv = old.lnv  # the table's own volume axis
+                vol = [math.exp(lnv.lo), math.exp(lnv.hi)]
+            else:
+                vol = a.volume or [1e-8, 1.5, 50]
+                if not 0 < vol[0] < vol[1]:
+                    p.error("--volume needs 0 < LO < HI")
+                lnv = axis("lnV", math.log(vol[0]), math.log(vol[1]), vol[2])
             if a.volume_extra:
                 if not all(vol[0] < x < vol[1] for x in a.volume_extra):
                     p.error(f"--volume-extra: each volume must lie between --volume's LO and HI ({vol[0]:g}, {vol[1]:g})")
@@ -201,13 +211,12 @@ def main(argv: Optional[List[str]] = None) -> int:
                 p.error("--q-extra: each radius ratio R2/R1 must lie in (0, 1]")
             p_extra = [math.sqrt(1.0 - x) for x in a.q_extra]
             said = "made by: unsatpost " + " ".join(argv or sys.argv[1:])
-            if a.extend is not None:
+            if old is not None:
                 fixed = [o for o, v in (("--theta", a.theta), ("--q", a.q), ("--w", a.w), ("--u", a.u), ("--h-min", a.h_min),
                                         ("--w-map", a.w_map)) if v is not None]
                 if fixed:
                     p.error(f"--extend takes the table's own axes: {', '.join(fixed)} cannot be given with it")
                 try:
-                    old = bt_.read(a.extend)
                     table = bt_.extend(old, lnv, bt_.with_nodes(old.p, p_extra), jobs=a.jobs)
                 except ValueError as exc:
                     p.error(f"--extend {a.extend}: {exc}")

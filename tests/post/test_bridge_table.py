@@ -121,6 +121,28 @@ def test_extend_solves_a_new_radius_ratio_as_a_whole_slab():
         bt.extend(old, p=bt.p_axis(0.5, 1.0, 4))
 
 
+def test_extend_cli_keeps_the_old_tables_volume_axis(tmp_path):
+    """`unsatpost bridge-table --extend OLD` without --volume takes OLD's
+    own volume axis (here 1e-4 to 1e-2 in 4 nodes, not the make default
+    1e-8 to 1.5 in 50, which does not hold OLD's nodes): with no new node
+    nothing is solved and the table written is OLD's, node for node and
+    value for value (made-up values, which a solve would change)."""
+    from unsatpost.cli import main
+
+    th, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
+    lnv = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
+    p_old = bt.Axis.listed("p", [math.sqrt(1.0 - q) for q in (1.0, 0.95, 0.8, 0.5)])
+    rng = np.random.default_rng(23)
+    old = bt.BridgeTable(th, p_old, lnv, w, u, 0.1, 0.05, bt.KAPPA, rng.uniform(0.1, 1.0, (1, 4, 4)),
+                         rng.uniform(0.1, 1.0, (1, 4, 4, 8, len(yl.FIELDS))))
+    src = bt.write(old, tmp_path / "old.table")
+    out = tmp_path / "new.table"
+    assert main(["bridge-table", "--out", str(out), "--extend", str(src), "--jobs", "1"]) == 0
+    new = bt.read(out)
+    assert new.lnv == lnv and new.p == p_old
+    assert np.array_equal(new.values, old.values) and np.array_equal(new.h_r, old.h_r)
+
+
 # (p, ln V) cells of the shipped table (19 p nodes, q 1 to 0.15; 52 volumes,
 # 1e-8 to 1.5) the test samples: from the smallest volumes to the largest,
 # next to equal spheres (p cell 0, where the stencil is mirrored), at the
