@@ -240,6 +240,14 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
     return summary
 
 
+# wet bonds one grain may hold in the study (unsatMaxBondsPerParticle): a
+# coarse grain of the gap grading (1.867 mm) among the 0.325 mm fines has
+# more than the decks' default 96 within the formation gap (wetting the
+# shipped 20,000-grain specimen to Sr 10 % stops there; the bench's cycle
+# row runs it with 160)
+STUDY_MAX_BONDS = 200
+
+
 def study_job() -> MainJob:
     """The paper-scale study (``make study``): the paper's grading stand-in
     (gap-graded, inputs/grading/paper_gap.in) in the paper's 10 mm x 20 mm
@@ -256,8 +264,9 @@ def study_job() -> MainJob:
                    exact_saturations=(),
                    saturations=(0.01, 0.05, 0.10, 0.40, 0.70, 0.99), cycles=5, cond=5, ts=0.1, t_rest=0.9,
                    hist=200,
-                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5", "e_step": "0.02"}, "swcc": {"range": "1.3"}},
-                   mr_extra={"range": "1.3", "Nmax": "0.98"})
+                   extra={"specimen": {"mu_vib": "0", "amp": "0.5e-3", "ke_tol": "1e-5", "e_step": "0.02"},
+                          "swcc": {"range": "1.3", "maxbonds": str(STUDY_MAX_BONDS)}},
+                   mr_extra={"range": "1.3", "Nmax": "0.98", "maxbonds": str(STUDY_MAX_BONDS)})
 
 
 def slurm_script(job: MainJob, out: Path, np_ranks: int, job_file: Path, lmp: Optional[Path] = None) -> Path:

@@ -127,6 +127,9 @@ def test_study_compacts_at_three_times():
     assert job.prep_scale == 3.0
     assert math.isclose(float(spec.variables["D"]), 30e-3) and math.isclose(float(spec.variables["H"]), 60e-3)
     assert spec.variables["amp"] == "0.5e-3" and spec.variables["mu_vib"] == "0" and spec.variables["e_step"] == "0.02"
+    # its coarse grains hold more wet bonds than the decks' default 96 (docs/rig.md Sec. 8)
+    for case in job.cases()[1:]:
+        assert int(case.variables["maxbonds"]) >= 160, case.name
 
 
 def test_prep_scale_must_be_positive():
