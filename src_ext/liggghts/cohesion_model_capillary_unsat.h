@@ -377,8 +377,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // graph refresh) and no wet bond was added or removed here since; the
     // few pending bonds look theirs up
     const bool reuse = !graph_stale();
-    wet_partner_prev_.swap(wet_partner_);
-    wet_partner_.clear();
+    wet_prev_.swap(wet_);
     wet_.clear();
     fix_bonds_->begin_rows();
     size_t old = 0;
@@ -390,9 +389,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         const bool was_wet = b.wet() && b.pass != pass_;
         int j;
         if (reuse && was_wet) {
-          if (old >= wet_partner_prev_.size())
+          if (old >= wet_prev_.size())
             error->one(FLERR, "cohesion model capillary/unsat: internal error, wet bonds out of step with the last pass");
-          j = wet_partner_prev_[old++];
+          j = wet_prev_[old++].j;
         } else {
           j = partner_index(i, v[k].partner);
         }
@@ -442,7 +441,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * be erased, which moves only the bonds after it). */
   void add_wet(int i, int j, unsat::Bond &bd) {
     const unsat::BondHistory &b = bd.h;
-    wet_partner_.push_back(j);
     wet_.push_back(WetBond{&bd, i, j, b.alpha_a(), b.alpha_b(), b.now.force_gorge, b.f_boundary()});
     fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(), b.alpha_b(), b.now.neck, b.volume);
   }
@@ -955,8 +953,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   unsat::WaterState state_;
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
-  std::vector<int> wet_partner_;            // per owned wet bond (in order): its partner's closest image this pass
-  std::vector<int> wet_partner_prev_;       // the same for the last pass
   std::vector<unsat::WetEnd> ends_;
   // A candidate bulk triangle of an owned wet bond (i, j): the third
   // particle c (its image closest to i, its tag) and where in the rows the
@@ -979,6 +975,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double alpha_a, alpha_b, f_gorge, f_boundary;
   };
   std::vector<WetBond> wet_;
+  std::vector<WetBond> wet_prev_;    // the same of the last pass: only its partners' images are read (advance_bonds)
   std::vector<double> disp_;         // per atom: displacement since the graph's refresh [m] (drift_bounds)
   std::vector<double> angle_drift_;  // per row entry: its angles' change since the refresh [rad]
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
