@@ -97,6 +97,18 @@ def test_extend_keeps_the_old_bridges_and_solves_the_new_volumes():
         bt.extend(old, bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 5))
 
 
+def _made_up_table(seed: int) -> "bt.BridgeTable":
+    """A table of made-up values (equal spheres to q 0.5 in 4 listed p
+    nodes, V/R2^3 1e-4 to 1e-2 in 4, 4 w and 4 u nodes): what extend keeps
+    without reading or solving it."""
+    th, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
+    lnv = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
+    p_old = bt.Axis.listed("p", [math.sqrt(1.0 - q) for q in (1.0, 0.95, 0.8, 0.5)])
+    rng = np.random.default_rng(seed)
+    return bt.BridgeTable(th, p_old, lnv, w, u, 0.1, 0.05, bt.KAPPA, rng.uniform(0.1, 1.0, (1, 4, 4)),
+                          rng.uniform(0.1, 1.0, (1, 4, 4, 8, len(yl.FIELDS))))
+
+
 def test_extend_solves_a_new_radius_ratio_as_a_whole_slab():
     """bridge_table.extend with one more p node (q 0.9, between the old
     table's 1, 0.95, 0.8 and 0.5): the old slabs are kept as they are (here
@@ -104,12 +116,8 @@ def test_extend_solves_a_new_radius_ratio_as_a_whole_slab():
     is solved as make() solves a slab: its first volume is exactly the
     solver's bridge from the toroidal start (the same solve), and every
     node is filled."""
-    th, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
-    lnv = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
-    p_old = bt.Axis.listed("p", [math.sqrt(1.0 - q) for q in (1.0, 0.95, 0.8, 0.5)])
-    rng = np.random.default_rng(22)
-    old = bt.BridgeTable(th, p_old, lnv, w, u, 0.1, 0.05, bt.KAPPA, rng.uniform(0.1, 1.0, (1, 4, 4)),
-                         rng.uniform(0.1, 1.0, (1, 4, 4, 8, len(yl.FIELDS))))
+    old = _made_up_table(22)
+    w, u, lnv, p_old = old.w, old.u, old.lnv, old.p
     ext = bt.extend(old, p=bt.with_nodes(p_old, [math.sqrt(0.1)]), progress=None)
     assert ext.p.n == 5 and ext.p.nodes()[2] == math.sqrt(0.1) and ext.lnv == lnv
     assert np.array_equal(ext.values[:, [0, 1, 3, 4]], old.values) and np.array_equal(ext.h_r[:, [0, 1, 3, 4]], old.h_r)
@@ -129,12 +137,8 @@ def test_extend_cli_keeps_the_old_tables_volume_axis(tmp_path):
     value for value (made-up values, which a solve would change)."""
     from unsatpost.cli import main
 
-    th, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
-    lnv = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
-    p_old = bt.Axis.listed("p", [math.sqrt(1.0 - q) for q in (1.0, 0.95, 0.8, 0.5)])
-    rng = np.random.default_rng(23)
-    old = bt.BridgeTable(th, p_old, lnv, w, u, 0.1, 0.05, bt.KAPPA, rng.uniform(0.1, 1.0, (1, 4, 4)),
-                         rng.uniform(0.1, 1.0, (1, 4, 4, 8, len(yl.FIELDS))))
+    old = _made_up_table(23)
+    lnv, p_old = old.lnv, old.p
     src = bt.write(old, tmp_path / "old.table")
     out = tmp_path / "new.table"
     assert main(["bridge-table", "--out", str(out), "--extend", str(src), "--jobs", "1"]) == 0
