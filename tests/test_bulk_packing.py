@@ -125,25 +125,39 @@ def test_wetting_to_target_sr(tmp_path, built, target):
 # at step 30 (measured 5.8e-12; stiff contacts amplify the positions'
 # round-off to 2.8e-9 by step 300).
 NEAR = dict(FCC, N=0.45, v0=0.3, nsteps=300, every=300, thermo=30, fdump=30)
+# Shaken harder (v0 1.0), bridges rupture and form between the neighbour
+# builds (measured: 24 refreshes of the graph in 300 steps, 10 of them for
+# the neighbour builds): a refresh for bonds alone keeps the positions'
+# reference and carries each candidate's last test to the new graph
+# (carry_tests; about 6,700 of 11,800 candidates carried per refresh), and
+# the classification must still be the full recomputation's.
+SHAKES = {"near": NEAR, "hard": dict(NEAR, v0=1.0)}
 
 
-@pytest.fixture(scope="module")
-def graph_runs(tmp_path_factory, built):
-    res = {}
+@pytest.fixture(scope="module", params=sorted(SHAKES))
+def graph_runs(request, tmp_path_factory, built):
+    res = {"shake": request.param}
     for name, np_ranks, nevery in (("cached", 1, 0), ("cached2", 2, 0), ("full", 1, 1)):
-        work = tmp_path_factory.mktemp(name)
-        run_lmp(INPUTS / "wet_packing.in", work, np_ranks, dict(out=work, nevery=nevery, **NEAR))
+        work = tmp_path_factory.mktemp(f"{request.param}_{name}")
+        run_lmp(INPUTS / "wet_packing.in", work, np_ranks, dict(out=work, nevery=nevery, **SHAKES[request.param]))
+        log = (work / "log.liggghts").read_text()
         (block,) = read_thermo(work / "log.liggghts")
-        res[name] = (block, by_position(read_forces(work / "forces.dump")))
+        builds = int(re.findall(r"Neighbor list builds = (\d+)", log)[-1])
+        res[name] = (block, by_position(read_forces(work / "forces.dump")), builds)
     return res
 
 
 def test_cached_graph_rebuilt_rarely(graph_runs):
     full, cached = col(graph_runs["full"][0], 27), col(graph_runs["cached"][0], 27)
     assert full[-1] == 301  # the setup pass and every step
-    assert cached[-1] <= 10, cached
     bulk = col(graph_runs["cached"][0], 14)
     assert bulk.max() - bulk.min() > 300  # classifications changed between rebuilds
+    # refreshes: the setup pass, the neighbour builds, and (shaken hard) bond events between them
+    setup_and_lists = 1 + graph_runs["cached"][2]
+    if graph_runs["shake"] == "near":
+        assert cached[-1] <= 10, cached
+    else:
+        assert setup_and_lists + 5 <= cached[-1] <= 50, (cached[-1], setup_and_lists)
 
 
 @pytest.mark.parametrize("k", [1, 2, 3, 4, 13, 14, 15, 16, 17, 18, 19])
