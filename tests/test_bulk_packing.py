@@ -127,10 +127,9 @@ def test_wetting_to_target_sr(tmp_path, built, target):
 NEAR = dict(FCC, N=0.45, v0=0.3, nsteps=300, every=300, thermo=30, fdump=30)
 # Shaken harder (v0 1.0), bridges rupture and form between the neighbour
 # builds (measured: 24 refreshes of the graph in 300 steps, 10 of them for
-# the neighbour builds): a refresh for bonds alone keeps the positions'
-# reference and carries each candidate's last test to the new graph
-# (carry_tests; about 6,700 of 11,800 candidates carried per refresh), and
-# the classification must still be the full recomputation's.
+# the neighbour builds): the graph is refreshed for the bond events alone,
+# with the positions' reference of the last neighbour build, and the
+# classification must still be the full recomputation's.
 SHAKES = {"near": NEAR, "hard": dict(NEAR, v0=1.0)}
 
 

@@ -47,7 +47,6 @@ COHESION_MODEL(COHESION_CAPILLARY_UNSAT,capillary/unsat,21)
 #include <cstring>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "atom.h"
@@ -528,22 +527,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void refresh_graph(int changed) {
     graph_changed_ = false;
     if (!changed) return;
-    const bool moved = fix_bonds_->reneighbors() != graph_reneighbors_;
     graph_reneighbors_ = fix_bonds_->reneighbors();
-    if (!moved) {  // the same atoms at the same indices: keep the candidates' last tests
-      tris_old_.swap(tris_);
-      tri_off_old_.swap(tri_off_);
-      tri_key_old_.swap(tri_key_);
-    }
     build_ends();
     build_triangles();
-    if (moved) take_drift_reference();
-    else carry_tests();
+    take_drift_reference();
     state_.graph_builds += 1.0;
   }
 
-  /* The reference of the drift bounds: positions and rows now, and where
-   * each atom's row is in them. */
+  /* The reference of the drift bounds: positions and row angles now. */
   void take_drift_reference() {
     const int nall = atom->nlocal + atom->nghost;
     double **x = atom->x;
@@ -552,68 +543,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       for (int c = 0; c < 3; ++c) x_ref_[3 * k + c] = x[k][c];
     const double *R = fix_bonds_->rows();
     alpha_ref_.assign(R, R + fix_bonds_->rows_size());
-    ref_off_.resize(nall);
-    ref_n_.resize(nall);
-    for (int k = 0; k < nall; ++k) {
-      ref_off_[k] = fix_bonds_->row_entry(k);
-      ref_n_[k] = fix_bonds_->row_size(k);
-    }
-  }
-
-  /* A refresh for bonds that formed or ruptured, with no atom moved
-   * between ranks or in memory: the positions' reference stands; each row
-   * entry that was there at the reference keeps its reference angles
-   * (matched by atom and partner tag: the rows are in partner-tag order),
-   * a new one takes its angles now; and each candidate of a bond that was
-   * wet before keeps its last test and the drift at it (matched by the
-   * bond's atom and partner tag, then the third particle's tag; its three
-   * bonds' entries all carried).  The drift bounds stay bounds: each is a
-   * distance from the same reference value. */
-  void carry_tests() {
-    const int nall = atom->nlocal + atom->nghost;
-    const int rc = FixUnsatBonds::ROW_COUNT;
-    const double *R = fix_bonds_->rows();
-    std::vector<double> ref(R, R + fix_bonds_->rows_size());
-    std::vector<char> kept(fix_bonds_->rows_size() / rc, 0);  // per new entry: its reference carried
-    for (int x = 0; x < nall; ++x) {
-      const double *o = alpha_ref_.data() + ref_off_[x], *n = R + fix_bonds_->row_entry(x);
-      double *r = ref.data() + fix_bonds_->row_entry(x);
-      for (int p = 0, q = 0; p < ref_n_[x] && q < fix_bonds_->row_size(x);) {
-        const double tp = o[p * rc + FixUnsatBonds::ROW_PARTNER], tq = n[q * rc + FixUnsatBonds::ROW_PARTNER];
-        if (tp < tq) { ++p; continue; }
-        if (tq < tp) { ++q; continue; }
-        r[q * rc + FixUnsatBonds::ROW_ALPHA_A] = o[p * rc + FixUnsatBonds::ROW_ALPHA_A];
-        r[q * rc + FixUnsatBonds::ROW_ALPHA_B] = o[p * rc + FixUnsatBonds::ROW_ALPHA_B];
-        kept[fix_bonds_->row_entry(x) / rc + q] = 1;
-        ++p;
-        ++q;
-      }
-    }
-    alpha_ref_.swap(ref);
-    for (int k = 0; k < nall; ++k) {
-      ref_off_[k] = fix_bonds_->row_entry(k);
-      ref_n_[k] = fix_bonds_->row_size(k);
-    }
-    // the owned wet bonds, old and new, are both in (atom, partner tag) order
-    for (size_t a = 0, b = 0; a + 1 < tri_off_old_.size() && b + 1 < tri_off_.size();) {
-      if (tri_key_old_[a] < tri_key_[b]) { ++a; continue; }
-      if (tri_key_[b] < tri_key_old_[a]) { ++b; continue; }
-      for (int t = tri_off_old_[a], u = tri_off_[b]; t < tri_off_old_[a + 1] && u < tri_off_[b + 1];) {
-        if (tris_old_[t].tag_c < tris_[u].tag_c) { ++t; continue; }
-        if (tris_[u].tag_c < tris_old_[t].tag_c) { ++u; continue; }
-        Triangle &T = tris_[u];
-        // its other two bonds' entries too (its own is, with the bond)
-        if (kept[T.alpha_ic / rc] && kept[T.alpha_jc / rc]) {
-          T.last = tris_old_[t].last;
-          T.dd0 = tris_old_[t].dd0;
-          T.da0 = tris_old_[t].da0;
-        }
-        ++t;
-        ++u;
-      }
-      ++a;
-      ++b;
-    }
   }
 
   /* Since the graph's refresh, per atom this rank holds (local or ghost:
@@ -649,7 +578,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void build_triangles() {
     tri_off_.assign(1, 0);
     tris_.clear();
-    tri_key_.clear();
     if (!state_.params.bulk) return;
     const int nlocal = atom->nlocal;
     for (int i = 0; i < nlocal; ++i) {
@@ -672,7 +600,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             ++q;
           }
           tri_off_.push_back(static_cast<int>(tris_.size()));
-          tri_key_.push_back(std::make_pair(i, v[k].partner));
         }
       }
     }
@@ -1053,11 +980,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   std::vector<double> angle_drift_;  // per row entry: its angles' change since the refresh [rad]
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
-  std::vector<std::pair<int, int64_t>> tri_key_;  // per owned wet bond (in order): its atom and partner tag
-  std::vector<int> tri_off_old_;  // the same of the refresh before (carry_tests)
-  std::vector<Triangle> tris_old_;
-  std::vector<std::pair<int, int64_t>> tri_key_old_;
-  std::vector<int> ref_off_, ref_n_;  // per atom (local and ghost): where its row was in the reference rows
   std::vector<double> x_ref_;     // positions of the atoms (local and ghost) at the graph's refresh [m]
   std::vector<double> alpha_ref_; // the rows' half-filling angles at the graph's refresh [rad]
   bool graph_changed_ = true;    // a wet bond was added or removed here since the last graph refresh
