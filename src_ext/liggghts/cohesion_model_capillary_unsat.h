@@ -441,7 +441,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * be erased, which moves only the bonds after it). */
   void add_wet(int i, int j, unsat::Bond &bd) {
     const unsat::BondHistory &b = bd.h;
-    wet_.push_back(WetBond{&bd, i, j, b.alpha_a(), b.alpha_b(), b.now.force_gorge, b.f_boundary()});
+    wet_.push_back(WetBond{&bd, i, j, b.now.force_gorge, b.f_boundary()});
     fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(), b.alpha_b(), b.now.neck, b.volume);
   }
 
@@ -637,12 +637,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         // angle likewise; the bound takes the largest over the three
         // corners and over the three bonds' angles.
         const double dd_ij = std::max(disp_[i], disp_[j]), da_ij = angle_drift_[wb];
+        const double *own = R + wb * rc;  // the bond's own row entry (the local entries are the wet bonds in order)
         for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
           Triangle &T = tris_[t];
           const double dd = std::max(dd_ij, disp_[T.c]);
           const double da = std::max({da_ij, angle_drift_[T.alpha_ic / rc], angle_drift_[T.alpha_jc / rc]});
           if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
-            T.last = unsat::triangle_test(x[i], x[j], x[T.c], W.alpha_a, R[T.alpha_ic], W.alpha_b, R[T.alpha_jc],
+            T.last = unsat::triangle_test(x[i], x[j], x[T.c], own[FixUnsatBonds::ROW_ALPHA_A], R[T.alpha_ic],
+                                          own[FixUnsatBonds::ROW_ALPHA_B], R[T.alpha_jc],
                                           R[T.alpha_ci], R[T.alpha_cj]);
             T.dd0 = dd;
             T.da0 = da;
@@ -966,13 +968,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double dd0, da0;          // its drift bounds (since the refresh) at that test [m], [rad]
   };
   // An owned wet bond of this pass, in order (advance_bonds): the bond, its
-  // atom and its partner's closest image, and what the classification and
-  // the force read (half-filling angles on owner and partner [rad], gorge
-  // force and boundary-method mean [N])
+  // atom and its partner's closest image, and what the force reads (gorge
+  // force and boundary-method mean [N]; its half-filling angles are its row
+  // entry, the wet bond's index among the local entries)
   struct WetBond {
     unsat::Bond *bond;
     int i, j;
-    double alpha_a, alpha_b, f_gorge, f_boundary;
+    double f_gorge, f_boundary;
   };
   std::vector<WetBond> wet_;
   std::vector<WetBond> wet_prev_;    // the same of the last pass: only its partners' images are read (advance_bonds)
