@@ -60,6 +60,23 @@ def test_same_on_1_2_4_ranks(by_ranks, column):
         np.testing.assert_array_equal(other[column], ref[column], err_msg=f"{column} on {np_ranks} ranks")
 
 
+def test_same_when_atoms_are_sorted_often(by_ranks, tmp_path):
+    """LIGGGHTS sorts the atoms in memory (default every 1000 steps): the
+    bonds' store follows each atom through the permutation (fix unsat/bonds'
+    copy_arrays, remade in local order at the reneighbouring after it).
+    Sorted every 3 steps, the 2-rank run's bridge counts and water totals
+    are those of the run sorted at step 0 only, to the last bit (the same
+    exact sums as across rank counts above)."""
+    deck = tmp_path / "wet_packing_sorted.in"
+    text = (INPUTS / "wet_packing.in").read_text()
+    assert "atom_modify     map array\n" in text
+    deck.write_text(text.replace("atom_modify     map array\n", "atom_modify     map array sort 3 0.0\n"))
+    run_lmp(deck, tmp_path, 2, dict(n=10, nsteps=100, every=100, thermo=100, tfmt="%.17g", out=tmp_path))
+    (block,) = read_thermo(tmp_path / "log.liggghts")
+    for column in ("water[1]", "water[2]", "water[3]", "water[4]", "water[8]", "water[9]"):
+        np.testing.assert_array_equal(block[column], by_ranks[2][column], err_msg=column)
+
+
 def test_dump_local_per_bond(shaken):
     """Per-bond output (fix unsat/water bonds N, dump local f_water[...]):
     the bridges' volumes add up to fix unsat/water's bridge water, each bond

@@ -246,7 +246,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         w[i] = 0.0;
         for (int k = 0; k < unsat::A_COUNT; ++k) aux[i][k] = 0.0;
         aux[i][unsat::A_CCUR_STEP] = aux[i][unsat::A_CPREV_STEP] = -1.0;
-        fix_bonds_->bonds(i).clear();
+        fix_bonds_->clear(i);
         graph_changed_ = true;
       }
       if (aux[i][unsat::A_CCUR_STEP] != static_cast<double>(step)) {
@@ -333,17 +333,17 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   /* A bond into its owner's list, kept sorted by partner tag (so that the
    * order of the force sums does not depend on the neighbour lists). */
   void insert_bond(int a, const unsat::Bond &nb) {
-    std::vector<unsat::Bond> &v = fix_bonds_->bonds(a);
-    if (static_cast<int>(v.size()) >= state_.params.max_bonds) {
+    const FixUnsatBonds::Span v = fix_bonds_->bonds(a);
+    if (v.size() >= state_.params.max_bonds) {
       char msg[256];
       snprintf(msg, sizeof msg,
                "cohesion model capillary/unsat: particle %d has more than %d wet bonds; raise fix property/global "
                "unsatMaxBondsPerParticle", atom->tag[a], state_.params.max_bonds);
       error->one(FLERR, msg);
     }
-    std::vector<unsat::Bond>::iterator it = v.begin();
-    while (it != v.end() && it->partner < nb.partner) ++it;
-    v.insert(it, nb);
+    int k = 0;
+    while (k < v.size() && v[k].partner < nb.partner) ++k;
+    fix_bonds_->insert(a, k, nb);
     // a pending bond has no row and no triangle: the bond graph stands
     if (nb.h.wet()) graph_changed_ = true;
   }
@@ -382,9 +382,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     fix_bonds_->begin_rows();
     size_t old = 0;
     for (int i = 0; i < nlocal; ++i) {
-      std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
+      FixUnsatBonds::Span v = fix_bonds_->bonds(i);
       fix_bonds_->start_row(i);
-      for (size_t k = 0; k < v.size();) {
+      for (int k = 0; k < v.size();) {
         unsat::BondHistory &b = v[k].h;
         const bool was_wet = b.wet() && b.pass != pass_;
         int j;
@@ -424,7 +424,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         if (j < nlocal) w[j] += st.water_b;
         else fix_bonds_->acc(j)[FixUnsatBonds::ACC_WATER] += st.water_b;
         if (b.state == unsat::BOND_NONE) {
-          v.erase(v.begin() + k);
+          fix_bonds_->erase(i, k);
+          --v.n;
           if (was_wet) graph_changed_ = true;  // a pending bond that lapsed had no row
           continue;
         }
@@ -581,8 +582,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (!state_.params.bulk) return;
     const int nlocal = atom->nlocal;
     for (int i = 0; i < nlocal; ++i) {
-      const std::vector<unsat::Bond> &v = fix_bonds_->bonds(i);
-      for (size_t k = 0; k < v.size(); ++k) {
+      const FixUnsatBonds::Span v = fix_bonds_->bonds(i);
+      for (int k = 0; k < v.size(); ++k) {
         if (v[k].h.wet()) {
           const int jm = atom->map(static_cast<int>(v[k].partner));
           const unsat::WetEnd *ei = ends(i), *ej = ends(jm);

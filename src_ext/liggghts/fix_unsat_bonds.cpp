@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 #include "atom.h"
 #include "comm.h"
@@ -40,43 +41,137 @@ void FixUnsatBonds::init() {
 }
 
 double FixUnsatBonds::memory_usage() {
-  double bytes = bonds_.capacity() * sizeof(std::vector<unsat::Bond>);
-  for (size_t i = 0; i < bonds_.size(); ++i) bytes += bonds_[i].capacity() * sizeof(unsat::Bond);
-  bytes += (row_off_.capacity() + row_n_.capacity()) * sizeof(int);
+  double bytes = store_.capacity() * sizeof(unsat::Bond);
+  bytes += (off_.capacity() + n_.capacity() + cap_.capacity() + row_off_.capacity() + row_n_.capacity()) * sizeof(int);
   bytes += (row_data_.capacity() + acc_.capacity()) * sizeof(double);
   return bytes;
 }
 
+/* ---- the store ------------------------------------------------------------ */
+
+// a new slot has no bonds and no block of its own
 void FixUnsatBonds::grow_arrays(int nmax) {
-  if (static_cast<int>(bonds_.size()) < nmax) bonds_.resize(nmax);
+  if (static_cast<int>(off_.size()) < nmax) {
+    off_.resize(nmax, 0);
+    n_.resize(nmax, 0);
+    cap_.resize(nmax, 0);
+  }
 }
 
-void FixUnsatBonds::copy_arrays(int i, int j, int delflag) {
-  if (delflag) bonds_[j].swap(bonds_[i]);  // i is discarded
-  else bonds_[j] = bonds_[i];
+// j takes i's block (LIGGGHTS copies an atom into the slot of one that left,
+// and permutes atoms when it sorts them); j's old block becomes a hole.  Two
+// slots may share a block until the remake at the next reneighbouring, which
+// follows exchange and sorting before any bond is written (Verlet::run), and
+// copies each local atom's block on its own.
+void FixUnsatBonds::copy_arrays(int i, int j, int) {
+  off_[j] = off_[i];
+  n_[j] = n_[i];
+  cap_[j] = cap_[i];
 }
 
-void FixUnsatBonds::set_arrays(int i) { bonds_[i].clear(); }
+void FixUnsatBonds::set_arrays(int i) { n_[i] = cap_[i] = 0; }
+
+// a block of cap bonds at the end of the store; when the store's room is
+// used up it is remade first (dropping its holes, with room again), so that
+// it never grows by reallocation: at most its bonds, their slack and the room
+int FixUnsatBonds::append_block(int cap) {
+  if (store_.size() + cap > store_.capacity()) remake(cap);
+  const size_t off = store_.size();
+  store_.resize(off + cap);
+  return static_cast<int>(off);
+}
+
+void FixUnsatBonds::insert(int i, int k, const unsat::Bond &b) {
+  if (n_[i] == cap_[i]) {  // full: the block moves to the end, twice as large
+    const int cap = std::max(4, 2 * n_[i]);
+    const int off = append_block(cap);  // may move the store: offsets, not pointers
+    std::copy(store_.begin() + off_[i], store_.begin() + off_[i] + n_[i], store_.begin() + off);
+    off_[i] = off;
+    cap_[i] = cap;
+  }
+  unsat::Bond *v = &store_[off_[i]];
+  std::copy_backward(v + k, v + n_[i], v + n_[i] + 1);
+  v[k] = b;
+  ++n_[i];
+}
+
+void FixUnsatBonds::erase(int i, int k) {
+  unsat::Bond *v = &store_[off_[i]];
+  std::copy(v + k + 1, v + n_[i], v + k);
+  --n_[i];
+}
+
+// each local atom's bonds copied into a new store in local order, with
+// kSlack spare bonds per atom that has any, and room for a quarter more
+// (blocks that outgrow their slack, atoms that arrive) besides `extra`
+void FixUnsatBonds::remake(int extra) {
+  const int nlocal = atom->nlocal;
+  size_t total = 0;
+  for (int i = 0; i < nlocal; ++i) total += n_[i] ? n_[i] + kSlack : 0;
+  const size_t room = total + total / 4 + 4096 + extra;
+  if (room > static_cast<size_t>(std::numeric_limits<int>::max()))
+    error->one(FLERR, "fix unsat/bonds: more than 2^31 wet bonds on one rank");
+  std::vector<unsat::Bond> fresh;
+  fresh.reserve(room);
+  fresh.resize(total);
+  int off = 0;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!n_[i]) {
+      off_[i] = cap_[i] = 0;
+      continue;
+    }
+    std::copy(store_.begin() + off_[i], store_.begin() + off_[i] + n_[i], fresh.begin() + off);
+    off_[i] = off;
+    cap_[i] = n_[i] + kSlack;
+    off += cap_[i];
+  }
+  store_.swap(fresh);
+  // the slots above nlocal hold no block now
+  for (size_t i = nlocal; i < off_.size(); ++i) n_[i] = cap_[i] = 0;
+}
+
+void FixUnsatBonds::setup_pre_neighbor() {
+  FixCountingReneighbors::setup_pre_neighbor();
+  remake();
+}
+void FixUnsatBonds::pre_neighbor() {
+  FixCountingReneighbors::pre_neighbor();
+  remake();
+}
+void FixUnsatBonds::min_setup_pre_neighbor() {
+  FixCountingReneighbors::min_setup_pre_neighbor();
+  remake();
+}
+void FixUnsatBonds::min_pre_neighbor() {
+  FixCountingReneighbors::min_pre_neighbor();
+  remake();
+}
 
 int FixUnsatBonds::find(int i, int64_t t) const {
-  const std::vector<unsat::Bond> &b = bonds_[i];
-  for (size_t k = 0; k < b.size(); ++k)
-    if (b[k].partner == t) return static_cast<int>(k);
+  const unsat::Bond *v = store_.data() + off_[i];
+  for (int k = 0; k < n_[i]; ++k)
+    if (v[k].partner == t) return k;
   return -1;
 }
 
 int FixUnsatBonds::pack_exchange(int i, double *buf) {
-  const std::vector<unsat::Bond> &b = bonds_[i];
-  buf[0] = static_cast<double>(b.size());
-  for (size_t k = 0; k < b.size(); ++k) put_bond(b[k], buf + 1 + k * unsat::kBondDoubles);
-  return 1 + static_cast<int>(b.size()) * unsat::kBondDoubles;
+  const unsat::Bond *v = store_.data() + off_[i];
+  buf[0] = static_cast<double>(n_[i]);
+  for (int k = 0; k < n_[i]; ++k) put_bond(v[k], buf + 1 + k * unsat::kBondDoubles);
+  return 1 + n_[i] * unsat::kBondDoubles;
 }
 
+// the arriving atom gets a block of its own at the end of the store
 int FixUnsatBonds::unpack_exchange(int nlocal, double *buf) {
-  std::vector<unsat::Bond> &b = bonds_[nlocal];
-  b.resize(static_cast<size_t>(buf[0]));
-  for (size_t k = 0; k < b.size(); ++k) get_bond(b[k], buf + 1 + k * unsat::kBondDoubles);
-  return 1 + static_cast<int>(b.size()) * unsat::kBondDoubles;
+  const int n = static_cast<int>(buf[0]);
+  n_[nlocal] = cap_[nlocal] = 0;
+  if (n > 0) {
+    off_[nlocal] = append_block(n);
+    n_[nlocal] = cap_[nlocal] = n;
+    unsat::Bond *v = &store_[off_[nlocal]];
+    for (int k = 0; k < n; ++k) get_bond(v[k], buf + 1 + k * unsat::kBondDoubles);
+  }
+  return 1 + n * unsat::kBondDoubles;
 }
 
 // restart: buf[0] is the number of values including itself (LIGGGHTS' rule)
@@ -93,14 +188,14 @@ void FixUnsatBonds::unpack_restart(int nlocal, int nth) {
   unpack_exchange(nlocal, &extra[nlocal][m + 1]);
 }
 
-int FixUnsatBonds::size_restart(int i) { return 2 + static_cast<int>(bonds_[i].size()) * unsat::kBondDoubles; }
+int FixUnsatBonds::size_restart(int i) { return 2 + n_[i] * unsat::kBondDoubles; }
 
 // the largest record over all ranks: LIGGGHTS writes rank 0's value into the
 // file header, and the reader sizes every atom's slot by it
 // (Modify::write_restart calls this on every rank)
 int FixUnsatBonds::maxsize_restart() {
   int n = 0, nall = 0;
-  for (int i = 0; i < atom->nlocal; ++i) n = std::max(n, static_cast<int>(bonds_[i].size()));
+  for (int i = 0; i < atom->nlocal; ++i) n = std::max(n, n_[i]);
   MPI_Allreduce(&n, &nall, 1, MPI_INT, MPI_MAX, world);
   return 2 + nall * unsat::kBondDoubles;
 }

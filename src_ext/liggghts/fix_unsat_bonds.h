@@ -6,7 +6,20 @@
  * the smaller tag, and moves with it: exchange between ranks, sorting,
  * restart files (grow_arrays / copy_arrays / pack_exchange /
  * unpack_exchange / pack_restart / unpack_restart, as LIGGGHTS' own
- * per-atom fixes do).  Bonds therefore outlive the neighbour lists: the
+ * per-atom fixes do).
+ *
+ * Storage: one flat store of bonds, each local atom's bonds one block of it
+ * (offset, count, capacity per atom), remade in local order at every
+ * reneighbouring (pre_neighbor, after exchange and sorting, as LAMMPS remakes
+ * its bond lists then), so that a pass reads the bonds as one stream.  An
+ * atom moved in memory (copy_arrays) takes its block's offset with it; a bond
+ * added to a full block moves the block to the end of the store; the holes
+ * this leaves are dropped at the next remake, or earlier when the room
+ * allotted at a remake is used up (the store never grows by reallocation).
+ * Adding a bond may remake the store: pointers into it and Spans hold until
+ * the next insert().
+ *
+ * Bonds therefore outlive the neighbour lists: the
  * granular pair style keeps its ordinary range, and a stretched bridge is
  * followed through its partner's ghost copy (the ghost cutoff reaches the
  * bond range; cohesion model capillary/unsat sets comm's cutghostuser).
@@ -50,8 +63,13 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
 
   FixUnsatBonds(class LAMMPS *, int, char **);
   ~FixUnsatBonds();
-  // reneighbors(): the bond graph's cache of local indices keys on it
+  // reneighbors(): the bond graph's cache of local indices keys on it;
+  // the store is remade in local order there
   int setmask() { return kReneighborMask; }
+  void setup_pre_neighbor() override;
+  void pre_neighbor() override;
+  void min_setup_pre_neighbor() override;
+  void min_pre_neighbor() override;
   void init();
   double memory_usage();
 
@@ -70,8 +88,23 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   int pack_reverse_comm(int, int, double *);
   void unpack_reverse_comm(int, int *, double *);
 
-  /** The bonds owned by local atom i. */
-  std::vector<unsat::Bond> &bonds(int i) { return bonds_[i]; }
+  /** The bonds owned by local atom i: a view of its block of the store. */
+  struct Span {
+    unsat::Bond *first;
+    int n;
+    unsat::Bond *begin() const { return first; }
+    unsat::Bond *end() const { return first + n; }
+    int size() const { return n; }
+    unsat::Bond &operator[](int k) const { return first[k]; }
+  };
+  Span bonds(int i) { return Span{store_.data() + off_[i], n_[i]}; }
+  int nbonds(int i) const { return n_[i]; }
+  /** Bond b into atom i's block at position k (0 <= k <= nbonds(i)). */
+  void insert(int i, int k, const unsat::Bond &b);
+  /** Atom i's bond k out of its block (the later ones move up one). */
+  void erase(int i, int k);
+  /** All of atom i's bonds out. */
+  void clear(int i) { n_[i] = 0; }
   /** Index of the bond of atom i with partner tag t, or -1. */
   int find(int i, int64_t t) const;
   void set_max_bonds(int m);
@@ -113,7 +146,11 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   void reverse_acc();
 
  private:
-  std::vector<std::vector<unsat::Bond>> bonds_;  // per local atom (nmax slots)
+  void remake(int extra = 0);         // the store in local order, with room for extra bonds more
+  int append_block(int cap);            // a new block of cap bonds at the end of the store: its offset
+  std::vector<unsat::Bond> store_;      // every local atom's block, in local order after remake()
+  std::vector<int> off_, n_, cap_;      // per atom slot (nmax): block offset, bonds, capacity
+  static constexpr int kSlack = 1;      // spare capacity per block at a remake [bonds]
   int max_bonds_ = 32;
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
   int pass_ = 0;                      // chunk of the rows the forward communication carries
