@@ -387,26 +387,41 @@ def main(argv: Optional[List[str]] = None) -> int:
         if a.cycle_specimen.exists():
             print(f"4. time per loading cycle: {a.cycle_specimen}, Sr {a.cycle_sr:g} and dry, ts {a.cycle_ts:g}, "
                   f"{a.np} ranks")
-            plain = specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5)
-            record("cycle", "plain Hertz on the specimen's grains, no rig [ms/step]", [1e3 * plain["s_per_step"]],
-                   {"ranks": a.np, "atoms": plain["atoms"]})
-            walls = specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5, walls=True)
-            record("cycle", "plain Hertz on the specimen's grains held by rigid walls, no rig [ms/step]",
-                   [1e3 * walls["s_per_step"]], {"ranks": a.np, "atoms": walls["atoms"]})
-            per_step = {}
-            for sr in (0.0, a.cycle_sr):
-                c = cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, sr, a.cycle_contact)
-                per_step[sr] = c["s_per_step"]
+            # the four cases run in turn, --repeat times: a ratio is the
+            # median of the ratios within one round (cases run minutes
+            # apart), the figures the medians over the rounds
+            runs: Dict[str, List[Dict[str, float]]] = {"plain": [], "walls": [], "dry": [], "wet": []}
+            for rep in range(a.repeat):
+                runs["plain"].append(specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5))
+                runs["walls"].append(specimen_plain_cost(a.cycle_specimen, a.np, a.steps * 5, walls=True))
+                runs["dry"].append(cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, 0.0, a.cycle_contact))
+                runs["wet"].append(cycle_cost(a.cycle_specimen, a.np, a.cycle_ts, a.cycle_sr, a.cycle_contact))
+                print(f"      round {rep + 1}/{a.repeat}: ms/step " + ", ".join(
+                    f"{k} {1e3 * v[-1]['s_per_step']:.3g}" for k, v in runs.items()), flush=True)
+
+            def ms(case: str) -> List[float]:
+                return [1e3 * r["s_per_step"] for r in runs[case]]
+
+            def ratio(num: str, den: str) -> float:
+                return statistics.median(n["s_per_step"] / d["s_per_step"] for n, d in zip(runs[num], runs[den]))
+
+            record("cycle", "plain Hertz on the specimen's grains, no rig [ms/step]", ms("plain"),
+                   {"ranks": a.np, "atoms": runs["plain"][0]["atoms"]})
+            record("cycle", "plain Hertz on the specimen's grains held by rigid walls, no rig [ms/step]", ms("walls"),
+                   {"ranks": a.np, "atoms": runs["walls"][0]["atoms"]})
+            for case, sr in (("dry", 0.0), ("wet", a.cycle_sr)):
+                c = runs[case][0]
                 label = "dry" if sr == 0 else f"wet (Sr {sr:g})"
                 base = {"ranks": a.np, "atoms": c["atoms"], "steps_per_cycle_at_ts": c["steps_per_cycle"],
                         "time_scale": a.cycle_ts, "Sr": sr, "bytes_per_particle": c["bytes_per_particle"]}
-                extra = dict(base, ratio_to_dry=c["s_per_step"] / per_step[0.0],
-                             ratio_to_plain_specimen=c["s_per_step"] / plain["s_per_step"],
-                             ratio_to_walls_specimen=c["s_per_step"] / walls["s_per_step"])
-                record("cycle", f"{label}: loading cost [ms/step]", [1e3 * c["s_per_step"]], extra)
+                extra = dict(base, ratio_to_dry=ratio(case, "dry"), ratio_to_plain_specimen=ratio(case, "plain"),
+                             ratio_to_walls_specimen=ratio(case, "walls"))
+                record("cycle", f"{label}: loading cost [ms/step]", ms(case), extra)
+                print(f"      {label}: {extra['ratio_to_dry']:.3g}x dry, {extra['ratio_to_walls_specimen']:.3g}x walls "
+                      f"(medians of the rounds' ratios)", flush=True)
                 for ts in (0.1, 1.0):
-                    per = c["s_per_step"] * c["steps_per_cycle"] * ts / a.cycle_ts
-                    record("cycle", f"{label}: one T307 cycle at time scale {ts:g} [h]", [per / 3600.0], base)
+                    per = [v / 1e3 * c["steps_per_cycle"] * ts / a.cycle_ts for v in ms(case)]
+                    record("cycle", f"{label}: one T307 cycle at time scale {ts:g} [h]", [p / 3600.0 for p in per], base)
         else:
             print(f"4. time per loading cycle: skipped ({a.cycle_specimen} missing: 'make specimens' unpacks the "
                   "shipped 20,000-grain specimen)")

@@ -130,23 +130,6 @@ void FixUnsatBonds::remake(int extra) {
   for (size_t i = nlocal; i < off_.size(); ++i) n_[i] = cap_[i] = 0;
 }
 
-void FixUnsatBonds::setup_pre_neighbor() {
-  FixCountingReneighbors::setup_pre_neighbor();
-  remake();
-}
-void FixUnsatBonds::pre_neighbor() {
-  FixCountingReneighbors::pre_neighbor();
-  remake();
-}
-void FixUnsatBonds::min_setup_pre_neighbor() {
-  FixCountingReneighbors::min_setup_pre_neighbor();
-  remake();
-}
-void FixUnsatBonds::min_pre_neighbor() {
-  FixCountingReneighbors::min_pre_neighbor();
-  remake();
-}
-
 int FixUnsatBonds::find(int i, int64_t t) const {
   const unsat::Bond *v = store_.data() + off_[i];
   for (int k = 0; k < n_[i]; ++k)

@@ -64,12 +64,8 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   FixUnsatBonds(class LAMMPS *, int, char **);
   ~FixUnsatBonds();
   // reneighbors(): the bond graph's cache of local indices keys on it;
-  // the store is remade in local order there
+  // the store is remade in local order there (reneighbored)
   int setmask() { return kReneighborMask; }
-  void setup_pre_neighbor() override;
-  void pre_neighbor() override;
-  void min_setup_pre_neighbor() override;
-  void min_pre_neighbor() override;
   void init();
   double memory_usage();
 
@@ -146,6 +142,7 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   void reverse_acc();
 
  private:
+  void reneighbored() override { remake(); }
   void remake(int extra = 0);         // the store in local order, with room for extra bonds more
   int append_block(int cap);            // a new block of cap bonds at the end of the store: its offset
   std::vector<unsat::Bond> store_;      // every local atom's block, in local order after remake()

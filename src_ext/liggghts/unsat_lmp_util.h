@@ -295,13 +295,21 @@ class FixCountingReneighbors : public LAMMPS_NS::Fix {
  public:
   FixCountingReneighbors(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) : LAMMPS_NS::Fix(lmp, narg, arg) {}
   static constexpr int kReneighborMask = LAMMPS_NS::FixConst::PRE_NEIGHBOR | LAMMPS_NS::FixConst::MIN_PRE_NEIGHBOR;
-  void setup_pre_neighbor() override { ++reneighbors_; }
-  void pre_neighbor() override { ++reneighbors_; }
-  void min_setup_pre_neighbor() override { ++reneighbors_; }
-  void min_pre_neighbor() override { ++reneighbors_; }
+  void setup_pre_neighbor() override { count(); }
+  void pre_neighbor() override { count(); }
+  void min_setup_pre_neighbor() override { count(); }
+  void min_pre_neighbor() override { count(); }
   LAMMPS_NS::bigint reneighbors() const { return reneighbors_; }
 
+ protected:
+  /** Called at each reneighbouring, after it is counted. */
+  virtual void reneighbored() {}
+
  private:
+  void count() {
+    ++reneighbors_;
+    reneighbored();
+  }
   LAMMPS_NS::bigint reneighbors_ = 0;
 };
 
