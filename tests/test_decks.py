@@ -55,7 +55,7 @@ def test_specimen_layers_continue(tiny_specimen, tmp_path):
     first run: within 2 % of the target mass, test_specimen_preparation)."""
     first = json.loads((tiny_specimen / "specimen.json").read_text())
     h2 = 1.25 * H
-    proc = run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=1, timeout=900,
+    proc = run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=2, timeout=900,
                    variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": h2, "vib_max": 1,
                               "from_layers": 1, "layers_file": tiny_specimen / "layers.restart", "out": tmp_path})
     assert f"continuing the layers from {tiny_specimen / 'layers.restart'}: {first['particles']} particles" in proc.stdout
