@@ -425,7 +425,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         else fix_bonds_->acc(j)[FixUnsatBonds::ACC_WATER] += st.water_b;
         if (b.state == unsat::BOND_NONE) {
           fix_bonds_->erase(i, k);
-          --v.n;
+          v = fix_bonds_->bonds(i);  // one bond fewer
           if (was_wet) graph_changed_ = true;  // a pending bond that lapsed had no row
           continue;
         }

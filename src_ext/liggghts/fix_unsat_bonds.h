@@ -94,8 +94,7 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
     unsat::Bond &operator[](int k) const { return first[k]; }
   };
   Span bonds(int i) { return Span{store_.data() + off_[i], n_[i]}; }
-  int nbonds(int i) const { return n_[i]; }
-  /** Bond b into atom i's block at position k (0 <= k <= nbonds(i)). */
+  /** Bond b into atom i's block at position k (0 <= k <= bonds(i).size()). */
   void insert(int i, int k, const unsat::Bond &b);
   /** Atom i's bond k out of its block (the later ones move up one). */
   void erase(int i, int k);
