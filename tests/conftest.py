@@ -2,7 +2,9 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -97,19 +99,43 @@ def tiny_job_file(tmp_path_factory) -> Path:
     return f
 
 
+@pytest.fixture(scope="session", autouse=True)
+def _tiny_specimen_started(request, tmp_path_factory, tiny_job_file):
+    """The tiny job's specimen case started in the background when the
+    session begins, if any selected test needs it: the case runs on 1 rank
+    (``Case.ranks``), so the suite's first tests (most of them on one
+    process) share the machine's other core with it instead of waiting for
+    it later.  ``unsatpost case 0`` into its own directory, output in its
+    case.log; yields the process and the directory (None when no test
+    needs them)."""
+    if not any("tiny_specimen" in getattr(item, "fixturenames", ()) for item in request.session.items):
+        yield None
+        return
+    out = tmp_path_factory.mktemp("tiny_job")
+    log = open(out / "case.log", "w")
+    cmd = MAIN_CLI + ["case", "0", "--np", "2", "--out", str(out), "--job", str(tiny_job_file), "--lmp", str(LMP)]
+    p = subprocess.Popen(cmd, cwd=ROOT, env=mpi_env(), stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    try:
+        yield p, out
+    finally:
+        if p.poll() is None:  # the session ended before a test needed it (interrupted, or -x)
+            os.killpg(p.pid, signal.SIGTERM)
+            p.wait(timeout=60)
+        log.close()
+
+
 @pytest.fixture(scope="session")
-def tiny_specimen(tmp_path_factory, built, tiny_job_file) -> Path:
+def tiny_specimen(built, _tiny_specimen_started) -> Path:
     """The tiny job's specimen case -- its first case, the same
     ``unsatpost.pipeline.Case`` that ``unsatpost run`` runs (1 rank,
-    inputs/prepare_specimen.in) -- prepared once for the session: the deck
-    tests (tests/test_decks.py) use it, and the main job's runs start from it
-    as a finished case.  Returns the case directory (specimen.data, .json,
+    inputs/prepare_specimen.in), by ``unsatpost case 0`` -- prepared once
+    for the session (started when the session began): the deck tests
+    (tests/test_decks.py) use it, and the main job's runs start from it as
+    a finished case.  Returns the case directory (specimen.data, .json,
     .restart, loose.restart, compaction.txt, done.json)."""
-    from unsatpost.pipeline import run_cases
-    from unsatpost.run import load_job
-
-    out = tmp_path_factory.mktemp("tiny_job")
-    run_cases(LMP, load_job(tiny_job_file).cases()[:1], out, np_ranks=2)
+    p, out = _tiny_specimen_started
+    rc = p.wait(timeout=1800)
+    assert rc == 0, (out / "case.log").read_text()[-3000:]
     return out / "specimen"
 
 

@@ -49,17 +49,20 @@ def test_specimen_preparation(tiny_specimen):
 def test_specimen_layers_continue(tiny_specimen, tmp_path):
     """An interrupted layered generation continues (from_layers) from the
     restart file written after every settled layer: here the tiny
-    specimen's last one, continued towards a 25 % taller specimen, so the
+    specimen's last one, continued towards a 10 % taller specimen, so the
     continued run settles what the file holds and then inserts more layers
     above it until the solids for the new height are in (same rule as the
-    first run: within 2 % of the target mass, test_specimen_preparation)."""
+    first run: within 2 % of the target mass, test_specimen_preparation).
+    The 10 % more solids are less than one layer holds (a layer's share is
+    about 15 % of the target here), so exactly one layer is added."""
     first = json.loads((tiny_specimen / "specimen.json").read_text())
-    h2 = 1.25 * H
+    h2 = 1.1 * H
     proc = run_lmp(INPUTS / "prepare_specimen.in", tmp_path, np_ranks=2, timeout=900,
                    variables={"grading": INPUTS / "grading" / "scaled.in", "D": D, "H": h2, "vib_max": 1,
                               "from_layers": 1, "layers_file": tiny_specimen / "layers.restart", "out": tmp_path})
     assert f"continuing the layers from {tiny_specimen / 'layers.restart'}: {first['particles']} particles" in proc.stdout
-    assert re.search(r"^layer 2: \d+ particles", proc.stdout, re.M)  # at least one new layer inserted
+    # layer 1: what the file held, re-settled; layer 2: the one new layer, which held the rest
+    assert re.search(r"^layer 2: \d+ particles", proc.stdout, re.M) and not re.search(r"^layer 3: ", proc.stdout, re.M)
     s = json.loads((tmp_path / "specimen.json").read_text())
     target_vs = math.pi * (D / 2) ** 2 * h2 / (1 + 0.36)
     assert s["solid_volume_m3"] == pytest.approx(target_vs, rel=0.02)
