@@ -211,8 +211,43 @@ void FixMembraneFlexible::refresh_balls() {
     }
     balls_.push_back(b);
   }
+  // the links: one entry per link between two local free balls (made by the
+  // end of lower ball index), one per local end otherwise
+  std::vector<int> entry_of(atom->nlocal, -1);
+  for (size_t e = 0; e < balls_.size(); ++e) entry_of[balls_[e].i] = static_cast<int>(e);
+  links_.clear();
+  for (size_t e = 0; e < balls_.size(); ++e) {
+    Ball &b = balls_[e];
+    if (b.clamped) continue;
+    for (int q = 0; q < 6; ++q) {
+      const double Lnom = (q == 0 || q == 3) ? L_ring_ : L_diag_;  // E, W: along the ring; else diagonal
+      const int j = b.nb[q], f = j < atom->nlocal ? entry_of[j] : -1;
+      if (f >= 0 && !balls_[f].clamped) {
+        const Ball &o = balls_[f];
+        int qo = -1;
+        for (int p = 0; p < 6; ++p)
+          if (o.nb[p] == b.i) qo = p;
+        if (qo >= 0 && ((qo == 0 || qo == 3) == (q == 0 || q == 3))) {
+          if (f < static_cast<int>(e)) {  // made by the other end, earlier in this loop
+            b.link[q] = o.link[qo];
+            b.neg[q] = true;
+            continue;
+          }
+          b.link[q] = static_cast<int>(links_.size());
+          b.neg[q] = false;
+          links_.push_back(Link{b.i, j, Lnom});
+          continue;
+        }
+      }
+      b.link[q] = static_cast<int>(links_.size());
+      b.neg[q] = false;
+      links_.push_back(Link{b.i, j, Lnom});
+    }
+  }
+  link_f_.resize(links_.size());
   carried_fn_.assign(balls_.size(), 0.0);
   carried_area_.assign(balls_.size(), 0.0);
+  carried_r2_.assign(balls_.size(), 0.0);
 }
 
 void FixMembraneFlexible::init() {
@@ -365,10 +400,16 @@ void FixMembraneFlexible::post_force(int) {
   refresh_balls();
   on_wall_ = 0;
   const double c = envelope_factor_;  // from this step's post_integrate (or setup)
+  for (size_t l = 0; l < links_.size(); ++l) {
+    const Link &k = links_[l];
+    const Vec3 xa{x[k.a][0], x[k.a][1], x[k.a][2]}, xb{x[k.b][0], x[k.b][1], x[k.b][2]};
+    link_f_[l] = unsat::rig::link_force(xa, xb, k.Lnom * (1.0 + slack_), k_link_, compression_, k.Lnom * stop_ratio_,
+                                        k_stop_);
+  }
   for (size_t e = 0; e < balls_.size(); ++e) {
     const Ball &b = balls_[e];
     const int i = b.i;
-    carried_fn_[e] = carried_area_[e] = 0.0;
+    carried_fn_[e] = carried_area_[e] = carried_r2_[e] = 0.0;
     if (b.clamped) {  // clamped to a platen: no forces of its own
       f[i][0] = f[i][1] = f[i][2] = 0.0;
       continue;
@@ -380,18 +421,19 @@ void FixMembraneFlexible::post_force(int) {
     const Vec3 A = unsat::rig::vertex_area_from_ring(xi, ring);
     // carried confining stress: radial contact force over the radial part of
     // the specimen-side (inner envelope) area
-    const double rx = xi[0] - xc_, ry = xi[1] - yc_, rr = std::sqrt(rx * rx + ry * ry);
-    if (rr > 0.0) {
-      carried_fn_[e] = (f[i][0] * rx + f[i][1] * ry) / rr;
-      carried_area_[e] = c * (A[0] * rx + A[1] * ry) / rr;
-    }
+    // (kept unnormalised: the division by |r| happens only when the output asks)
+    const double rx = xi[0] - xc_, ry = xi[1] - yc_;
+    carried_fn_[e] = f[i][0] * rx + f[i][1] * ry;
+    carried_area_[e] = c * (A[0] * rx + A[1] * ry);
+    carried_r2_[e] = rx * rx + ry * ry;
     const double pc = p_now_ * c;
     double F[3] = {-pc * A[0], -pc * A[1], -pc * A[2]};  // pressure pushes inwards
-    for (int q = 0; q < 6; ++q) {
-      const double Lnom = (q == 0 || q == 3) ? L_ring_ : L_diag_;  // E, W: along the ring; else diagonal
-      const double L0 = Lnom * (1.0 + slack_), Lstop = Lnom * stop_ratio_;
-      const Vec3 fl = unsat::rig::link_force(xi, ring[q], L0, k_link_, compression_, Lstop, k_stop_);
-      for (int d = 0; d < 3; ++d) F[d] += fl[d];
+    for (int q = 0; q < 6; ++q) {  // in q order on every rank: the same sum however the links are shared
+      const Vec3 &fl = link_f_[b.link[q]];
+      if (b.neg[q])
+        for (int d = 0; d < 3; ++d) F[d] -= fl[d];
+      else
+        for (int d = 0; d < 3; ++d) F[d] += fl[d];
     }
     if (end_walls_) {  // an end wall takes the force into it (frictionless: the normal part only)
       const double ftot = f[i][2] + F[2];
@@ -475,8 +517,10 @@ double FixMembraneFlexible::compute_vector(int index) {
       }
     unsat::ExactSum fn, ar;  // exact sums: the same on any number of ranks
     for (size_t e = 0; e < carried_fn_.size(); ++e) {
-      fn.add(carried_fn_[e]);
-      ar.add(carried_area_[e]);
+      const double rr = std::sqrt(carried_r2_[e]);
+      if (!(rr > 0.0)) continue;  // clamped, or on the axis
+      fn.add(carried_fn_[e] / rr);
+      ar.add(carried_area_[e] / rr);
     }
     unsat::sum_exact({&fn, &ar}, world);
     int walls = on_wall_;

@@ -106,6 +106,18 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
     int i, k, ring;
     bool clamped;
     int nb[6];
+    int link[6];  // free balls: the entry of links_ holding the force of link q on this ball (its negative
+    bool neg[6];  //   when neg[q]: the link's other end owns it)
+  };
+  // One elastic link, computed once a step: the force on ball a from ball b
+  // (nominal length Lnom).  A link between two local free balls is one
+  // entry for both ends (the other end takes its exact negative: the link
+  // force is antisymmetric to the last bit), so each such link costs one
+  // square root instead of two; links to ghost or clamped balls are one
+  // entry per local end.
+  struct Link {
+    int a, b;
+    double Lnom;
   };
 
   unsat::rig::MembraneGrid grid_;
@@ -137,10 +149,13 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
   double wall_lo_, wall_hi_;       // this step's limits of the free balls' centres [m]
   int on_wall_;                    // free balls pressed on an end wall this step (rank-local)
   std::vector<Ball> balls_;        // this rank's balls, by local index
+  std::vector<Link> links_;        // the links of balls_ (Ball::link)
+  std::vector<unsat::rig::Vec3> link_f_;  // per entry of links_: this step's force on its end a [N]
   bigint balls_reneighbors_;       // reneighbors() the list was made at
   int balls_nlocal_, balls_nall_;  // atom counts it was made with
-  std::vector<double> carried_fn_, carried_area_;  // per entry of balls_: this step's radial contact force [N]
-                                                   // and radial inner-envelope area [m^2], summed at output
+  std::vector<double> carried_fn_, carried_area_, carried_r2_;  // per entry of balls_, this step's: contact
+      // force [N] and inner-envelope area [m^2] dotted with the ball's radial offset r [m], and |r|^2 [m^2];
+      // divided by |r| and summed at output
   bigint cached_step_;
   bool outputs_told_;              // the output list was printed
   double out_[NOUT];
