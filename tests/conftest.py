@@ -99,6 +99,27 @@ def tiny_job_file(tmp_path_factory) -> Path:
     return f
 
 
+# The bridge-table tests solve on two processes; they run after the rest of
+# tests/post (one process each), so that the tiny specimen case started in
+# the background at the session's start (1 rank) has a core of its own
+# while the first tests run.
+TWO_PROCESS_EARLY = ("tests/post/test_bridge_table.py",)
+
+
+def pytest_collection_modifyitems(session, config, items) -> None:
+    """Move TWO_PROCESS_EARLY's tests behind the other tests of their
+    folder (a stable reorder; the order within each file is kept)."""
+    def late(item) -> bool:
+        return any(item.nodeid.startswith(f) for f in TWO_PROCESS_EARLY)
+
+    post = [k for k, it in enumerate(items) if it.nodeid.startswith("tests/post/")]
+    if not post:
+        return
+    lo, hi = post[0], post[-1] + 1
+    block = items[lo:hi]
+    items[lo:hi] = [it for it in block if not late(it)] + [it for it in block if late(it)]
+
+
 @pytest.fixture(scope="session", autouse=True)
 def _tiny_specimen_started(request, tmp_path_factory, tiny_job_file):
     """The tiny job's specimen case started in the background when the
