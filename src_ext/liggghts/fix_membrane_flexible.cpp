@@ -220,28 +220,21 @@ void FixMembraneFlexible::refresh_balls() {
     Ball &b = balls_[e];
     if (b.clamped) continue;
     for (int q = 0; q < 6; ++q) {
-      const double Lnom = (q == 0 || q == 3) ? L_ring_ : L_diag_;  // E, W: along the ring; else diagonal
       const int j = b.nb[q], f = j < atom->nlocal ? entry_of[j] : -1;
-      if (f >= 0 && !balls_[f].clamped) {
+      if (f >= 0 && f < static_cast<int>(e) && !balls_[f].clamped) {  // the other end came first: its entry
         const Ball &o = balls_[f];
         int qo = -1;
         for (int p = 0; p < 6; ++p)
           if (o.nb[p] == b.i) qo = p;
-        if (qo >= 0 && ((qo == 0 || qo == 3) == (q == 0 || q == 3))) {
-          if (f < static_cast<int>(e)) {  // made by the other end, earlier in this loop
-            b.link[q] = o.link[qo];
-            b.neg[q] = true;
-            continue;
-          }
-          b.link[q] = static_cast<int>(links_.size());
-          b.neg[q] = false;
-          links_.push_back(Link{b.i, j, Lnom});
+        if (qo >= 0 && along_ring(qo) == along_ring(q)) {
+          b.link[q] = o.link[qo];
+          b.neg[q] = true;
           continue;
         }
       }
       b.link[q] = static_cast<int>(links_.size());
       b.neg[q] = false;
-      links_.push_back(Link{b.i, j, Lnom});
+      links_.push_back(Link{b.i, j, along_ring(q) ? L_ring_ : L_diag_});
     }
   }
   link_f_.resize(links_.size());

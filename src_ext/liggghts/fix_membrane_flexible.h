@@ -119,6 +119,8 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
     int a, b;
     double Lnom;
   };
+  // link q of a ball runs along its ring (E, W) or diagonally to the next one
+  static bool along_ring(int q) { return q == 0 || q == 3; }
 
   unsat::rig::MembraneGrid grid_;
   double xc_, yc_, R_, zlo_, zhi_;  // specimen surface and ends [m]
