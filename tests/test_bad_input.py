@@ -123,7 +123,9 @@ CASES += [
 # one keyword appended to the good line: the error names that keyword (or the word given with it)
 APPENDED = {
     "membrane": (MEM, ["attach_top nosuchgroup", "damping 1.5", "bogus 1", "link_stop 0.9", "stop_stiffness -1",
-                       "stop_stiffness 1e12", "end_walls maybe", ("link_slack 0.5 link_stop 1.2", "link_stop")]),
+                       "stop_stiffness 1e12", "end_walls maybe", ("link_slack 0.5 link_stop 1.2", "link_stop"), "contacts maybe",
+                       ("contacts membrane", "specimen GROUP"),
+                       ("specimen all contacts membrane", "membrane's type")]),
     "servo": (SERVO, ["sequence 16", "custom contact 100", "vmax 1000", "t_load 0", "bogus 1", "peak_control maybe",
                       "max_strain 0", "strain_offset x", ("sequence 6 custom contact 1 cyclic 2", "custom")]),
 }

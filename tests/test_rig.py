@@ -127,6 +127,53 @@ def test_membrane_same_on_1_2_and_4_ranks(membrane_runs, np_ranks):
     assert hn[-1, 2] == pytest.approx(h1[-1, 2], rel=5e-3)  # carried stress
 
 
+@pytest.mark.parametrize("law,np_ranks", [("hertz", 1), ("pfc", 1), ("hertz", 2), ("pfc", 4)])
+def test_membrane_contacts_in_the_fix_match_the_pair_style(membrane_runs, tmp_path, law, np_ranks):
+    """fix membrane/flexible contacts membrane (the fix computes the
+    grain-ball contacts, docs/rig.md Sec. 3) against contacts pair (the
+    pair style does), same law, same ranks, 1,000 steps of the isotropic
+    deck (the pressure ramp: balls and grains in motion, so the dashpots
+    count).  The two sum each atom's forces in another order, so they part
+    by round-off only: measured 2026-12-23, every history entry within 2e-12
+    relative at step 1,000 (1e-9 asserted: a contact computed differently,
+    e.g. a missed pair or another damping, moves them by 1e-5 or more)."""
+    rows = {}
+    for contacts in ("pair", "membrane"):
+        wd = tmp_path / contacts
+        run_lmp(DECKS / "membrane_iso.in", wd, np_ranks=np_ranks,
+                variables={"out": wd, "data": membrane_runs["specimen"], "law": law, "contacts": contacts,
+                           "nsteps": 1000})
+        rows[contacts] = history(wd / "history.txt")
+    a, b = rows["pair"], rows["membrane"]
+    assert a.shape == b.shape and a[-1, 0] == 1000
+    assert a[-1, 2] > 0.3 * P_CONF  # the balls carry the ramped pressure through contacts
+    for col in (1, 2, 3, 4, 5, 6, 8):  # net_rel (7) is round-off itself
+        np.testing.assert_allclose(b[:, col], a[:, col], rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("edit,needle", [
+    (("neigh_modify    exclude type 1 4\n", ""), "needs 'neigh_modify exclude type 1 4'"),
+    (("0.5 0 0 0  0 0 0 0  0 0 0 0  0 0 0 0", "0.5 0 0 0.3  0 0 0 0  0 0 0 0  0.3 0 0 0"),
+     "coefficientFriction of types 1 4 expects 0"),
+    (("1.2 0 0 0  0 0 0 0  0 0 0 0  0 0 0 0", "1.2 0 0 1.2  0 0 0 0  0 0 0 0  1.2 0 0 0"),
+     "stiffnessRatio of types 1 4 expects 0"),
+])
+def test_membrane_contacts_bad_deck(membrane_runs, tmp_path, edit, needle):
+    """contacts membrane on a deck the fix cannot serve stops at init with an
+    ERROR saying what is expected: the grain-membrane pairs still in the
+    pair style's lists (they would be counted twice), a shear force the fix
+    would drop (friction, with hooke/pfc a shear stiffness)."""
+    text = (DECKS / "membrane_iso.in").read_text()
+    assert edit[0] in text
+    deck = tmp_path / "in.bad"
+    deck.write_text(text.replace(edit[0], edit[1]))
+    proc = run_lmp(deck, tmp_path, np_ranks=0, check=False, timeout=120,
+                   variables={"out": tmp_path, "data": membrane_runs["specimen"], "contacts": "membrane",
+                              "law": "pfc" if "stiffnessRatio" in needle else "hertz", "nsteps": 10})
+    errors = [l for l in proc.stdout.splitlines() if l.startswith("ERROR")]
+    assert proc.returncode != 0 and errors and needle in errors[0], proc.stdout[-2000:]
+
+
 @pytest.fixture(scope="module")
 def shortened_runs(tmp_path_factory, membrane_runs):
     """The isotropic test's specimen with the servo holding a deviator

@@ -80,6 +80,12 @@ inline double shear_stiffness(double kn, double kratio) { return kratio > 0.0 ? 
 /** Dashpot coefficient c = 2 beta sqrt(m_c k) [PFC-L] [N s/m]. */
 inline double dashpot(double beta, double m_c, double k) { return 2.0 * beta * std::sqrt(m_c * k); }
 
+/** The normal contact force [PFC-L] [N], LIGGGHTS' sign convention (vn < 0
+ *  while the surfaces approach): Fn = kn overlap - c_n vn; kn [N/m], c_n
+ *  [N s/m], overlap [m], vn [m/s].  No limit: attractive while the surfaces
+ *  separate fast (model hooke/pfc's limitForce off, its default). */
+inline double normal_force(double kn, double gamman, double deltan, double vn) { return kn * deltan - gamman * vn; }
+
 /** Largest contact frequency sqrt(kn / m_c) [1/s] among balls of radius
  *  >= r_min and density rho: two balls of radius r_min (header). */
 inline double max_frequency(double modulus, double r_min, double rho) {

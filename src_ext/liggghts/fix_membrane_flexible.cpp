@@ -15,10 +15,17 @@
 #include "error.h"
 #include "group.h"
 #include "input.h"
+#include "force.h"
+#include "global_properties.h"
 #include "modify.h"
+#include "neighbor.h"
+#include "pair_gran.h"
+#include "property_registry.h"
 #include "update.h"
 #include "variable.h"
 
+#include "unsat_contact_hertz.h"
+#include "unsat_linear_tables.h"
 #include "unsat_lmp_util.h"
 
 using namespace LAMMPS_NS;
@@ -27,13 +34,27 @@ using unsat::rig::Vec3;
 
 namespace {
 const char *kStyle = "fix membrane/flexible";
+
+// Neighbor keeps its type exclusions protected: a pointer to member formed
+// in a derived class's scope reads them from any Neighbor (no object of the
+// derived type is ever made).
+struct NeighborExclusions : Neighbor {
+  static bool excluded(const Neighbor *n, int t1, int t2) {
+    const int count = n->*(&NeighborExclusions::nex_type);
+    const int *e1 = n->*(&NeighborExclusions::ex1_type), *e2 = n->*(&NeighborExclusions::ex2_type);
+    for (int k = 0; k < count; ++k)
+      if ((e1[k] == t1 && e2[k] == t2) || (e1[k] == t2 && e2[k] == t1)) return true;
+    return false;
+  }
+};
 }
 
 FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     : FixCountingReneighbors(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(kStyle, "pressure"),
       k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
-      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), balls_reneighbors_(-1), balls_nlocal_(-1), balls_nall_(-1),
+      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), own_contacts_(false), hertz_(false), yeff_(NULL), betaeff_(NULL), cand_reneighbors_(-1), cand_nlocal_(-1),
+      cand_nall_(-1), balls_reneighbors_(-1), balls_nlocal_(-1), balls_nall_(-1),
       cached_step_(-1), outputs_told_(false) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
@@ -65,6 +86,14 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
       yesno("end_walls", end_walls_),
       unsat::kw::group("attach_bottom", attach_bot_, group),
       unsat::kw::group("attach_top", attach_top_, group),
+      {"contacts",
+       [this](const unsat::Args &a, int i) {
+         const char *e = "pair (the pair style computes the grain-membrane contacts) or membrane (this fix does)";
+         const std::string w = a.word(i, 0, e);
+         if (w != "pair" && w != "membrane") a.fail(std::string("keyword 'contacts' expects ") + e + ", got '" + w + "'");
+         own_contacts_ = w == "membrane";
+         return 2;
+       }},
   });
   k_stop_set_ = given.has("stop_stiffness");
   if (!given.has("cylinder")) a.fail("keyword 'cylinder xc yc R zlo zhi' is required");
@@ -74,13 +103,16 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
   if (!(d_ > 0.0) && specimen_.empty())
     a.fail("give 'ball_diameter' or 'specimen GROUP' (the default diameter is the specimen's smallest)");
   if (!atom->radius_flag || !atom->rmass_flag) a.fail("needs atom_style granular (radius and mass per atom)");
+  if (own_contacts_ && specimen_.empty())
+    a.fail("keyword 'contacts membrane' needs 'specimen GROUP' (the grains the balls touch)");
   if (!(stop_ratio_ > 1.0 + slack_)) a.fail("keyword 'link_stop' expects a stop ratio above 1 + link_slack");
 
   unsat::declare_global_vector(this, NOUT, true);
 }
 
 int FixMembraneFlexible::setmask() {
-  return INITIAL_INTEGRATE | POST_INTEGRATE | kReneighborMask | POST_FORCE | FINAL_INTEGRATE;
+  return INITIAL_INTEGRATE | POST_INTEGRATE | kReneighborMask | (own_contacts_ ? PRE_FORCE : 0) | POST_FORCE |
+         FINAL_INTEGRATE;
 }
 
 /* After a restart the balls exist (restart() has run): build only once. */
@@ -243,12 +275,208 @@ void FixMembraneFlexible::refresh_balls() {
   carried_r2_.assign(balls_.size(), 0.0);
 }
 
+/* contacts membrane: the pair style's law, read from the same tables, and
+ * what the deck must hold for this fix to be the only one computing the
+ * grain-ball contacts, each checked: the pairs excluded from the pair
+ * style's lists, no shear force (friction 0; with hooke/pfc no shear
+ * stiffness), no cohesion or rolling model the fix would leave out. */
+void FixMembraneFlexible::init_contacts() {
+  PairGran *pg = dynamic_cast<PairGran *>(force->pair);
+  if (!pg) error->all(FLERR, (std::string(kStyle) + ": keyword 'contacts membrane' needs pair_style gran").c_str());
+  hertz_ = pg->contact_match("normal", "hertz");
+  if (!hertz_ && !pg->contact_match("normal", "hooke/pfc"))
+    error->all(FLERR, (std::string(kStyle) + ": keyword 'contacts membrane' supports the pair style's model hertz or "
+                       "hooke/pfc (else use contacts pair)").c_str());
+  if (!pg->contact_match("surface", "default") || !pg->contact_match("rolling_friction", "off") ||
+      !(pg->contact_match("cohesion", "off") || pg->contact_match("cohesion", "capillary/unsat")))
+    error->all(FLERR, (std::string(kStyle) + ": keyword 'contacts membrane' computes normal contacts only: it needs "
+                       "the pair style's surface default, rolling_friction off and cohesion off or capillary/unsat "
+                       "(else use contacts pair)").c_str());
+  const int ig = group->find(specimen_.c_str());
+  if (ig < 0) error->all(FLERR, (std::string(kStyle) + ": the specimen group no longer exists").c_str());
+  const int bit = group->bitmask[ig];
+  const int n = atom->ntypes;
+  std::vector<int> present(n + 1, 0);
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & bit) present[atom->type[i]] = 1;
+  MPI_Allreduce(MPI_IN_PLACE, present.data(), n + 1, MPI_INT, MPI_MAX, world);
+  FixPropertyGlobal *mu = static_cast<FixPropertyGlobal *>(
+      modify->find_fix_property("coefficientFriction", "property/global", "peratomtypepair", n, n, kStyle, false));
+  FixPropertyGlobal *wet = static_cast<FixPropertyGlobal *>(
+      modify->find_fix_property("unsatWettable", "property/global", "peratomtype", n, 0, kStyle, false));
+  if (!hertz_) linear_ = unsat::read_linear_tables(atom, modify, error, kStyle);
+  char m[400];
+  for (int t = 1; t <= n; ++t) {
+    if (!present[t]) continue;
+    if (t == type_)
+      error->all(FLERR, (std::string(kStyle) + ": keyword 'contacts membrane': the specimen group holds atoms of the "
+                         "membrane's type").c_str());
+    if (!NeighborExclusions::excluded(neighbor, t, type_)) {
+      snprintf(m, sizeof m, "%s: keyword 'contacts membrane' needs 'neigh_modify exclude type %d %d' (the fix computes "
+               "those contacts; the pair style would count them twice)", kStyle, t, type_);
+      error->all(FLERR, m);
+    }
+    if (mu && mu->compute_array(t - 1, type_ - 1) != 0.0) {
+      snprintf(m, sizeof m, "%s: keyword 'contacts membrane' computes normal forces only: coefficientFriction of types "
+               "%d %d expects 0 (the paper's Table 1), got %g", kStyle, t, type_, mu->compute_array(t - 1, type_ - 1));
+      error->all(FLERR, m);
+    }
+    if (!hertz_ && linear_[t * (n + 1) + type_].kratio != 0.0) {
+      snprintf(m, sizeof m, "%s: keyword 'contacts membrane' computes normal forces only: stiffnessRatio of types %d %d "
+               "expects 0 (no shear stiffness, the paper's Table 1), got %g", kStyle, t, type_,
+               linear_[t * (n + 1) + type_].kratio);
+      error->all(FLERR, m);
+    }
+  }
+  if (pg->contact_match("cohesion", "capillary/unsat") && wet && wet->compute_vector(type_ - 1) != 0.0) {
+    snprintf(m, sizeof m, "%s: keyword 'contacts membrane' carries no water: unsatWettable of the membrane's type %d "
+             "expects 0", kStyle, type_);
+    error->all(FLERR, m);
+  }
+  if (hertz_) {  // LIGGGHTS' own mixing of youngsModulus, poissonsRatio, coefficientRestitution (model hertz's)
+    force->registry.registerProperty("Yeff", &MODEL_PARAMS::createYeff);
+    force->registry.registerProperty("betaeff", &MODEL_PARAMS::createBetaEff);
+    force->registry.connect("Yeff", yeff_, kStyle);
+    force->registry.connect("betaeff", betaeff_, kStyle);
+  }
+  cand_reneighbors_ = -1;  // the list is remade at the next step
+}
+
+/* contacts membrane: every grain-ball pair this rank computes -- grain or
+ * ball local, the other local or a ghost -- within the pair style's own
+ * criterion, centre distance below the radii's sum plus the skin, from the
+ * positions at the reneighbouring (the lists LIGGGHTS builds then hold
+ * every pair that can touch before the next one).  The balls are binned by
+ * position in cells no smaller than the largest reach, and each grain
+ * looks at the 27 cells around it, in local order: a grain's contacts
+ * are summed in the same order on any number of ranks where its
+ * neighbourhood is the same. */
+void FixMembraneFlexible::refresh_contacts() {
+  const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+  if (reneighbors() == cand_reneighbors_ && nlocal == cand_nlocal_ && nall == cand_nall_) return;
+  cand_reneighbors_ = reneighbors();
+  cand_nlocal_ = nlocal;
+  cand_nall_ = nall;
+  cand_.clear();
+  double **x = atom->x;
+  const double *rad = atom->radius;
+  const int *mask = atom->mask;
+  const int sbit = group->bitmask[group->find(specimen_.c_str())];
+  const double skin = neighbor->skin;
+  // the balls (local and ghost): their box, and the largest grain near them
+  std::vector<int> balls;
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, rb = 0.0, rg = 0.0;
+  for (int i = 0; i < nall; ++i) {
+    if (ball_index(i) >= 0) {
+      balls.push_back(i);
+      rb = std::max(rb, rad[i]);
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], x[i][c]);
+        hi[c] = std::max(hi[c], x[i][c]);
+      }
+    } else if (mask[i] & sbit) {
+      rg = std::max(rg, rad[i]);
+    }
+  }
+  if (balls.empty()) return;
+  const double reach = rb + rg + skin;  // no pair farther apart than this can touch before the next list
+  int nb[3];
+  for (int c = 0; c < 3; ++c) nb[c] = std::max(1, std::min(1000, static_cast<int>((hi[c] - lo[c]) / reach) + 1));
+  const double cell[3] = {reach, reach, reach};
+  auto bin_of = [&](const double *p, int c) {
+    return static_cast<int>(std::floor((p[c] - lo[c]) / cell[c]));
+  };
+  bin_head_.assign(static_cast<size_t>(nb[0]) * nb[1] * nb[2], -1);
+  bin_next_.assign(nall, -1);
+  for (int k = static_cast<int>(balls.size()) - 1; k >= 0; --k) {  // each cell's balls in local order
+    const int i = balls[k];
+    int ic[3];
+    for (int c = 0; c < 3; ++c) ic[c] = std::min(nb[c] - 1, std::max(0, bin_of(x[i], c)));
+    const size_t cb = (static_cast<size_t>(ic[2]) * nb[1] + ic[1]) * nb[0] + ic[0];
+    bin_next_[i] = bin_head_[cb];
+    bin_head_[cb] = i;
+  }
+  for (int g = 0; g < nall; ++g) {
+    if (!(mask[g] & sbit) || ball_index(g) >= 0) continue;
+    int ic[3];
+    bool outside = false;
+    for (int c = 0; c < 3; ++c) {
+      ic[c] = bin_of(x[g], c);
+      if (ic[c] < -1 || ic[c] > nb[c]) outside = true;  // no ball's cell is next to it
+    }
+    if (outside) continue;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int cx = ic[0] + dx, cy = ic[1] + dy, cz = ic[2] + dz;
+          if (cx < 0 || cy < 0 || cz < 0 || cx >= nb[0] || cy >= nb[1] || cz >= nb[2]) continue;
+          for (int b = bin_head_[(static_cast<size_t>(cz) * nb[1] + cy) * nb[0] + cx]; b >= 0; b = bin_next_[b]) {
+            if (g >= nlocal && b >= nlocal) continue;  // both ghosts: their owners compute it
+            const double ddx = x[g][0] - x[b][0], ddy = x[g][1] - x[b][1], ddz = x[g][2] - x[b][2];
+            const double cut = rad[g] + rad[b] + skin;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) cand_.push_back(candidate(g, b));
+          }
+        }
+  }
+}
+
+/* A candidate pair and the parts of its law that its radii, masses and
+ * types fix (computed as the pair style computes them per step). */
+FixMembraneFlexible::Candidate FixMembraneFlexible::candidate(int g, int b) const {
+  const double *rad = atom->radius, *rmass = atom->rmass;
+  const int tg = atom->type[g], tb = atom->type[b];
+  Candidate c{g, b, rad[g] + rad[b], {0.0, 0.0, 0.0, 0.0}};
+  const double meff = rmass[g] * rmass[b] / (rmass[g] + rmass[b]);
+  if (hertz_) {
+    c.law[0] = yeff_[tg][tb];
+    c.law[1] = betaeff_[tg][tb];
+    c.law[2] = rad[g] * rad[b] / c.radsum;
+    c.law[3] = meff;
+  } else {
+    const unsat::contact::LinearPair &p = linear_[tg * (atom->ntypes + 1) + tb];
+    c.law[0] = unsat::contact::normal_stiffness(p.modulus, rad[g], rad[b]);
+    c.law[1] = unsat::contact::dashpot(p.damping, meff, c.law[0]);
+  }
+  return c;
+}
+
+void FixMembraneFlexible::setup_pre_force(int vflag) { pre_force(vflag); }
+
+/* contacts membrane: the normal force of each grain-ball contact, with the
+ * pair style's law (model hertz: unsat_contact_hertz.h, LIGGGHTS' Y* and
+ * beta; model hooke/pfc: unsat_contact_linear.h, the same tables), added
+ * to the local atoms of the pair before the pair style adds its own (the
+ * membrane's post_force then reads the balls' contact forces). */
+void FixMembraneFlexible::pre_force(int) {
+  if (!own_contacts_) return;
+  refresh_contacts();
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const int nlocal = atom->nlocal;
+  for (const Candidate &c : cand_) {
+    const int g = c.g, b = c.b;
+    const double dx = x[g][0] - x[b][0], dy = x[g][1] - x[b][1], dz = x[g][2] - x[b][2];
+    const double rsq = dx * dx + dy * dy + dz * dz;
+    if (rsq >= c.radsum * c.radsum) continue;
+    // the pair style's contact geometry (en from the ball to the grain)
+    const double r = std::sqrt(rsq), rinv = 1.0 / r;
+    const double enx = dx * rinv, eny = dy * rinv, enz = dz * rinv;
+    const double deltan = c.radsum - r;
+    const double vn = (v[g][0] - v[b][0]) * enx + (v[g][1] - v[b][1]) * eny + (v[g][2] - v[b][2]) * enz;
+    const double Fn = hertz_ ? unsat::contact::hertz_normal_force(c.law[0], c.law[1], c.law[2], c.law[3], deltan, vn)
+                             : unsat::contact::normal_force(c.law[0], c.law[1], deltan, vn);
+    const double fx = Fn * enx, fy = Fn * eny, fz = Fn * enz;  // on the grain
+    if (g < nlocal) { f[g][0] += fx; f[g][1] += fy; f[g][2] += fz; }
+    if (b < nlocal) { f[b][0] -= fx; f[b][1] -= fy; f[b][2] -= fz; }
+  }
+}
+
 void FixMembraneFlexible::init() {
   if (comm->me == 0 && !outputs_told_) unsat::tell(screen, logfile, unsat::outputs_line("membrane/flexible", id, kOutputs, NOUT).c_str());
   outputs_told_ = true;
   dtv_ = update->dt;
   dtf_ = 0.5 * update->dt;
   pressure_.bind(error, input->variable);
+  if (own_contacts_) init_contacts();
   ig_bot_ = attach_bot_.empty() ? -1 : group->find(attach_bot_.c_str());
   ig_top_ = attach_top_.empty() ? -1 : group->find(attach_top_.c_str());
   if ((!attach_bot_.empty() && ig_bot_ < 0) || (!attach_top_.empty() && ig_top_ < 0))

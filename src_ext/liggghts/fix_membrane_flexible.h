@@ -7,7 +7,7 @@
  *        [ball_diameter d] [specimen GROUP] [density rho] [damping alpha]
  *        [link_compression yes|no] [link_slack s] [link_stop r] [stop_stiffness k_stop]
  *        [envelope yes|no] [end_walls yes|no]
- *        [attach_bottom GROUP] [attach_top GROUP]
+ *        [attach_bottom GROUP] [attach_top GROUP] [contacts pair|membrane]
  *
  * Creates (once; kept in restart files) nz rings of nt balls of type T and
  * diameter d [m] with centres on the cylinder of radius R + d/2 about
@@ -28,6 +28,20 @@
  * attach_top; fixed if none).  End walls (end_walls yes, the default): the
  * free balls' centres stay at least d/2 inside the end rings' planes (the
  * platens' faces as frictionless rigid planes; docs/rig.md Sec. 3, end walls).
+ * Contacts between the specimen group's grains and the balls (contacts):
+ *   pair (default): the pair style computes them, like any other contact;
+ *   membrane: this fix computes them, normal force only (the paper's Table 1
+ *     gives the membrane-specimen contact no shear stiffness and no
+ *     friction), with the pair style's own law (model hertz or hooke/pfc,
+ *     the same tables; unsat_contact_hertz.h, unsat_contact_linear.h), from
+ *     a list of its own remade at each reneighbouring: the pair style then
+ *     carries neither their neighbour-list entries nor their tangential
+ *     history.  The deck must exclude those pairs from the pair style
+ *     (neigh_modify exclude type G T for each grain type G), and their
+ *     friction (and with hooke/pfc their stiffness ratio) must be 0; both
+ *     are checked at init.  As with newton off in the pair style, a pair is
+ *     computed on each rank that owns one of its atoms.  The pair virial
+ *     does not include these contacts.  docs/rig.md Sec. 3.
  * Defaults: d = smallest diameter in the specimen group; rho = 2690 kg/m^3.
  * Link stop: beyond link_stop (default 1.25) times its nominal length a
  * link adds a second spring stop_stiffness [N/m] (default: the stiffest the
@@ -48,6 +62,7 @@ FixStyle(membrane/flexible,FixMembraneFlexible)
 #include <string>
 #include <vector>
 
+#include "unsat_contact_linear.h"
 #include "unsat_exact_sum.h"
 #include "unsat_lmp_util.h"
 #include "unsat_rig.h"
@@ -63,6 +78,8 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
   void setup(int);
   void initial_integrate(int);
   void post_integrate();
+  void setup_pre_force(int);
+  void pre_force(int);
   void post_force(int);
   void final_integrate();
   double compute_vector(int);
@@ -94,6 +111,10 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
   void step_collective(double &dz_bottom, double &dz_top);
   void gather_positions(std::vector<unsat::rig::Vec3> &x);
   void refresh_balls();  // the local balls and their neighbours' local indices, after a reneighbouring
+  void init_contacts();  // contacts membrane: the pair style's law and the deck's exclusions, checked
+  void refresh_contacts();  // contacts membrane: the grain-ball pairs within the skin, after a reneighbouring
+  struct Candidate;
+  Candidate candidate(int g, int b) const;
 
   /** A local ball of this rank: its local index, grid index and ring,
    *  whether it is on an end ring (clamped to a platen), and the local
@@ -150,6 +171,20 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
   bool end_walls_;                 // platen faces are walls for the free balls
   double wall_lo_, wall_hi_;       // this step's limits of the free balls' centres [m]
   int on_wall_;                    // free balls pressed on an end wall this step (rank-local)
+  // contacts membrane: the grain-ball contacts of this fix
+  bool own_contacts_;              // contacts membrane (else the pair style computes them)
+  bool hertz_;                     // the pair style's normal model: hertz (else hooke/pfc)
+  double **yeff_, **betaeff_;      // model hertz: LIGGGHTS' effective modulus [Pa] and damping [-] per type pair
+  std::vector<unsat::contact::LinearPair> linear_;  // model hooke/pfc: [itype * (ntypes + 1) + jtype]
+  struct Candidate {               // a grain and a ball (local or ghost, not both ghosts) within the skin,
+    int g, b;                      //   and what of their contact stays until the next list:
+    double radsum;                 //   the radii's sum [m];
+    double law[4];                 //   hertz: Y* [Pa], beta [-], R* [m], m* [kg]; hooke/pfc: kn [N/m], c_n [N s/m]
+  };
+  std::vector<Candidate> cand_;
+  bigint cand_reneighbors_;        // reneighbors() the list was made at
+  int cand_nlocal_, cand_nall_;    // atom counts it was made with
+  std::vector<int> bin_head_, bin_next_;  // the balls binned by position (refresh_contacts)
   std::vector<Ball> balls_;        // this rank's balls, by local index
   std::vector<Link> links_;        // the links of balls_ (Ball::link)
   std::vector<unsat::rig::Vec3> link_f_;  // per entry of links_: this step's force on its end a [N]

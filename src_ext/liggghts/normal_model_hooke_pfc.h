@@ -37,6 +37,7 @@ NORMAL_MODEL(HOOKE_PFC,hooke/pfc,21)
 #include "normal_model_base.h"
 
 #include "unsat_contact_linear.h"
+#include "unsat_linear_tables.h"
 
 namespace LIGGGHTS {
 namespace ContactModels {
@@ -50,38 +51,10 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
   void registerSettings(Settings &settings) { settings.registerOnOff("limitForce", limit_force_, false); }
   void postSettings(IContactHistorySetup *, ContactModelBase *) {}
 
-  // the three per-type-pair tables, each value checked (unsat::contact::validate_pair)
+  // the per-type-pair tables, each value checked (unsat_linear_tables.h)
   void connectToProperties(PropertyRegistry &) {
-    static const char *who = "model hooke/pfc";
     ntypes_ = atom->ntypes;
-    const int n = ntypes_;
-    FixPropertyGlobal *fe = table("effectiveModulus", "E* in Pa per type pair", who);
-    FixPropertyGlobal *fk = table("stiffnessRatio", "kn/ks per type pair, 0: no shear stiffness", who);
-    FixPropertyGlobal *fd = table("dampingRatio", "critical damping ratio per type pair", who);
-    FixPropertyGlobal *fs = static_cast<FixPropertyGlobal *>(
-        modify->find_fix_property("shearDampingRatio", "property/global", "peratomtypepair", n, n, who, false));
-    pairs_.assign((n + 1) * (n + 1), unsat::contact::LinearPair());
-    for (int i = 1; i <= n; ++i)
-      for (int j = 1; j <= n; ++j) {
-        unsat::contact::LinearPair &p = pairs_[i * (n + 1) + j];
-        p.modulus = fe->compute_array(i - 1, j - 1);
-        p.kratio = fk->compute_array(i - 1, j - 1);
-        p.damping = fd->compute_array(i - 1, j - 1);
-        p.shear_damping = fs ? fs->compute_array(i - 1, j - 1) : 0.0;
-        const std::string bad = unsat::contact::validate_pair(p, i, j);
-        if (!bad.empty()) error->all(FLERR, (std::string(who) + ": " + bad).c_str());
-      }
-    for (int i = 1; i <= n; ++i)
-      for (int j = i + 1; j <= n; ++j) {
-        const unsat::contact::LinearPair &a = pairs_[i * (n + 1) + j], &b = pairs_[j * (n + 1) + i];
-        if (a.modulus != b.modulus || a.kratio != b.kratio || a.damping != b.damping ||
-            a.shear_damping != b.shear_damping) {
-          char msg[256];
-          snprintf(msg, sizeof msg, "%s: effectiveModulus, stiffnessRatio, dampingRatio and shearDampingRatio must be symmetric "
-                   "tables (types %d %d differ from %d %d)", who, i, j, j, i);
-          error->all(FLERR, msg);
-        }
-      }
+    pairs_ = unsat::read_linear_tables(atom, modify, error, "model hooke/pfc");
   }
 
   inline double stressStrainExponent() { return 1.0; }
@@ -97,7 +70,7 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
     const double gammat = p.shear_damping > 0.0 ? unsat::contact::dashpot(p.shear_damping, sidata.meff, kt) : 0.0;
 
     // LIGGGHTS' sign convention: vn < 0 while the surfaces approach
-    double Fn = kn * sidata.deltan - gamman * sidata.vn;
+    double Fn = unsat::contact::normal_force(kn, gamman, sidata.deltan, sidata.vn);
     if (limit_force_ && Fn < 0.0) Fn = 0.0;
     sidata.Fn = Fn;
     sidata.kn = kn;
@@ -127,17 +100,6 @@ class NormalModel<HOOKE_PFC> : public NormalModelBase {
   void endPass(SurfacesIntersectData &, ForceData &, ForceData &) {}
 
  private:
-  FixPropertyGlobal *table(const char *name, const char *what, const char *who) {
-    Fix *f = modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes_, ntypes_, who, false);
-    if (!f) {
-      char msg[320];
-      snprintf(msg, sizeof msg, "%s needs 'fix ID all property/global %s peratomtypepair %d ...' (%s)", who, name,
-               ntypes_, what);
-      error->all(FLERR, msg);
-    }
-    return static_cast<FixPropertyGlobal *>(f);
-  }
-
   int ntypes_;
   std::vector<unsat::contact::LinearPair> pairs_;  // [itype * (ntypes + 1) + jtype]
   bool limit_force_;

@@ -1,4 +1,6 @@
-// Unit tests of the paper's contact law (src_ext/kernel/unsat_contact_linear.h).
+// Unit tests of the paper's contact law (src_ext/kernel/unsat_contact_linear.h)
+// and of the Hertz normal force fix membrane/flexible computes with LIGGGHTS'
+// tables (src_ext/kernel/unsat_contact_hertz.h).
 // References: stiffnesses worked by hand from PFC's deformability method,
 // kn = E* pi min(R1,R2)^2 / (R1 + R2) (E* pi R at a wall), ks = kn / kappa;
 // the critical time step against a direct simulation of a damped linear
@@ -7,6 +9,7 @@
 
 #include <cmath>
 
+#include "unsat_contact_hertz.h"
 #include "unsat_contact_linear.h"
 
 using namespace unsat::contact;
@@ -97,4 +100,38 @@ TEST(ContactLinear, ValidatePairNamesTheProperty) {
   b = p;
   b.modulus = std::nan("");
   EXPECT_FALSE(validate_pair(b, 1, 1).empty());
+}
+
+TEST(ContactLinear, NormalForceSignConvention) {
+  // kn 1000 N/m, c_n 0.05 N s/m, overlap 1 um: 1 mN elastic; approaching at
+  // 0.01 m/s (vn < 0 in LIGGGHTS' convention) the dashpot adds 0.5 mN, and
+  // separating at that speed takes it off
+  EXPECT_NEAR(normal_force(1000.0, 0.05, 1e-6, -0.01), 1.5e-3, 1e-18);
+  EXPECT_NEAR(normal_force(1000.0, 0.05, 1e-6, 0.01), 0.5e-3, 1e-18);
+  EXPECT_NEAR(normal_force(1000.0, 0.05, 1e-6, 0.03), -0.5e-3, 1e-18);  // no limit: attractive (limitForce off)
+}
+
+TEST(ContactHertz, ElasticPartIsHertz) {
+  // Y* = E / (2 (1 - nu^2)) for two equal balls, E 1e8 Pa, nu 0.3:
+  // 5.494505494505495e7 Pa; R* = 1e-4 m (two 0.2 mm balls), overlap 1 um:
+  // Fn = 4/3 Y* sqrt(R*) delta^1.5 = 4/3 x 5.4945e7 x 1e-2 x 1e-9 = 7.326007326e-4 N
+  const double ystar = 1e8 / (2.0 * (1.0 - 0.09));
+  EXPECT_NEAR(hertz_normal_force(ystar, -0.3578, 1e-4, 1e-7, 1e-6, 0.0), 7.326007326007326e-4, 1e-15);
+  // the 3/2 power: 4 times the overlap, 8 times the force
+  EXPECT_NEAR(hertz_normal_force(ystar, -0.3578, 1e-4, 1e-7, 4e-6, 0.0), 8.0 * 7.326007326007326e-4, 1e-14);
+}
+
+TEST(ContactHertz, DampingOfTsujiWithLiggghtsBeta) {
+  // restitution 0.3: beta = ln 0.3 / sqrt(ln^2 0.3 + pi^2) = -0.357857 (LIGGGHTS' createBetaEff);
+  // Sn = 2 Y* sqrt(R* delta) = 1098.901 N/m; gamma_n = 2 sqrt(5/6) |beta| sqrt(Sn m*) with
+  // m* 1e-7 kg: 2 x 0.912871 x 0.357857 x sqrt(1.098901e-4 kg N/m) = 2 x 0.912871 x 0.357857 x
+  // 0.0104829 = 6.8490e-3 N s/m; approaching at 0.01 m/s adds 6.849e-5 N to the elastic 7.326e-4 N
+  const double ystar = 1e8 / (2.0 * (1.0 - 0.09));
+  const double beta = std::log(0.3) / std::sqrt(std::log(0.3) * std::log(0.3) + kPiT * kPiT);
+  EXPECT_NEAR(beta, -0.357857, 1e-6);
+  const double gamma = 2.0 * std::sqrt(5.0 / 6.0) * 0.357857 * std::sqrt(2.0 * ystar * 1e-5 * 1e-7);
+  EXPECT_NEAR(gamma, 6.8490e-3, 1e-7);
+  const double f0 = hertz_normal_force(ystar, beta, 1e-4, 1e-7, 1e-6, 0.0);
+  EXPECT_NEAR(hertz_normal_force(ystar, beta, 1e-4, 1e-7, 1e-6, -0.01) - f0, 0.01 * gamma, 1e-10);
+  EXPECT_NEAR(hertz_normal_force(ystar, beta, 1e-4, 1e-7, 1e-6, 0.01) - f0, -0.01 * gamma, 1e-10);
 }
