@@ -53,8 +53,7 @@ FixMembraneFlexible::FixMembraneFlexible(LAMMPS *lmp, int narg, char **arg)
     : FixCountingReneighbors(lmp, narg, arg), xc_(0), yc_(0), R_(0), zlo_(0), zhi_(0), d_(0), rho_(2690.0), type_(0), pressure_(kStyle, "pressure"),
       k_link_(0), compression_(false), damping_(0.7), ig_bot_(-1), ig_top_(-1), built_(false),
       tag0_(0), L_ring_(0), L_diag_(0), zref_bot_(0), zref_top_(0), have_ref_(false), v_ref_(0), dtv_(0), dtf_(0),
-      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), own_contacts_(false), hertz_(false), yeff_(NULL), betaeff_(NULL), cand_reneighbors_(-1), cand_nlocal_(-1),
-      cand_nall_(-1), balls_reneighbors_(-1), balls_nlocal_(-1), balls_nall_(-1),
+      p_now_(0), slack_(0.0), stop_ratio_(1.25), k_stop_(0.0), k_stop_set_(false), envelope_(true), envelope_factor_(1.0), end_walls_(true), wall_lo_(0), wall_hi_(0), on_wall_(0), own_contacts_(false), hertz_(false), yeff_(NULL), betaeff_(NULL),
       cached_step_(-1), outputs_told_(false) {
   for (int k = 0; k < NOUT; ++k) out_[k] = 0.0;
   const unsat::Args a(error, kStyle, narg, arg);
@@ -210,11 +209,7 @@ int FixMembraneFlexible::ball_index(int i) const {
 }
 
 void FixMembraneFlexible::refresh_balls() {
-  const int nall = atom->nlocal + atom->nghost;
-  if (reneighbors() == balls_reneighbors_ && atom->nlocal == balls_nlocal_ && nall == balls_nall_) return;
-  balls_reneighbors_ = reneighbors();
-  balls_nlocal_ = atom->nlocal;
-  balls_nall_ = nall;
+  if (!restamp(balls_stamp_)) return;
   balls_.clear();
   for (int i = 0; i < atom->nlocal; ++i) {
     const int k = ball_index(i);
@@ -339,7 +334,7 @@ void FixMembraneFlexible::init_contacts() {
     force->registry.connect("Yeff", yeff_, kStyle);
     force->registry.connect("betaeff", betaeff_, kStyle);
   }
-  cand_reneighbors_ = -1;  // the list is remade at the next step
+  cand_stamp_ = IndexStamp();  // the list is remade at the next step
 }
 
 /* contacts membrane: every grain-ball pair this rank computes -- grain or
@@ -352,11 +347,8 @@ void FixMembraneFlexible::init_contacts() {
  * are summed in the same order on any number of ranks where its
  * neighbourhood is the same. */
 void FixMembraneFlexible::refresh_contacts() {
+  if (!restamp(cand_stamp_)) return;
   const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
-  if (reneighbors() == cand_reneighbors_ && nlocal == cand_nlocal_ && nall == cand_nall_) return;
-  cand_reneighbors_ = reneighbors();
-  cand_nlocal_ = nlocal;
-  cand_nall_ = nall;
   cand_.clear();
   double **x = atom->x;
   const double *rad = atom->radius;
@@ -382,10 +374,7 @@ void FixMembraneFlexible::refresh_contacts() {
   const double reach = rb + rg + skin;  // no pair farther apart than this can touch before the next list
   int nb[3];
   for (int c = 0; c < 3; ++c) nb[c] = std::max(1, std::min(1000, static_cast<int>((hi[c] - lo[c]) / reach) + 1));
-  const double cell[3] = {reach, reach, reach};
-  auto bin_of = [&](const double *p, int c) {
-    return static_cast<int>(std::floor((p[c] - lo[c]) / cell[c]));
-  };
+  auto bin_of = [&](const double *p, int c) { return static_cast<int>(std::floor((p[c] - lo[c]) / reach)); };
   bin_head_.assign(static_cast<size_t>(nb[0]) * nb[1] * nb[2], -1);
   bin_next_.assign(nall, -1);
   for (int k = static_cast<int>(balls.size()) - 1; k >= 0; --k) {  // each cell's balls in local order

@@ -182,14 +182,12 @@ class FixMembraneFlexible : public unsat::FixCountingReneighbors {
     double law[4];                 //   hertz: Y* [Pa], beta [-], R* [m], m* [kg]; hooke/pfc: kn [N/m], c_n [N s/m]
   };
   std::vector<Candidate> cand_;
-  bigint cand_reneighbors_;        // reneighbors() the list was made at
-  int cand_nlocal_, cand_nall_;    // atom counts it was made with
+  IndexStamp cand_stamp_;          // when the list was made
   std::vector<int> bin_head_, bin_next_;  // the balls binned by position (refresh_contacts)
   std::vector<Ball> balls_;        // this rank's balls, by local index
   std::vector<Link> links_;        // the links of balls_ (Ball::link)
   std::vector<unsat::rig::Vec3> link_f_;  // per entry of links_: this step's force on its end a [N]
-  bigint balls_reneighbors_;       // reneighbors() the list was made at
-  int balls_nlocal_, balls_nall_;  // atom counts it was made with
+  IndexStamp balls_stamp_;         // when the list was made
   std::vector<double> carried_fn_, carried_area_, carried_r2_;  // per entry of balls_, this step's: contact
       // force [N] and inner-envelope area [m^2] dotted with the ball's radial offset r [m], and |r|^2 [m^2];
       // divided by |r| and summed at output

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "atom.h"
 #include "error.h"
 #include "fix.h"
 #include "group.h"
@@ -300,6 +301,24 @@ class FixCountingReneighbors : public LAMMPS_NS::Fix {
   void min_setup_pre_neighbor() override { count(); }
   void min_pre_neighbor() override { count(); }
   LAMMPS_NS::bigint reneighbors() const { return reneighbors_; }
+
+  /** When a cache of local indices was made: the reneighbouring and the
+   *  atom counts (a fix that adds atoms, as fix membrane/flexible does,
+   *  changes them without a reneighbouring).  A default stamp is stale. */
+  struct IndexStamp {
+    LAMMPS_NS::bigint reneighbors = -1;
+    int nlocal = -1, nall = -1;
+  };
+  /** Is the cache stamped s stale?  If so, s takes the present stamp (the
+   *  caller remakes the cache). */
+  bool restamp(IndexStamp &s) const {
+    const int nlocal = atom->nlocal, nall = nlocal + atom->nghost;
+    if (s.reneighbors == reneighbors_ && s.nlocal == nlocal && s.nall == nall) return false;
+    s.reneighbors = reneighbors_;
+    s.nlocal = nlocal;
+    s.nall = nall;
+    return true;
+  }
 
  protected:
   /** Called at each reneighbouring, after it is counted. */
