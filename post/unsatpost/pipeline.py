@@ -97,8 +97,9 @@ class Case:
     ----------
     name : str
         Directory under the output directory, and the label in progress lines.
-    deck : Path
-        The LIGGGHTS input deck.
+    deck : Path or None
+        The LIGGGHTS input deck; None for a case that only runs ``before``
+        and ``after`` (a specimen copied from a file, ``MainJob.specimen_file``).
     variables : dict
         ``-var`` name/value pairs (``out`` is set to the case directory).
     chunks : int
@@ -122,7 +123,7 @@ class Case:
     """
 
     name: str
-    deck: Path
+    deck: Optional[Path]
     variables: Dict[str, str] = field(default_factory=dict)
     chunks: int = 0
     done_text: Optional[str] = None
@@ -130,6 +131,11 @@ class Case:
     restarts: bool = False
     before: Optional[Callable[[Path], None]] = None
     after: Optional[Callable[[Path], None]] = None
+
+
+def deck_name(case: Case) -> str:
+    """The file name of the case's deck (``"(no deck)"`` for a case without one)."""
+    return Path(case.deck).name if case.deck is not None else "(no deck)"
 
 
 def mpirun_command(np_ranks: int) -> List[str]:
@@ -195,7 +201,7 @@ def remaining_seconds(case: Case, chunks_done: int, case_elapsed: float, later: 
         None when no estimate is possible (unknown run count; nothing done
         yet and no finished case of the same deck).
     """
-    same = rates.get(Path(case.deck).name)
+    same = rates.get(deck_name(case))
     if case.chunks <= 0 or (chunks_done <= 0 and same is None):
         return None
     rate = case_elapsed / chunks_done if chunks_done > 0 else same
@@ -205,7 +211,7 @@ def remaining_seconds(case: Case, chunks_done: int, case_elapsed: float, later: 
     for c in later:
         if c.chunks <= 0:
             return None
-        rest += c.chunks * rates.get(Path(c.deck).name, rate)
+        rest += c.chunks * rates.get(deck_name(c), rate)
     return rest
 
 
@@ -266,6 +272,12 @@ def _run_once(lmp: Path, case: Case, out: Path, np_ranks: int, label: str, t_sta
     if case.before:
         case.before(wd)
     np_ranks = case.ranks or np_ranks
+    if case.deck is None:
+        if case.after:
+            case.after(wd)
+        (wd / "done.json").write_text(json.dumps({"case": case.name, "wall_seconds": 0.0, "ranks": np_ranks,
+                                                  "runs": 0}, indent=1) + "\n")
+        return 0.0
     cmd = mpirun_command(np_ranks) + [str(lmp), "-in", str(Path(case.deck).resolve()), "-log",
                                       str((wd / "log.liggghts").resolve())]
     for k, v in deck_variables(case.deck, {**case.variables, **extra}).items():
@@ -352,12 +364,12 @@ def run_cases(lmp: Path, cases: List[Case], out: Path, np_ranks: int) -> Dict[st
             walls[c.name] = float(json.loads((wd / "done.json").read_text()).get("wall_seconds", 0.0))
             print(f"  {label} {c.name}: finished before, skipped", flush=True)
             continue
-        print(f"  {label} {c.name}: {Path(c.deck).name} " + " ".join(f"{k}={v}" for k, v in c.variables.items()),
+        print(f"  {label} {c.name}: {deck_name(c)} " + " ".join(f"{k}={v}" for k, v in c.variables.items()),
               flush=True)
         later = [d for d in cases[k:] if not finished(out / d.name)]
         walls[c.name] = run_case(lmp, c, out, np_ranks, label, t_start,
                                  lambda n, el, c=c, later=later: remaining_seconds(c, n, el, later, rates))
         runs = json.loads((wd / "done.json").read_text()).get("runs", 0)
         if runs:
-            rates[Path(c.deck).name] = walls[c.name] / runs
+            rates[deck_name(c)] = walls[c.name] / runs
     return walls

@@ -82,6 +82,10 @@ class MainJob:
     mr_extra: Dict[str, str] = field(default_factory=dict)           # extra -var values of every Mr case
     prep_scale: float = 1.0         # specimen prepared at this length scale, then scaled back [-] (below)
     contact: str = "pfc"            # contact law of the specimen and Mr decks: pfc (the paper's) or hertz
+    # an existing specimen (a data file of inputs/prepare_specimen.in, plain or .gz, its .json beside it)
+    # that the specimen case copies instead of preparing one ("": prepare; relative to the working directory,
+    # or to the job file's directory in a job file, load_job)
+    specimen_file: str = ""
     # exact (Young-Laplace) bridges beside the toroidal ones (young_laplace on, the shipped table): the
     # wetting series at these neck ratios ("": none; up to 0.85, where the table's V/R2^3 = 1.5 ends)
     # and the Mr test at these saturations (fractions, each one of the job's; (): none; None: 0.40 if the
@@ -121,11 +125,14 @@ class MainJob:
             grading = PREP_GRADING
             before = partial(write_prep_grading, csv, s)
             after = partial(prepare_scaled_back, factor=1.0 / s)
-        cs = [Case(spec, inputs / "prepare_specimen.in",
-                   {"grading": grading, "D": f"{self.D * s:g}", "H": f"{self.H * s:g}",
-                    "vib_max": str(self.vib_max), "vib_win": str(self.vib_max), "contact": self.contact},
-                   chunks=0, ranks=1,
-                   before=before, after=after)]
+        if self.specimen_file:
+            cs = [Case(spec, None, before=partial(copy_specimen, Path(self.specimen_file).resolve()))]
+        else:
+            cs = [Case(spec, inputs / "prepare_specimen.in",
+                       {"grading": grading, "D": f"{self.D * s:g}", "H": f"{self.H * s:g}",
+                        "vib_max": str(self.vib_max), "vib_win": str(self.vib_max), "contact": self.contact},
+                       chunks=0, ranks=1,
+                       before=before, after=after)]
         cs.append(Case("swcc", inputs / "swcc_series.in",
                        {"fromspecimen": "1", "specimen": f"../{spec}/specimen.data", "D": f"{self.D:g}",
                         "overlap": "64", "bonds": "1"}, chunks=15))  # run 0 + one per N (14)
@@ -178,6 +185,39 @@ def write_prep_grading(csv: Path, scale: float, case_dir: Path) -> None:
     from .grading import read_grading, write_liggghts_include
 
     write_liggghts_include(read_grading(csv).scaled(scale), case_dir / PREP_GRADING, source=csv.name)
+
+
+def copy_specimen(src: Path, case_dir: Path) -> None:
+    """The specimen case of a job with ``specimen_file``: copy ``src`` (a
+    data file of ``inputs/prepare_specimen.in``, plain or gzipped) to
+    ``case_dir/specimen.data`` and the ``.json`` beside it (same name
+    without ``.data``/``.data.gz``; its void ratio, sizes and counts, which
+    the report reads) to ``specimen.json``.
+
+    Raises
+    ------
+    FileNotFoundError
+        If ``src`` or its ``.json`` is missing (the shipped specimen:
+        ``make specimens`` unpacks it into build/specimens/).
+    """
+    import gzip
+    import shutil
+
+    name = src.name
+    stem = name[:-len(".data.gz")] if name.endswith(".data.gz") else name[:-len(".data")] \
+        if name.endswith(".data") else None
+    if stem is None:
+        raise ValueError(f"specimen_file: expected a .data or .data.gz file, got {src}")
+    meta = src.with_name(stem + ".json")
+    for f in (src, meta):
+        if not f.is_file():
+            raise FileNotFoundError(f"specimen_file: {f} not found (the shipped specimen: 'make specimens')")
+    if name.endswith(".gz"):
+        with gzip.open(src, "rb") as fi, open(case_dir / "specimen.data", "wb") as fo:
+            shutil.copyfileobj(fi, fo)
+    else:
+        shutil.copyfile(src, case_dir / "specimen.data")
+    shutil.copyfile(meta, case_dir / "specimen.json")
 
 
 def prepare_scaled_back(case_dir: Path, factor: float) -> None:
@@ -305,9 +345,12 @@ sbatch --dependency=afterok:${{first}} --array=1-{n - 1} {sb.resolve()}
 
 
 def load_job(path: Path) -> MainJob:
-    """A :class:`MainJob` from a JSON file of its fields (unknown keys are an error)."""
+    """A :class:`MainJob` from a JSON file of its fields (unknown keys are an
+    error); a relative ``specimen_file`` is relative to the JSON file's directory."""
     d = json.loads(Path(path).read_text())
     for k in ("saturations", "exact_saturations"):
         if d.get(k) is not None:
             d[k] = tuple(float(s) for s in d[k])
+    if d.get("specimen_file") and not Path(d["specimen_file"]).is_absolute():
+        d["specimen_file"] = str((Path(path).parent / d["specimen_file"]).resolve())
     return MainJob(**d)
