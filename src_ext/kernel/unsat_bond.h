@@ -133,14 +133,24 @@ struct BondHistory {
                          // 0: not yet taken from the table (a bond made by the toroidal model, restored)
   double piece_lo = 0.0, piece_hi = 0.0;  // the piece of gaps [m] of the last exact bridge (bridge_piece):
                                           // the line stands in only inside it
-  Bridge now;            // the bridge this step (sphere 1: the larger; ties: the owner)
-  BridgeLine line;       // the line through the last exact solve(s)
-  int64_t line_ok = 0;   // 1: the line may stand in for a solve
+  BridgeLine line;       // the line through the last exact solve(s); line.b0 is the last exact bridge
+  double h_now = 0.0;    // the gap of the last step, if it followed the line [m]
+  int64_t on_line = 0;   // 1: the bridge this step is the line's at h_now; 0: the last exact one, line.b0
+  int32_t line_ok = 0;   // 1: the line may stand in for a solve
+  int32_t owner_is_1 = 1;  // the owner is the kernel's sphere 1
   double reach = 0.0;    // window of the line: it stands in while |h - line.h0| <= reach [m]
-  int64_t owner_is_1 = 1;  // the owner is the kernel's sphere 1
-  double alpha_a() const { return owner_is_1 ? now.alpha1 : now.alpha2; }  // on the owner [rad]
-  double alpha_b() const { return owner_is_1 ? now.alpha2 : now.alpha1; }  // on the partner [rad]
-  double f_boundary() const { return 0.5 * (now.force_boundary1 + now.force_boundary2); }  // [H74], mean [N]
+  /** The bridge this step (sphere 1: the larger; ties: the owner), made
+   *  when it is read rather than stored: on the line its value at h_now
+   *  (bridge_on_line, the same evaluation a stored copy would hold), else
+   *  the last exact bridge.  Keeping only the line makes the record 72
+   *  bytes smaller and leaves it unwritten at a step on the line. */
+  Bridge now() const { return on_line ? bridge_on_line(line, h_now) : line.b0; }
+  double alpha_a(const Bridge &n) const { return owner_is_1 ? n.alpha1 : n.alpha2; }  // on the owner [rad]
+  double alpha_b(const Bridge &n) const { return owner_is_1 ? n.alpha2 : n.alpha1; }  // on the partner [rad]
+  static double f_boundary(const Bridge &n) { return 0.5 * (n.force_boundary1 + n.force_boundary2); }  // [H74], mean [N]
+  double alpha_a() const { return alpha_a(now()); }
+  double alpha_b() const { return alpha_b(now()); }
+  double f_boundary() const { return f_boundary(now()); }
   bool wet() const { return state == BOND_BRIDGE || state == BOND_SATURATED; }
 };
 
@@ -257,10 +267,13 @@ inline Bridge solve_counted(const BondGeometry &g, double V, double y_guess, con
  *  of the old line at this gap (kWindowSafety, kWindowGrow, kWindowMaxNeck);
  *  in a piece that is not smooth, no line. */
 inline void record(BondHistory &b, const Bridge &br, int entry_state, const BondGeometry &g, const BondParams &p) {
-  b.now = br;
+  b.on_line = 0;  // the bridge of this step is br: line.b0 below
   b.owner_is_1 = g.owner_is_1() ? 1 : 0;
   b.pstep = 0;
-  if (!(p.resolve_gap > 0.0)) return;
+  if (!(p.resolve_gap > 0.0)) {  // no line: a solve every step, from the last neck (follow_bond)
+    b.line.b0 = br;
+    return;
+  }
   const double y0 = b.line.b0.neck, h0 = b.line.h0;
   const bool along = y0 > 0.0 && b.state == entry_state && g.h != h0 && in_piece(b, g.h);
   const GapPiece piece = bridge_piece(g, br.volume, b.h_exact, p);
@@ -371,7 +384,10 @@ inline void rupture_to_films(BondHistory &b, const BondGeometry &g, BondStep &st
 inline void adopt_model(BondHistory &b, const BondGeometry &g, const BondParams &p) {
   if ((p.exact != nullptr) == (b.h_exact > 0.0)) return;
   b.h_exact = p.exact ? exact_rupture_gap(p, g.R1(), g.R2(), b.volume) : 0.0;
-  b.line = BridgeLine();
+  const Bridge last = b.now();
+  b.line = BridgeLine();  // at gap 0 with no slopes: not along it (the piece below is empty)
+  b.line.b0 = last;       // the bridge of the last step stays readable, and the next solve starts from its neck
+  b.on_line = 0;
   b.line_ok = 0;
   b.piece_lo = b.piece_hi = 0.0;
 }
@@ -387,8 +403,10 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
   adopt_model(b, g, p);
   const bool intact = !(p.exact ? g.h > b.h_exact : p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p));
   if (intact && b.line_ok && std::fabs(g.h - b.line.h0) <= b.reach && in_piece(b, g.h)) {
-    // on the line (the common case): same state, same owner convention
-    b.now = bridge_on_line(b.line, g.h);
+    // on the line (the common case): same state, same owner convention;
+    // the bridge itself is evaluated where it is read (BondHistory::now)
+    b.h_now = g.h;
+    b.on_line = 1;
     st.on_line = true;
     return;
   }
@@ -400,7 +418,7 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
   } else if (intact) {
     // warm start: the line's neck at h (the last two solves), else the last neck
     const double y0 = b.line.b0.neck, yl = y0 + (g.h - b.line.h0) * b.line.d_neck;
-    br = detail::solve_counted(g, b.volume, y0 > 0.0 && yl > 0.0 ? yl : b.now.neck, p.liquid, st);
+    br = detail::solve_counted(g, b.volume, y0 > 0.0 && yl > 0.0 ? yl : b.now().neck, p.liquid, st);
   }
   const int s = detail::state_of(br);
   if (s == BOND_NONE) {
@@ -460,7 +478,10 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
 inline double bond_force(double f_gorge, double f_boundary, bool bulk) {
   return bulk ? bulk_water_force(f_boundary) : f_gorge;
 }
-inline double bond_force(const BondHistory &b, bool bulk) { return bond_force(b.now.force_gorge, b.f_boundary(), bulk); }
+inline double bond_force(const BondHistory &b, bool bulk) {
+  const Bridge n = b.now();
+  return bond_force(n.force_gorge, BondHistory::f_boundary(n), bulk);
+}
 
 }  // namespace unsat
 

@@ -442,8 +442,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * be erased, which moves only the bonds after it). */
   void add_wet(int i, int j, unsat::Bond &bd) {
     const unsat::BondHistory &b = bd.h;
-    wet_.push_back(WetBond{&bd, i, j, b.now.force_gorge, b.f_boundary()});
-    fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(), b.alpha_b(), b.now.neck, b.volume);
+    const unsat::Bridge n = b.now();
+    wet_.push_back(WetBond{&bd, i, j, n.force_gorge, unsat::BondHistory::f_boundary(n)});
+    fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(n), b.alpha_b(n), n.neck, b.volume);
   }
 
   void count_pending(const unsat::BondHistory &b) {
@@ -713,7 +714,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         t.n_bridge += 1.0;
         if (b.state == unsat::BOND_SATURATED) t.n_saturated += 1.0;
         t.v_bridge.add(b.volume);
-        t.vs_bridge.add(b.volume * b.now.suction);
+        t.vs_bridge.add(b.volume * b.now().suction);
         if (b.type == unsat::WATER_BULK) { t.n_bulk += 1.0; t.v_bulk.add(b.volume); }
         else { t.n_meniscus += 1.0; t.v_meniscus.add(b.volume); }
       }

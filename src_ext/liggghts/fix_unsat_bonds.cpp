@@ -73,7 +73,7 @@ void FixUnsatBonds::set_arrays(int i) { n_[i] = cap_[i] = 0; }
 
 // a block of cap bonds at the end of the store; when the store's room is
 // used up it is remade first (dropping its holes, with room again), so that
-// it never grows by reallocation: at most its bonds, their slack and the room
+// it never grows by reallocation: at most its bonds, the holes and the room
 int FixUnsatBonds::append_block(int cap) {
   if (store_.size() + cap > store_.capacity()) remake(cap);
   const size_t off = store_.size();
@@ -101,14 +101,18 @@ void FixUnsatBonds::erase(int i, int k) {
   --n_[i];
 }
 
-// each local atom's bonds copied into a new store in local order, with
-// kSlack spare bonds per atom that has any, and room for a quarter more
-// (blocks that outgrow their slack, atoms that arrive) besides `extra`
+// each local atom's bonds copied into a new store in local order, each
+// block exactly its bonds, with room for an eighth more (blocks that grow,
+// atoms that arrive) besides `extra`.  No spare capacity per block: with
+// about 2.5 bonds per atom one spare bond each was more than a quarter of the store
+// (docs/performance.md, "Memory"); a bond added to a full block moves it
+// to the end of the store at twice its size, and the few atoms that gain a
+// bond between two reneighbourings pay that once.
 void FixUnsatBonds::remake(int extra) {
   const int nlocal = atom->nlocal;
   size_t total = 0;
-  for (int i = 0; i < nlocal; ++i) total += n_[i] ? n_[i] + kSlack : 0;
-  const size_t room = total + total / 4 + 4096 + extra;
+  for (int i = 0; i < nlocal; ++i) total += n_[i];
+  const size_t room = total + total / 8 + 4096 + extra;
   if (room > static_cast<size_t>(std::numeric_limits<int>::max()))
     error->one(FLERR, "fix unsat/bonds: more than 2^31 wet bonds on one rank");
   std::vector<unsat::Bond> fresh;
@@ -122,7 +126,7 @@ void FixUnsatBonds::remake(int extra) {
     }
     std::copy(store_.begin() + off_[i], store_.begin() + off_[i] + n_[i], fresh.begin() + off);
     off_[i] = off;
-    cap_[i] = n_[i] + kSlack;
+    cap_[i] = n_[i];
     off += cap_[i];
   }
   store_.swap(fresh);
@@ -168,6 +172,17 @@ void FixUnsatBonds::unpack_restart(int nlocal, int nth) {
   double **extra = atom->extra;
   int m = 0;
   for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
+  // a file written with another bond record (another version of this
+  // code) would be read as garbage: its size per bond gives it away
+  const double *r = &extra[nlocal][m];
+  const int n = static_cast<int>(r[1]);
+  if (n < 0 || static_cast<int>(r[0]) != 2 + n * unsat::kBondDoubles) {
+    char msg[256];
+    snprintf(msg, sizeof msg,
+             "fix unsat/bonds: the restart file's wet bonds are not records of %d values (written by another "
+             "version of LIGGGHTS-Unsat?); wet the specimen again instead of reading its bonds", unsat::kBondDoubles);
+    error->one(FLERR, msg);
+  }
   unpack_exchange(nlocal, &extra[nlocal][m + 1]);
 }
 

@@ -146,7 +146,6 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   int append_block(int cap);            // a new block of cap bonds at the end of the store: its offset
   std::vector<unsat::Bond> store_;      // every local atom's block, in local order after remake()
   std::vector<int> off_, n_, cap_;      // per atom slot (nmax): block offset, bonds, capacity
-  static constexpr int kSlack = 1;      // spare capacity per block at a remake [bonds]
   int max_bonds_ = 32;
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
   int pass_ = 0;                      // chunk of the rows the forward communication carries

@@ -130,14 +130,15 @@ void FixUnsatWater::fill_bonds() {
       const int j = m >= 0 ? domain->closest_image(i, m) : i;
       const unsat::BondHistory &h = b.h;
       const bool wet = h.wet();
+      const unsat::Bridge n = h.now();
       const double v[NBOND] = {static_cast<double>(atom->tag[i]), static_cast<double>(b.partner),
                                x[i][0], x[i][1], x[i][2], x[j][0], x[j][1], x[j][2],
                                std::sqrt((x[i][0] - x[j][0]) * (x[i][0] - x[j][0]) + (x[i][1] - x[j][1]) * (x[i][1] - x[j][1]) +
                                          (x[i][2] - x[j][2]) * (x[i][2] - x[j][2])) - rad[i] - rad[j],
-                               h.volume, wet ? h.now.neck : 0.0, wet ? h.now.suction : 0.0, wet ? h.force : 0.0,
+                               h.volume, wet ? n.neck : 0.0, wet ? n.suction : 0.0, wet ? h.force : 0.0,
                                static_cast<double>(h.state), wet ? static_cast<double>(h.type) : 0.0, h.cluster,
-                               wet ? h.alpha_a() : 0.0, wet ? h.alpha_b() : 0.0, wet ? h.now.force_gorge : 0.0,
-                               wet ? h.f_boundary() : 0.0};
+                               wet ? h.alpha_a(n) : 0.0, wet ? h.alpha_b(n) : 0.0, wet ? n.force_gorge : 0.0,
+                               wet ? unsat::BondHistory::f_boundary(n) : 0.0};
       for (int c = 0; c < NBOND; ++c) r[c] = v[c];
     }
 }

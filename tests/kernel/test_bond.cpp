@@ -87,9 +87,9 @@ TEST(Bond, PacksIntoDoubles) {
   std::memcpy(static_cast<void *>(&c), buf.data(), sizeof(Bond));
   EXPECT_EQ(c.partner, b.partner);
   EXPECT_EQ(c.h.volume, b.h.volume);
-  EXPECT_EQ(c.h.now.neck, b.h.now.neck);
+  EXPECT_EQ(c.h.now().neck, b.h.now().neck);
   EXPECT_EQ(c.h.state, BOND_BRIDGE);
-  EXPECT_TRUE(c.h.now.exists());
+  EXPECT_TRUE(c.h.now().exists());
 }
 
 // [P] step 1: the bond's volume is the kernel's for Y_b = N R2 at the wetting
@@ -104,7 +104,7 @@ TEST(Bond, WetBondIsTheKernelsBridge) {
     EXPECT_EQ(b.volume, ref.volume);
     EXPECT_EQ(b.alpha_a(), owner_larger ? ref.alpha1 : ref.alpha2);
     EXPECT_EQ(b.alpha_b(), owner_larger ? ref.alpha2 : ref.alpha1);
-    EXPECT_EQ(b.now.force_gorge, ref.force_gorge);
+    EXPECT_EQ(b.now().force_gorge, ref.force_gorge);
   }
   // beyond the existence of a bridge at that neck: no bond
   BondHistory b;
@@ -160,11 +160,11 @@ TEST(Bond, FollowKeepsVolume) {
     EXPECT_EQ(b.volume, V);
     const NeckSolve ex = neck_from_volume(1e-3, 0.8e-3, h, V, p.liquid);
     ASSERT_TRUE(ex.bridge.exists());
-    EXPECT_LE(bridge_error(b.now, ex.bridge, p.liquid), p.resolve_tol);
+    EXPECT_LE(bridge_error(b.now(), ex.bridge, p.liquid), p.resolve_tol);
     if (st.on_line) ++lines;
     else {
       ++solves;
-      EXPECT_NEAR(b.now.neck, ex.bridge.neck, 1e-9 * ex.bridge.neck);
+      EXPECT_NEAR(b.now().neck, ex.bridge.neck, 1e-9 * ex.bridge.neck);
     }
   }
   EXPECT_GT(solves, 0);
@@ -222,7 +222,7 @@ TEST(Bond, AdaptiveWindowKeepsAccuracyTarget) {
                 // the reference must hold the volume (not a bridge at its contact-line limit)
                 if (!ex.exists() || std::fabs(ex.volume / V - 1.0) > 1e-9) break;
                 yprev = ex.neck;
-                worst[mode] = std::max(worst[mode], bridge_error(b.now, ex, q.liquid));
+                worst[mode] = std::max(worst[mode], bridge_error(b.now(), ex, q.liquid));
                 solves[mode] += st.solves;
                 if (v != 0.0 && std::fabs(v) <= 3e-5) slow[mode] += st.solves;
                 steps += mode == 0;
@@ -323,8 +323,8 @@ TEST(Bond, FormsFromFilmsConservingWater) {
 TEST(Bond, ForceByWaterType) {
   const BondParams p = params();
   const BondHistory b = wetted(p, 1e-3, 1e-3, 1e-5);
-  EXPECT_EQ(bond_force(b, false), b.now.force_gorge);
-  EXPECT_EQ(bond_force(b, true), bulk_water_force(0.5 * (b.now.force_boundary1 + b.now.force_boundary2)));
+  EXPECT_EQ(bond_force(b, false), b.now().force_gorge);
+  EXPECT_EQ(bond_force(b, true), bulk_water_force(0.5 * (b.now().force_boundary1 + b.now().force_boundary2)));
   EXPECT_GT(bond_force(b, true), 0.0);
 }
 
@@ -407,7 +407,7 @@ TEST(Bond, ExactBridgesFollowTheirLineBetweenTableReads) {
               break;
             }
             ASSERT_TRUE(ex.exists()) << "h " << h << " hr " << hr;
-            const double e = bridge_error(b.now, ex, p.liquid);
+            const double e = bridge_error(b.now(), ex, p.liquid);
             worst = std::max(worst, e);
             reads += st.solves;
             ++steps;
@@ -444,11 +444,11 @@ TEST(Bond, RestoredBondAdoptsTheBridgeModel) {
   follow_bond(b, BondGeometry{R, R, 1e-7}, ex, st);
   EXPECT_EQ(b.h_exact, exact_rupture_gap(ex, R, R, b.volume));
   EXPECT_EQ(st.solves, 1);  // a table read, not the toroidal line
-  EXPECT_EQ(b.now.force_gorge, exact_bridge_of(BondGeometry{R, R, 1e-7}, b.volume, ex).force_gorge);
+  EXPECT_EQ(b.now().force_gorge, exact_bridge_of(BondGeometry{R, R, 1e-7}, b.volume, ex).force_gorge);
   follow_bond(b, BondGeometry{R, R, 2e-7}, tor, st);
   EXPECT_EQ(b.h_exact, 0.0);
-  EXPECT_NEAR(b.now.force_gorge, neck_from_volume(R, R, 2e-7, b.volume, tor.liquid).bridge.force_gorge,
-              1e-12 * b.now.force_gorge);
+  EXPECT_NEAR(b.now().force_gorge, neck_from_volume(R, R, 2e-7, b.volume, tor.liquid).bridge.force_gorge,
+              1e-12 * b.now().force_gorge);
   BondHistory big = b;
   big.volume = 3.0 * R * R * R;  // beyond the table's V/R2^3 <= 1.5
   try {
