@@ -36,6 +36,16 @@ FixUnsatBonds::~FixUnsatBonds() {
 void FixUnsatBonds::set_max_bonds(int m) { max_bonds_ = m; }
 
 void FixUnsatBonds::init() {
+  int bad = 0;
+  MPI_Allreduce(&bad_restart_record_, &bad, 1, MPI_INT, MPI_MAX, world);
+  if (bad) {
+    char msg[256];
+    snprintf(msg, sizeof msg,
+             "fix unsat/bonds: the wet bonds read_restart gave are not records of %d values (written by another "
+             "version of LIGGGHTS-Unsat?): continue with that version's lmp_unsat, or read_data and wet again",
+             unsat::kBondDoubles);
+    error->all(FLERR, msg);
+  }
   // one atom's bonds must fit the exchange buffer's reserve
   comm->maxexchange_fix = std::max(comm->maxexchange_fix, 1 + max_bonds_ * unsat::kBondDoubles);
 }
@@ -173,15 +183,16 @@ void FixUnsatBonds::unpack_restart(int nlocal, int nth) {
   int m = 0;
   for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
   // a file written with another bond record (another version of this
-  // code) would be read as garbage: its size per bond gives it away
+  // code) would be read as garbage: its size per bond gives it away.  The
+  // atom then gets no bonds, and init() stops the run on every rank
+  // (error->all: one rank's error->one would abort before its message is
+  // flushed)
   const double *r = &extra[nlocal][m];
   const int n = static_cast<int>(r[1]);
   if (n < 0 || static_cast<int>(r[0]) != 2 + n * unsat::kBondDoubles) {
-    char msg[256];
-    snprintf(msg, sizeof msg,
-             "fix unsat/bonds: the restart file's wet bonds are not records of %d values (written by another "
-             "version of LIGGGHTS-Unsat?); wet the specimen again instead of reading its bonds", unsat::kBondDoubles);
-    error->one(FLERR, msg);
+    bad_restart_record_ = 1;
+    n_[nlocal] = cap_[nlocal] = 0;
+    return;
   }
   unpack_exchange(nlocal, &extra[nlocal][m + 1]);
 }

@@ -151,6 +151,7 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   int pass_ = 0;                      // chunk of the rows the forward communication carries
   std::vector<double> row_data_;
   std::vector<double> acc_;           // nmax x ACC_COUNT
+  int bad_restart_record_ = 0;        // a restart file's bonds of another record size (init() stops the run)
 };
 
 }  // namespace LAMMPS_NS

@@ -348,6 +348,12 @@ def test_restart_unreadable_only_for_the_restart_reader():
     assert not restart_unreadable(_DECK_ERROR)
     assert not restart_unreadable(["Reading restart file ...\n", "Setting up run at Wed Dec 16 19:30:15 2026\n",
                                    "ERROR: fix servo/haversine: something (./fix_servo_haversine.cpp:1)\n"])
+    # a good file of another bond record (another version): kept, the run stops
+    # (fix unsat/bonds' message, src_ext/liggghts/fix_unsat_bonds.cpp, init)
+    assert not restart_unreadable(["Reading restart file ...\n", "  28338 atoms\n",
+                                   "ERROR: fix unsat/bonds: the wet bonds read_restart gave are not records of 33 values "
+                                   "(written by another version of LIGGGHTS-Unsat?): continue with that version's "
+                                   "lmp_unsat, or read_data and wet again (src_ext/liggghts/fix_unsat_bonds.cpp:46)\n"])
 
 
 def _stand_in_lmp(path: Path, lines_for: dict) -> Path:
