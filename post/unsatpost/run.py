@@ -196,6 +196,8 @@ def copy_specimen(src: Path, case_dir: Path) -> None:
 
     Raises
     ------
+    ValueError
+        If ``src`` does not end in ``.data`` or ``.data.gz``.
     FileNotFoundError
         If ``src`` or its ``.json`` is missing (the shipped specimen:
         ``make specimens`` unpacks it into build/specimens/).
