@@ -109,14 +109,18 @@ def packing(n: int, np_ranks: int) -> Path:
 
 def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool = True,
          resolve_tol: Optional[float] = None, start: Optional[Path] = None,
-         save: Optional[Path] = None, young_laplace: bool = False, N: Optional[float] = None) -> Dict[str, float]:
+         save: Optional[Path] = None, young_laplace: bool = False, N: Optional[float] = None,
+         hold: bool = False) -> Dict[str, float]:
     """One timed run of bench/cost.in: seconds per step, memory, neighbours
     per atom, the bond range factor (unsat models), water figures.  lian:
     rupture at Lian's gap (the model's default) or the toroidal limit;
     resolve_tol: the adaptive window's accuracy (0: the fixed window);
     start: a data file instead of the cached packing; save: write the
     configuration after the settling steps there; young_laplace: exact
-    bridges from the shipped table (model 4)."""
+    bridges from the shipped table (model 4); hold: the timed steps hold
+    every grain where it starts (forces and velocities zeroed: the contacts
+    of ``start`` are kept).  Every run reports its contacts (pairs in
+    touch) at the start and the end of its timed steps."""
     v = {"packing": start or packing(n, 2), "model": model, "steps": steps, "settle": settle, "lian": int(lian)}
     if young_laplace:
         v["yl"], v["table"] = 1, ROOT / "inputs" / "bridge_tables" / "exact_theta0.table"
@@ -126,6 +130,8 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool 
         v["rt"] = resolve_tol
     if save is not None:
         v["wsave"], v["wdata"] = 1, save
+    if hold:
+        v["hold"] = 1
     out = lmp(ROOT / "bench" / "cost.in", np_ranks, v, OUT / "work")
     loops = _LOOP.findall(out)
     if not loops:
@@ -144,6 +150,8 @@ def cost(n: int, model: int, np_ranks: int, steps: int, settle: int, lian: bool 
     # fraction; ruptures and bond-graph rebuilds over the timed run (its
     # first and last rows)
     rows = [l.split() for l in out.splitlines() if re.match(r"^\s*\d+\s+\d+\s", l)]
+    if len(rows) >= 2:  # contacts: the last column (bench/cost.in)
+        res["contacts_start"], res["contacts_end"] = float(rows[-2][-1]), float(rows[-1][-1])
     if model >= 3 and len(rows) >= 2 and len(rows[-1]) >= 11:
         r, r0 = rows[-1], rows[-2]
         res.update({"Sr": float(r[3]), "bridges": float(r[4]), "bulk_bonds": float(r[5]),
@@ -184,6 +192,15 @@ def specimen_plain_cost(specimen: Path, np_ranks: int, steps: int, walls: bool =
               OUT / "work" / deck)
     t, _, nsteps, atoms = _LOOP.findall(out)[-1]
     return {"s_per_step": float(t) / int(nsteps), "atoms": int(atoms)}
+
+
+MEASURED = ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
+            "bond_range_factor", "ruptures_timed", "graph_builds_per_step", "contacts_start", "contacts_end")
+
+
+def measured(run: Dict[str, float]) -> Dict[str, float]:
+    """The figures of one cost run that a table row shows beside its time."""
+    return {k: run[k] for k in MEASURED if k in run}
 
 
 def repeat(fn, k: int) -> Tuple[List[float], Dict[str, float]]:
@@ -264,7 +281,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             if regime == "settled":
                 settled_plain = base_med
             record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
-                   {"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]})
+                   dict({"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]}, **measured(base)))
             # the complete model's settled configuration, for plain Hertz on its contacts (below)
             wet = (OUT / "work" / "settled_wet.data").resolve()
             for model in (2, 3, 4):
@@ -273,22 +290,21 @@ def main(argv: Optional[List[str]] = None) -> int:
                     vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian, save=save), a.repeat)
                     name = MODELS[model] + ("" if lian else " (toroidal rupture)")
                     extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
-                    for k in ("Sr", "bridges", "bulk_bonds", "line_fraction", "mem_MB_per_proc", "neighbours_per_atom",
-                              "bond_range_factor", "ruptures_timed", "graph_builds_per_step"):
-                        if k in last:
-                            extra[k] = last[k]
-                    record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], extra)
+                    record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], dict(extra, **measured(last)))
                     if regime == "settled" and model == 4 and lian:
                         settled_complete[DEFAULT_RT] = dict(last, s_per_step=statistics.median(vals))
             if regime == "settled":
-                # the water pulls the settled packing into contact (about 8 times the
+                # the water pulls the settled packing into contact (several times the
                 # contacts of the dry one): plain Hertz on the complete model's
-                # settled configuration has the same contacts, so the ratio to it
-                # is the water model's own cost
-                vals, last = repeat(lambda: cost(a.n, 1, a.np, a.steps, 1, start=wet), a.repeat)
+                # settled configuration, each grain held where it is (let go, the
+                # dry packing loses about 90 % of those contacts in 1,000 steps),
+                # evaluates the same contacts, so the ratio to it is the water
+                # model's own cost
+                vals, last = repeat(lambda: cost(a.n, 1, a.np, a.steps, 1, start=wet, hold=True), a.repeat)
                 on_wet = statistics.median(vals)
-                record("cost", f"{regime}: {MODELS[1]} on the complete model's contacts [ms/step]",
-                       [1e3 * v for v in vals], {"ratio_to_plain": on_wet / base_med, "ranks": a.np, "atoms": last["atoms"]})
+                record("cost", f"{regime}: {MODELS[1]} on the complete model's contacts, held [ms/step]",
+                       [1e3 * v for v in vals],
+                       dict({"ratio_to_plain": on_wet / base_med, "ranks": a.np, "atoms": last["atoms"]}, **measured(last)))
                 c = settled_complete.get(DEFAULT_RT)
                 if c:
                     record("cost", f"{regime}: {MODELS[4]} / plain Hertz on its contacts [-]",

@@ -89,6 +89,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   }
 
   ~CohesionModel() {
+    // the fix outlives a pair style that is redefined (and LIGGGHTS deletes
+    // the pair styles before the fixes)
+    if (fix_bonds_ && modify->find_fix(FixUnsatBonds::kId) >= 0) fix_bonds_->set_model_memory(nullptr);
     std::map<const void *, unsat::WaterState *> &reg = unsat::water_state_registry();
     std::map<const void *, unsat::WaterState *>::iterator it = reg.find(lmp);
     if (it != reg.end() && it->second == &state_) reg.erase(it);
@@ -186,6 +189,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     fix_aux_ = ensure_property_atom("unsatAtomAux", unsat::A_COUNT, true);
     fix_bonds_ = ensure_bond_fix();
     fix_bonds_->set_max_bonds(p.max_bonds);
+    fix_bonds_->set_model_memory([this] { return memory_bytes(); });
 
     // bond range: every bridge ruptures inside it (its rupture gap from the
     // largest bridges wetting can make in this packing, with a margin)
@@ -377,7 +381,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // graph refresh) and no wet bond was added or removed here since; the
     // few pending bonds look theirs up
     const bool reuse = !graph_stale();
-    wet_prev_.swap(wet_);
+    img_prev_.swap(img_);
+    img_.clear();
     wet_.clear();
     fix_bonds_->begin_rows();
     size_t old = 0;
@@ -389,9 +394,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         const bool was_wet = b.wet() && b.pass != pass_;
         int j;
         if (reuse && was_wet) {
-          if (old >= wet_prev_.size())
+          if (old >= img_prev_.size())
             error->one(FLERR, "cohesion model capillary/unsat: internal error, wet bonds out of step with the last pass");
-          j = wet_prev_[old++].j;
+          j = img_prev_[old++];
         } else {
           j = partner_index(i, v[k].partner);
         }
@@ -444,6 +449,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const unsat::BondHistory &b = bd.h;
     const unsat::Bridge n = b.now();
     wet_.push_back(WetBond{&bd, i, j, n.force_gorge, unsat::BondHistory::f_boundary(n)});
+    img_.push_back(j);
     fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(n), b.alpha_b(n), n.neck, b.volume);
   }
 
@@ -480,7 +486,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     for (int pass = 0; pass < 2; ++pass) {
       if (pass == 1) {
         for (int x = 0; x < nall; ++x) end_off_[x + 1] += end_off_[x];
-        ends_.resize(end_off_[nall]);
+        fit(ends_, end_off_[nall]);
         end_fill_.assign(end_off_.begin(), end_off_.begin() + nall);
       }
       for (int x = 0; x < nall; ++x) {
@@ -540,11 +546,16 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void take_drift_reference() {
     const int nall = atom->nlocal + atom->nghost;
     double **x = atom->x;
-    x_ref_.resize(3 * static_cast<size_t>(nall));
+    fit(x_ref_, 3 * static_cast<size_t>(nall));
     for (int k = 0; k < nall; ++k)
       for (int c = 0; c < 3; ++c) x_ref_[3 * k + c] = x[k][c];
     const double *R = fix_bonds_->rows();
-    alpha_ref_.assign(R, R + fix_bonds_->rows_size());
+    const size_t n = fix_bonds_->rows_size();
+    fit(alpha_ref_, 2 * (n / FixUnsatBonds::ROW_COUNT));
+    for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, m += 2) {
+      alpha_ref_[m] = R[e + FixUnsatBonds::ROW_ALPHA_A];
+      alpha_ref_[m + 1] = R[e + FixUnsatBonds::ROW_ALPHA_B];
+    }
   }
 
   /* Since the graph's refresh, per atom this rank holds (local or ghost:
@@ -556,19 +567,19 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   void drift_bounds() {
     const int nall = atom->nlocal + atom->nghost;
     double **x = atom->x;
-    disp_.resize(nall);
+    fit(disp_, nall);
     for (int k = 0; k < nall; ++k) {
       const double dx = x[k][0] - x_ref_[3 * k], dy = x[k][1] - x_ref_[3 * k + 1], dz = x[k][2] - x_ref_[3 * k + 2];
       disp_[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
     }
     const double *R = fix_bonds_->rows();
     const size_t n = fix_bonds_->rows_size();
-    if (n != alpha_ref_.size())
+    if (2 * (n / FixUnsatBonds::ROW_COUNT) != alpha_ref_.size())
       error->one(FLERR, "cohesion model capillary/unsat: internal error, bond rows out of step with the graph");
-    angle_drift_.resize(n / FixUnsatBonds::ROW_COUNT);
+    fit(angle_drift_, n / FixUnsatBonds::ROW_COUNT);
     for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, ++m)
-      angle_drift_[m] = std::max(std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_A]),
-                                 std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - alpha_ref_[e + FixUnsatBonds::ROW_ALPHA_B]));
+      angle_drift_[m] = std::max(std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - alpha_ref_[2 * m]),
+                                 std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - alpha_ref_[2 * m + 1]));
   }
 
   /* The candidate triangles of every owned wet bond (i, j): the particles c
@@ -597,7 +608,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             // the other column of the entries i's and j's ends point at
             const int cm = atom->map(static_cast<int>(ei[p].tag));
             tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), other_alpha_at(ei[p]),
-                                     other_alpha_at(ej[q]), static_cast<int64_t>(ei[p].tag), unsat::kUntested, 0.0, 0.0});
+                                     other_alpha_at(ej[q]), ei[p].entry / FixUnsatBonds::ROW_COUNT,
+                                     ej[q].entry / FixUnsatBonds::ROW_COUNT, unsat::kUntested, 0.0, 0.0});
             ++p;
             ++q;
           }
@@ -643,7 +655,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
           Triangle &T = tris_[t];
           const double dd = std::max(dd_ij, disp_[T.c]);
-          const double da = std::max({da_ij, angle_drift_[T.alpha_ic / rc], angle_drift_[T.alpha_jc / rc]});
+          const double da = std::max({da_ij, angle_drift_[T.entry_ic], angle_drift_[T.entry_jc]});
           if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
             T.last = unsat::triangle_test(x[i], x[j], x[T.c], own[FixUnsatBonds::ROW_ALPHA_A], R[T.alpha_ic],
                                           own[FixUnsatBonds::ROW_ALPHA_B], R[T.alpha_jc],
@@ -654,10 +666,10 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           if (T.last.bulk) {
             bulk = true;
             // each triangle once: from the bond of its two smallest tags
-            if (want_tri && W.bond->partner < T.tag_c) {
+            if (want_tri && W.bond->partner < tag[T.c]) {
               state_.triangles.push_back(tag[i]);
               state_.triangles.push_back(W.bond->partner);
-              state_.triangles.push_back(T.tag_c);
+              state_.triangles.push_back(tag[T.c]);
             }
           }
         }
@@ -876,6 +888,25 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     return fp;
   }
 
+  // v.resize(n), growing to an eighth more than n when it must grow, not
+  // to twice its old size (std::vector's rule, which left the per-atom and
+  // per-entry arrays up to twice what they hold when the ghosts grew by a few)
+  template <class V>
+  static void fit(V &v, size_t n) {
+    if (n > v.capacity()) v.reserve(n + n / 8);
+    v.resize(n);
+  }
+
+  // bytes held per bond and per atom besides fix unsat/bonds' store
+  // (FixUnsatBonds::memory_usage reports them with its own)
+  double memory_bytes() const {
+    auto v = [](const auto &c) { return static_cast<double>(c.capacity() * sizeof(c[0])); };
+    return v(end_off_) + v(end_fill_) + v(ends_) + v(wet_) + v(img_) + v(img_prev_) + v(disp_) + v(angle_drift_) +
+           v(tri_off_) + v(tris_) + v(x_ref_) + v(alpha_ref_) + v(shapes_) + v(balls_) + v(voxel_marks_) +
+           v(state_.triangles) + v(state_.bond_hist) + v(state_.bond_key) + v(state_.bridge_share) +
+           v(state_.union_share);
+  }
+
   /* fix unsat/bonds, ID unsat_bonds: found (a later run, or re-created
    * after read_restart, when LIGGGHTS hands it the bonds of the file). */
   FixUnsatBonds *ensure_bond_fix() {
@@ -959,13 +990,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
   std::vector<unsat::WetEnd> ends_;
   // A candidate bulk triangle of an owned wet bond (i, j): the third
-  // particle c (its image closest to i, its tag) and where in the rows the
+  // particle c (its image closest to i) and where in the rows the
   // half-filling angles on i towards c, on j towards c, on c towards i and
-  // on c towards j are.
+  // on c towards j are, and the row entries of bonds (i, c) and (j, c)
+  // (angle_drift_'s indices).
   struct Triangle {
     int c;
     int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
-    int64_t tag_c;
+    int entry_ic, entry_jc;
     unsat::TriangleTest last; // its last exact test (unsat::kUntested after the graph's refresh)
     double dd0, da0;          // its drift bounds (since the refresh) at that test [m], [rad]
   };
@@ -979,13 +1011,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double f_gorge, f_boundary;
   };
   std::vector<WetBond> wet_;
-  std::vector<WetBond> wet_prev_;    // the same of the last pass: only its partners' images are read (advance_bonds)
+  std::vector<int> img_, img_prev_;  // the wet bonds' partner images (wet_[k].j) of this pass and the last (advance_bonds)
   std::vector<double> disp_;         // per atom: displacement since the graph's refresh [m] (drift_bounds)
   std::vector<double> angle_drift_;  // per row entry: its angles' change since the refresh [rad]
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
   std::vector<double> x_ref_;     // positions of the atoms (local and ghost) at the graph's refresh [m]
-  std::vector<double> alpha_ref_; // the rows' half-filling angles at the graph's refresh [rad]
+  std::vector<double> alpha_ref_; // per row entry: its two half-filling angles at the graph's refresh [rad]
   bool graph_changed_ = true;    // a wet bond was added or removed here since the last graph refresh
   bigint graph_reneighbors_ = -1;  // reneighbouring of the ends, triangles and partner images (FixUnsatBonds::reneighbors)
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels

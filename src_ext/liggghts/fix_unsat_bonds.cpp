@@ -54,6 +54,7 @@ double FixUnsatBonds::memory_usage() {
   double bytes = store_.capacity() * sizeof(unsat::Bond);
   bytes += (off_.capacity() + n_.capacity() + cap_.capacity() + row_off_.capacity() + row_n_.capacity()) * sizeof(int);
   bytes += (row_data_.capacity() + acc_.capacity()) * sizeof(double);
+  if (model_memory_) bytes += model_memory_();
   return bytes;
 }
 
@@ -122,7 +123,7 @@ void FixUnsatBonds::remake(int extra) {
   const int nlocal = atom->nlocal;
   size_t total = 0;
   for (int i = 0; i < nlocal; ++i) total += n_[i];
-  const size_t room = total + total / 8 + 4096 + extra;
+  const size_t room = total + total / 8 + 256 + extra;
   if (room > static_cast<size_t>(std::numeric_limits<int>::max()))
     error->one(FLERR, "fix unsat/bonds: more than 2^31 wet bonds on one rank");
   std::vector<unsat::Bond> fresh;
@@ -216,7 +217,17 @@ void FixUnsatBonds::begin_rows() {
     row_off_.resize(atom->nmax);
     row_n_.resize(atom->nmax);
   }
-  row_data_.clear();  // the ghosts' rows are appended by unpack_comm
+  // the ghosts' rows are appended by unpack_comm.  A capacity well beyond
+  // the last pass's rows (left by a wetting, or by a pass with more bonds)
+  // is given back, keeping an eighth more than they took
+  const size_t last = row_data_.size();
+  if (row_data_.capacity() > last + last / 4 + 4096) {
+    std::vector<double> fresh;
+    fresh.reserve(last + last / 8 + 1024);
+    row_data_.swap(fresh);
+  } else {
+    row_data_.clear();
+  }
 }
 
 int FixUnsatBonds::forward_rows(int flag) {

@@ -44,6 +44,7 @@ FixStyle(unsat/bonds,FixUnsatBonds)
 #ifndef LMP_FIX_UNSAT_BONDS_H
 #define LMP_FIX_UNSAT_BONDS_H
 
+#include <functional>
 #include <vector>
 
 #include "unsat_bond.h"
@@ -67,7 +68,15 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   // the store is remade in local order there (reneighbored)
   int setmask() { return kReneighborMask; }
   void init();
+  /** Bytes of the store, the rows and the accumulators, and of what the
+   *  pair style keeps per bond and per atom besides (the bond graph, the
+   *  drift references, the last pass's wet bonds: set_model_memory), so
+   *  that LIGGGHTS' "Memory usage per processor" counts all of the water
+   *  model's memory. */
   double memory_usage();
+  /** The pair style's own bytes (cohesion model capillary/unsat sets it at
+   *  init and clears it when it is deleted). */
+  void set_model_memory(std::function<double()> f) { model_memory_ = std::move(f); }
 
   void grow_arrays(int);
   void copy_arrays(int, int, int);
@@ -150,6 +159,7 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
   int pass_ = 0;                      // chunk of the rows the forward communication carries
   std::vector<double> row_data_;
+  std::function<double()> model_memory_;
   std::vector<double> acc_;           // nmax x ACC_COUNT
   int bad_restart_record_ = 0;        // a restart file's bonds of another record size (init() stops the run)
 };
