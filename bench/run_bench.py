@@ -15,8 +15,11 @@ bench/cache/):
    (the wetted packing contracts under its capillary forces) and settled
    (after damped creep: the quasi-static regime of a loaded specimen), and
    with the toroidal and Lian rupture rules;
-   plain Hertz also on the complete model's settled configuration (the water
-   pulls the packing into contact: the same contacts as the wet run);
+   plain Hertz also on the complete model's settled configuration, each
+   grain held where it is (the water pulls the packing into contact; let
+   go, the dry packing loses about 90 % of those contacts), alternated with
+   the complete model's settled runs: the water model's own cost; every
+   row reports its contacts at the start and end of the timed steps;
    1b. the complete model against ``resolve_tol`` (the accuracy of the
    adaptive window of the line between neck solves; 0: the fixed window):
    cost and the share of the bridges on the line;
@@ -286,29 +289,37 @@ def main(argv: Optional[List[str]] = None) -> int:
             wet = (OUT / "work" / "settled_wet.data").resolve()
             for model in (2, 3, 4):
                 for lian in ((True, False) if model >= 3 else (True,)):
-                    save = wet if regime == "settled" and model == 4 and lian else None
-                    vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian, save=save), a.repeat)
                     name = MODELS[model] + ("" if lian else " (toroidal rupture)")
+                    if regime == "settled" and model == 4 and lian:
+                        # the water pulls the settled packing into contact (several
+                        # times the contacts of the dry one): plain Hertz on the
+                        # complete model's settled configuration, each grain held
+                        # where it is (let go, the dry packing loses about 90 % of
+                        # those contacts in 1,000 steps), evaluates the same
+                        # contacts, so the ratio to it is the water model's own
+                        # cost.  The two runs alternate, and the ratio is the median
+                        # of the pairs' ratios, so that the machine's drift over the
+                        # harness run falls on both alike
+                        wet = (OUT / "work" / "settled_wet.data").resolve()
+                        runs = []
+                        for _ in range(a.repeat):
+                            cw = cost(a.n, model, a.np, a.steps, settle, lian, save=wet)
+                            runs.append((cw, cost(a.n, 1, a.np, a.steps, 1, start=wet, hold=True)))
+                        vals = [cw["s_per_step"] for cw, _ in runs]
+                        held = [ph["s_per_step"] for _, ph in runs]
+                        last, last_held = runs[-1]
+                        settled_complete[DEFAULT_RT] = dict(last, s_per_step=statistics.median(vals))
+                    else:
+                        vals, last = repeat(lambda: cost(a.n, model, a.np, a.steps, settle, lian), a.repeat)
                     extra = {"ratio_to_plain": statistics.median(vals) / base_med, "ranks": a.np, "atoms": last["atoms"]}
                     record("cost", f"{regime}: {name} [ms/step]", [1e3 * v for v in vals], dict(extra, **measured(last)))
                     if regime == "settled" and model == 4 and lian:
-                        settled_complete[DEFAULT_RT] = dict(last, s_per_step=statistics.median(vals))
-            if regime == "settled":
-                # the water pulls the settled packing into contact (several times the
-                # contacts of the dry one): plain Hertz on the complete model's
-                # settled configuration, each grain held where it is (let go, the
-                # dry packing loses about 90 % of those contacts in 1,000 steps),
-                # evaluates the same contacts, so the ratio to it is the water
-                # model's own cost
-                vals, last = repeat(lambda: cost(a.n, 1, a.np, a.steps, 1, start=wet, hold=True), a.repeat)
-                on_wet = statistics.median(vals)
-                record("cost", f"{regime}: {MODELS[1]} on the complete model's contacts, held [ms/step]",
-                       [1e3 * v for v in vals],
-                       dict({"ratio_to_plain": on_wet / base_med, "ranks": a.np, "atoms": last["atoms"]}, **measured(last)))
-                c = settled_complete.get(DEFAULT_RT)
-                if c:
-                    record("cost", f"{regime}: {MODELS[4]} / plain Hertz on its contacts [-]",
-                           [c["s_per_step"] / on_wet], {"ranks": a.np, "atoms": last["atoms"]})
+                        record("cost", f"{regime}: {MODELS[1]} on the complete model's contacts, held [ms/step]",
+                               [1e3 * v for v in held],
+                               dict({"ratio_to_plain": statistics.median(held) / base_med, "ranks": a.np,
+                                     "atoms": last_held["atoms"]}, **measured(last_held)))
+                        record("cost", f"{regime}: {MODELS[4]} / plain Hertz on its contacts, held [-]",
+                               [c / p for c, p in zip(vals, held)], {"ranks": a.np, "atoms": last["atoms"]})
 
     # 1a. the bridge model: toroidal (the paper's) against young_laplace (exact
     # bridges from the table), the complete model in the settled regime, at a
