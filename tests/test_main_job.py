@@ -73,6 +73,15 @@ def test_report_files(main_job_run):
     s = json.loads((out / "summary.json").read_text())
     assert len(s["capillary_stress"]) == len(s["swcc"]) and all(r["p_cap_kPa"] > 0 for r in s["capillary_stress"])
     assert (out / "fig_mr.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # 'unsatpost report' of the directory alone reads the job the run recorded
+    # (job.json): the same job in the summary, the same contact-law line
+    from unsatpost.cli import main
+
+    law = [l for l in md.splitlines() if l.startswith("Contact law:")]
+    assert json.loads((out / "job.json").read_text()) == s["job"] and len(law) == 1
+    assert main(["report", str(out)]) == 0
+    assert json.loads((out / "summary.json").read_text())["job"] == s["job"]
+    assert [l for l in (out / "report.md").read_text().splitlines() if l.startswith("Contact law:")] == law
 
 
 def test_notebook_executes(main_job_run):

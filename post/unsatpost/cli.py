@@ -130,13 +130,16 @@ def main(argv: Optional[List[str]] = None) -> int:
         elif a.cmd == "report":
             from .pipeline import recorded_runs
             from .report import build_report
+            from .run import recorded_job
 
             from .bridge_models import EXACT_SUFFIX, exact_case
 
             done = sorted(p.name for p in a.out.glob("mr_Sr*") if (p / "cycles.txt").exists())
             mr_cases = [c for c in done if not c.endswith(EXACT_SUFFIX)]
             exact_swcc = exact_case("swcc")
-            s = build_report(a.out, mr_cases, recorded_runs(a.out),
+            meta = recorded_runs(a.out)
+            meta["job"] = recorded_job(a.out)  # the contact law and programme the run used (None: not recorded)
+            s = build_report(a.out, mr_cases, meta,
                              exact_swcc_case=exact_swcc if (a.out / exact_swcc / "log.liggghts").exists() else None,
                              exact_mr_cases=[c for c in done if c.endswith(EXACT_SUFFIX)])
             print(json.dumps({k: s[k] for k in ("particles", "water_conservation_rel_error",
@@ -159,7 +162,7 @@ def main(argv: Optional[List[str]] = None) -> int:
             t = read_cycles(a.cycles)
             a.out.mkdir(parents=True, exist_ok=True)
             t.to_csv(a.out / "mr_cycles.csv")
-            rep = [vars(r) for r in reported_mr(t)]
+            rep = [vars(r) for r in reported_mr(t, stopped=terminated(a.cycles))]
             res = {"reported": rep, "terminated": terminated(a.cycles), "cycles": len(t)}
             plot_mr(t, a.out / "mr.png", history=a.history)
             (a.out / "mr.json").write_text(json.dumps(res, indent=2) + "\n")

@@ -97,16 +97,29 @@ def terminated(path: PathLike) -> bool:
 class ReportedMr:
     """The Mr a sequence reports: T307's mean of the last five cycles when
     there are 100 or more, else the paper's fifth cycle (the last one when
-    there are fewer than five, flagged ``short``)."""
+    there are fewer than five, flagged ``short``).  The sequence a T307
+    permanent-strain stop cut (the last of a stopped test) is flagged
+    ``stopped``, with its last cycle's Mr: a specimen in failure, whose Mr
+    is not a resilient modulus (T307 reports none for it), so Table 2 and
+    the trends of the report leave it out."""
 
     seq: int
     mr_pa: float
     cycles: int
-    rule: str   # "mean_last_5", "cycle_5" or "short"
+    rule: str   # "mean_last_5", "cycle_5", "short" or "stopped"
 
 
-def reported_mr(cycles: Table) -> List[ReportedMr]:
-    """One :class:`ReportedMr` per sequence, in the file's order."""
+def reported_mr(cycles: Table, stopped: bool = False) -> List[ReportedMr]:
+    """One :class:`ReportedMr` per sequence, in the file's order.
+
+    Parameters
+    ----------
+    cycles : Table
+        A cycle file (:func:`read_cycles`).
+    stopped : bool
+        The test was stopped by T307's permanent-strain limit
+        (:func:`terminated` of the file): its last sequence is ``stopped``.
+    """
     out = []
     seqs = cycles["seq"]
     for s in dict.fromkeys(seqs.tolist()):
@@ -120,6 +133,11 @@ def reported_mr(cycles: Table) -> List[ReportedMr]:
             out.append(ReportedMr(int(s), float(mr[4]), n, "cycle_5"))
         else:
             out.append(ReportedMr(int(s), float(mr[-1]), n, "short"))
+    if stopped and out:
+        last = out[-1]
+        sel = seqs == last.seq
+        out[-1] = ReportedMr(last.seq, float(cycles["Mr_Pa"][sel][np.argmax(cycles["cycle"][sel])]), last.cycles,
+                             "stopped")
     return out
 
 

@@ -55,6 +55,8 @@ def compare_with_paper(summary: Mapping[str, object]) -> List[Dict[str, object]]
     ----------
     summary : mapping
         The report's summary (``summary.json``): uses ``table2``, ``mr``,
+        ``mr_stopped`` (sequences a T307 permanent-strain stop cut: a
+        deviator stress with only those reads "failed"),
         ``swcc_fit.air_entry_and_residual``, ``bulk_overtakes_meniscus_Sr``,
         ``particles``.
 
@@ -73,17 +75,29 @@ def compare_with_paper(summary: Mapping[str, object]) -> List[Dict[str, object]]
                      "paper_value": paper_v, "source": source})
 
     t2 = {round(float(r["sigma_d_kPa"]), 1): r for r in summary.get("table2", [])}  # type: ignore[union-attr]
+    stopped: Dict[float, List[Mapping[str, object]]] = {}
+    for r in summary.get("mr_stopped", []):  # type: ignore[union-attr]
+        stopped.setdefault(round(float(r["sigma_d_kPa"]), 1), []).append(r)
     for sd, (pmax, pmin) in TABLE2_MPA.items():
         r = t2.get(sd)
-        ours = f"{r['Mr_max_MPa']:.2f} / {r['Mr_min_MPa']:.2f}" if r else "not run"
+        if r:
+            ours = f"{r['Mr_max_MPa']:.2f} / {r['Mr_min_MPa']:.2f}"
+        elif sd in stopped:
+            ours = "failed: " + ", ".join(f"Sr {float(x['Sr']):.3g} % stopped by T307 after cycle {x['cycle']}"
+                                          for x in stopped[sd])
+        else:
+            ours = "not run"
         add(f"Mr max / min over Sr at {sd:g} kPa deviator (MPa)", ours, f"{pmax:.2f} / {pmin:.2f}",
             "Table 2", float(r["Mr_max_MPa"]) if r else float("nan"), pmax)
     common = sorted(sd for sd in t2 if sd in TABLE2_MPA)
     if len(common) >= 2:
         mx = [float(t2[sd]["Mr_max_MPa"]) for sd in common]
         falls = all(b < a for a, b in zip(mx, mx[1:]))
-        add("Mr falls as the deviator stress rises (max Mr)", "yes" if falls else
-            "no (" + ", ".join(f"{v:.2f}" for v in mx) + " MPa)", "yes", "Table 2, Sec. 4")
+        failed = sorted(sd for sd in stopped if sd in TABLE2_MPA and sd not in t2)
+        over = (" (over " + ", ".join(f"{sd:g}" for sd in common) + " kPa; " + ", ".join(f"{sd:g}" for sd in failed)
+                + " kPa failed)") if failed else ""
+        add("Mr falls as the deviator stress rises (max Mr)", "yes" + over if falls else
+            "no (" + ", ".join(f"{v:.2f}" for v in mx) + " MPa)" + over, "yes", "Table 2, Sec. 4")
     # Mr against Sr, per deviator stress: the sign of the slope
     mr = list(summary.get("mr", []))  # type: ignore[arg-type]
     by_sd: Dict[float, List[Mapping[str, object]]] = {}

@@ -170,6 +170,10 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         per_sr.append(case)
     _write_csv(out / "mr_cycles.csv", cycle_rows)
     _write_csv(out / "mr.csv", mr_recs)
+    # a sequence cut by T307's permanent-strain stop reports no Mr (a
+    # specimen in failure): mr.csv keeps it, flagged; the rest leaves it out
+    stopped = [r for r in mr_recs if r["rule"] == "stopped"]
+    mr_recs = [r for r in mr_recs if r["rule"] != "stopped"]
     t2 = table2(mr_recs)
     _write_csv(out / "table2.csv", t2)
     # normalised Mr against Sr, per deviator stress, and the suction stress at each Sr
@@ -210,6 +214,8 @@ def build_report(out: Path, mr_cases: List[str], meta: Dict[str, object], confin
         "swcc": swcc_recs,
         "mr": [{k: r[k] for k in ("Sr", "Sr_once", "sigma_c_kPa", "sigma_d_kPa", "cycle", "Mr_MPa", "seq", "rule",
                                   "p_s_kPa", "Mr_normalised") if k in r} for r in mr_recs],
+        "mr_stopped": [{k: r[k] for k in ("Sr", "Sr_once", "sigma_c_kPa", "sigma_d_kPa", "cycle", "Mr_MPa", "seq",
+                                          "case") if k in r} for r in stopped],
         "suction_stress": ch["suction_stress"],
         "water_conservation_rel_error": max(drifts) if drifts else 0.0,
         "particles": int(spec.get("particles", 0)),
@@ -259,7 +265,7 @@ def _mr_case(d: Path, confining_kpa: float) -> Tuple[List[Dict[str, object]], Li
         {"Sr": 100 * wet_sr, "Sr_once": 100 * wet_once, "sigma_c_kPa": confining_kpa,
          "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
          "cycle": rm.cycles if rm.rule != "cycle_5" else 5, "rule": rm.rule, "Mr_MPa": rm.mr_pa / 1e6, "case": name}
-        for rm in reported_mr(cyc)]
+        for rm in reported_mr(cyc, stopped=terminated(d / "cycles.txt"))]
     disp = None
     if (d / "start.dump").exists() and (d / "final.dump").exists():
         disp = displacement_by_direction(d / "start.dump", d / "final.dump")
@@ -432,11 +438,12 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
     L.append(f"{s['particles']} particles, void ratio {spec.get('e', float('nan')):.3f} "
              f"(e_max {spec.get('e_max', float('nan')):.3f}), {runs}.  Water conservation: largest relative change "
              f"of the total water over the Mr tests {s['water_conservation_rel_error']:.1e}.")
-    job = s.get("job") or {}
-    law = job.get("contact", "hertz") if isinstance(job, dict) else "hertz"  # jobs before the option ran Hertz
+    job = s.get("job")
+    law = job.get("contact", "hertz") if isinstance(job, dict) else None  # jobs before the option ran Hertz
     L.append("Contact law: " + ("the paper's, PFC3D's linear model with the deformability method (`model hooke/pfc`, "
                                 "`docs/contact_law.md`)." if law == "pfc" else
-                                "Hertz-Mindlin (`model hertz`), not the paper's (`docs/contact_law.md`)."))
+                                "Hertz-Mindlin (`model hertz`), not the paper's (`docs/contact_law.md`)." if law else
+                                "not recorded (no `job.json` in the results directory)."))
     L.append("")
     if s.get("paper_comparison"):
         L.append("## Against the paper")
@@ -482,6 +489,11 @@ def _write_markdown(out: Path, s: Dict[str, object], figs: List[Tuple[str, str]]
                  f"{r['sigma_d_kPa']:g} | {r['cycle']} | {r['Mr_MPa']:.3f} | "
                  f"{r.get('p_s_kPa', float('nan')):.3g} |")
     L.append("")
+    for r in s.get("mr_stopped", []):
+        L.append(f"{r['case']}: sequence {r['seq']} ({r['sigma_d_kPa']:g} kPa deviator) was stopped by the T307 "
+                 f"permanent-strain limit after cycle {r['cycle']}; a specimen in failure reports no Mr (its last "
+                 f"cycle's, {r['Mr_MPa']:.3f} MPa, is in `mr.csv`, rule `stopped`), and Table 2 leaves it out.")
+        L.append("")
     lo = min(v for mm in TABLE2_MPA.values() for v in mm)
     hi = max(v for mm in TABLE2_MPA.values() for v in mm)
     L.append(f"Table 2 (largest and smallest Mr over the saturations; the paper's Table 2 ranges {lo:.2f}-{hi:.2f} "

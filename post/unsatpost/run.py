@@ -255,6 +255,33 @@ def mr_runs(cond: int, nseq: int, cycles: int, hold: float = 0.9) -> int:
     return runs
 
 
+#: the job a results directory was run with (main_run writes it, the report reads it)
+JOB_RECORD = "job.json"
+
+
+def recorded_job(out: Path) -> Optional[Dict[str, object]]:
+    """The job ``out`` was run with (its ``job.json``, as :func:`main_run`
+    wrote it), or None for a directory without one.
+
+    Raises
+    ------
+    MalformedFileError
+        If ``job.json`` is not a JSON object (naming the file and the line).
+    """
+    from .readers import MalformedFileError
+
+    f = out / JOB_RECORD
+    if not f.exists():
+        return None
+    try:
+        d = json.loads(f.read_text())
+    except json.JSONDecodeError as exc:
+        raise MalformedFileError(f, exc.lineno, f"not JSON: {exc.msg}") from None
+    if not isinstance(d, dict):
+        raise MalformedFileError(f, 1, "not a JSON object (the job's fields)")
+    return d
+
+
 def mr_case_name(sr: float) -> str:
     """Directory of the Mr case at saturation sr (fraction): ``mr_Sr05`` etc."""
     return f"mr_Sr{100 * sr:02.0f}"
@@ -267,6 +294,8 @@ def main_run(np_ranks: int, out: Path, lmp: Optional[Path] = None, job: Optional
     lmp = executable("lmp_unsat", lmp)
     job = job or MainJob()
     out.mkdir(parents=True, exist_ok=True)
+    # the job as run, for a later 'unsatpost report' of this directory (recorded_job)
+    (out / JOB_RECORD).write_text(json.dumps(asdict(job), indent=1) + "\n")
     cases = job.cases()
     print(f"LIGGGHTS-Unsat main job: {len(cases)} cases, {np_ranks} MPI ranks -> {out}/", flush=True)
     t0 = time.time()

@@ -37,6 +37,12 @@ def test_reported_mr_rules(tmp_path):
     assert r[0].rule == "mean_last_5" and r[0].mr_pa == pytest.approx(1e6 * np.mean([96, 97, 98, 99, 100]))
     assert r[1].rule == "cycle_5" and r[1].mr_pa == 2e6 + 5
     assert r[2].rule == "short" and r[2].mr_pa == 3e6 + 2 and r[2].cycles == 2
+    # the same file read as stopped by T307 (its "# terminated" line): the last
+    # sequence, the one the stop cut, is flagged with its last cycle's Mr; the
+    # complete sequences before it keep their rules and values
+    s = reported_mr(t, stopped=True)
+    assert [(x.seq, x.rule, x.mr_pa, x.cycles) for x in s] == [
+        (6, "mean_last_5", r[0].mr_pa, 100), (8, "cycle_5", 2e6 + 5, 5), (10, "stopped", 3e6 + 2, 2)]
 
 
 def test_read_cycles_keeps_a_repeated_cycle_once(tmp_path):
@@ -135,7 +141,8 @@ def test_cli_mr(tmp_path):
     write_cycles(tmp_path / "c.txt", [row(6, k, 3e6 + k) for k in range(1, 6)], terminated_line=True)
     assert main(["mr", str(tmp_path / "c.txt"), "--out", str(tmp_path / "o")]) == 0
     res = json.loads((tmp_path / "o" / "mr.json").read_text())
-    assert res["reported"] == [{"seq": 6, "mr_pa": 3e6 + 5, "cycles": 5, "rule": "cycle_5"}] and res["terminated"]
+    # the file was stopped by T307 during its only sequence: that sequence reports no Mr (rule "stopped")
+    assert res["reported"] == [{"seq": 6, "mr_pa": 3e6 + 5, "cycles": 5, "rule": "stopped"}] and res["terminated"]
     assert (tmp_path / "o" / "mr.png").stat().st_size > 5000
     assert (tmp_path / "o" / "mr_cycles.csv").read_text().startswith("seq,cycle,")
     (tmp_path / "bad.txt").write_text("6 1 2\n")

@@ -323,6 +323,15 @@ def test_paper_comparison_side_by_side():
     assert rows["Bulk water overtakes meniscus water at Sr (%)"]["this_run"] == "does not in this series"
     md = markdown_table(compare_with_paper(summary))
     assert md[0].startswith("| quantity | this run | the paper |") and len(md) == 2 + len(rows)
+    # 68.9 kPa stopped by T307 (a failing specimen, whose last-cycle Mr of 6.28
+    # MPa would have made max Mr rise): the deviator reads "failed", and the
+    # trend is decided over the two that report an Mr
+    summary["mr_stopped"] = [{"Sr": 10.0, "sigma_c_kPa": 27.6, "sigma_d_kPa": 68.9, "cycle": 3, "Mr_MPa": 6.28,
+                              "seq": 10, "case": "mr_Sr10"}]
+    rows = {r["quantity"]: r for r in compare_with_paper(summary)}
+    assert rows["Mr max / min over Sr at 68.9 kPa deviator (MPa)"]["this_run"] == \
+        "failed: Sr 10 % stopped by T307 after cycle 3"
+    assert rows["Mr falls as the deviator stress rises (max Mr)"]["this_run"] == "yes (over 13.8, 41.4 kPa; 68.9 kPa failed)"
 
 
 # Screen lines of real LIGGGHTS 3.8 runs of inputs/mr_test.in (2026-12-16):
@@ -417,3 +426,24 @@ def test_continued_case_cuts_a_half_written_row(tmp_path):
     with open(wd / "history.txt", "a") as fh:  # the continued run's title and rows
         fh.write(f"# {' '.join(HISTORY_COLUMNS)}\n1 {row[2:]}\n")
     assert read_history(wd / "history.txt")["time_s"].tolist() == [0.0, 1.0]
+
+
+def test_recorded_job(tmp_path):
+    """The job a results directory was run with: main_run's job.json as a
+    dict; None without one; a file that is not a JSON object fails naming
+    the file and the line."""
+    from unsatpost.readers import MalformedFileError
+    from unsatpost.run import JOB_RECORD, MainJob, recorded_job
+
+    assert recorded_job(tmp_path) is None
+    from dataclasses import asdict
+
+    job = json.loads(json.dumps(asdict(MainJob())))  # as JSON holds it (tuples become lists)
+    (tmp_path / JOB_RECORD).write_text(json.dumps(job, indent=1) + "\n")
+    assert recorded_job(tmp_path) == job and job["contact"] == MainJob().contact
+    (tmp_path / JOB_RECORD).write_text('{\n "contact": "pfc",\n oops\n}\n')
+    with pytest.raises(MalformedFileError, match=r"job.json:3: not JSON"):
+        recorded_job(tmp_path)
+    (tmp_path / JOB_RECORD).write_text("[1, 2]\n")
+    with pytest.raises(MalformedFileError, match=r"job.json:1: not a JSON object"):
+        recorded_job(tmp_path)
