@@ -83,13 +83,17 @@ def test_extend_keeps_the_old_bridges_and_solves_the_new_volumes():
     of the fold search's tolerance (3e-7 measured: 1e-6)."""
     th, p, w, u = bt.Axis("theta", 0.0, 0.0, 1), bt.p_axis(1.0, 1.0, 1), bt.Axis("w", 0.0, 1.0, 4), bt.Axis("u", 0.0, 1.0, 4)
     reg = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
-    old = bt.make(th, p, reg, w, u, progress=None)
     lv = math.log(3e-3)
-    ext = bt.extend(old, bt.Axis.listed("lnV", sorted(reg.nodes().tolist() + [lv])), progress=None)
+    V = math.exp(lv)
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=1) as pool:  # the reference solve in a second process, beside the table's
+        ref = pool.submit(yl.branch, 1.0, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
+        old = bt.make(th, p, reg, w, u, progress=None)
+        ext = bt.extend(old, bt.Axis.listed("lnV", sorted(reg.nodes().tolist() + [lv])), progress=None)
+        h_r, ref_w, ref_u, _ = ref.result()
     assert ext.lnv.n == 5 and ext.lnv.nodes()[3] == lv and ext.w == w and ext.kappa == old.kappa
     assert np.array_equal(ext.values[:, :, [0, 1, 2, 4]], old.values) and np.array_equal(ext.h_r[:, :, [0, 1, 2, 4]], old.h_r)
-    V = math.exp(lv)
-    h_r, ref_w, ref_u, _ = yl.branch(1.0, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
     assert ext.h_r[0, 0, 3] == pytest.approx(h_r, rel=1e-12)
     err = np.abs(ext.values[0, 0, 3] / np.vstack([ref_w, ref_u]) - 1)
     assert err[0].max() < 1e-6 and err[1:].max() < 1e-12, err
@@ -118,11 +122,15 @@ def test_extend_solves_a_new_radius_ratio_as_a_whole_slab():
     node is filled."""
     old = _made_up_table(22)
     w, u, lnv, p_old = old.w, old.u, old.lnv, old.p
-    ext = bt.extend(old, p=bt.with_nodes(p_old, [math.sqrt(0.1)]), progress=None)
+    V = math.exp(lnv.lo)  # the slab's first volume, which make() solves from the toroidal bridge
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=1) as pool:  # the reference solve in a second process, beside extend's
+        ref = pool.submit(yl.branch, 1.0 / 0.9, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
+        ext = bt.extend(old, p=bt.with_nodes(p_old, [math.sqrt(0.1)]), progress=None)
+        h_r, ref_w, ref_u, _ = ref.result()
     assert ext.p.n == 5 and ext.p.nodes()[2] == math.sqrt(0.1) and ext.lnv == lnv
     assert np.array_equal(ext.values[:, [0, 1, 3, 4]], old.values) and np.array_equal(ext.h_r[:, [0, 1, 3, 4]], old.h_r)
-    V = math.exp(lnv.lo)  # the slab's first volume, which make() solves from the toroidal bridge
-    h_r, ref_w, ref_u, _ = yl.branch(1.0 / 0.9, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
     assert ext.h_r[0, 2, 0] == h_r and np.array_equal(ext.values[0, 2, 0], np.vstack([ref_w, ref_u]))
     assert np.isfinite(ext.values).all() and np.isfinite(ext.h_r).all()
     with pytest.raises(ValueError, match=r"must hold every p node of the old table"):

@@ -85,15 +85,19 @@ def test_rupture_of_large_bridges(r, V):
     step, to the last gap a step of 1e-6 V^(1/3) still reaches (below the
     fold by at most four such steps); no bridge 1e-4 beyond the fold, from
     either path's last bridge."""
-    h_r, b = yl.rupture_gap(r, V, 0.0)
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=1) as pool:  # the module's search in a second process, beside the path
+        search = pool.submit(yl.rupture_gap, r, V, 0.0)
+        c, h, dh = yl.solve(r, 0.0, V, 0.0), 0.0, 0.02 * V ** (1 / 3)
+        while dh >= 1e-6 * V ** (1 / 3):
+            try:
+                c = yl.solve(r, h + dh, V, 0.0, guess=(c.alpha2, c.suction))
+                h += dh
+            except yl.NoExactBridge:
+                dh *= 0.25
+        h_r, b = search.result()
     assert b.volume == pytest.approx(V, rel=1e-9)
-    c, h, dh = yl.solve(r, 0.0, V, 0.0), 0.0, 0.02 * V ** (1 / 3)
-    while dh >= 1e-6 * V ** (1 / 3):
-        try:
-            c = yl.solve(r, h + dh, V, 0.0, guess=(c.alpha2, c.suction))
-            h += dh
-        except yl.NoExactBridge:
-            dh *= 0.25
     assert 0.0 <= h_r - h <= 4e-6 * V ** (1 / 3), (h_r, h)
     for guess in (b, c):
         with pytest.raises(yl.NoExactBridge):
@@ -195,8 +199,12 @@ def test_branch_at_sparse_gaps_is_the_branch_at_dense_ones():
     h_r0, _ = yl.rupture_gap(r, V)
     w = np.array([yl.w_of_gap(h_r0, h_r0 * (1.0 - x * x) ** 2, V, kappa) for x in np.linspace(0.0, 1.0, 36)])
     far = [20, 22, 24, 26, 28]
-    h_r, sparse, _, _ = yl.branch(r, V, 0.0, w[far], np.array([]), h_min, kappa)
-    h_r2, dense, _, _ = yl.branch(r, V, 0.0, w, np.array([]), h_min, kappa)
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(max_workers=2) as pool:  # the two branches are independent solves
+        fs = pool.submit(yl.branch, r, V, 0.0, w[far], np.array([]), h_min, kappa)
+        fd = pool.submit(yl.branch, r, V, 0.0, w, np.array([]), h_min, kappa)
+        (h_r, sparse, _, _), (h_r2, dense, _, _) = fs.result(), fd.result()
     assert h_r == h_r2
     np.testing.assert_allclose(sparse, dense[far], rtol=1e-10)
 
