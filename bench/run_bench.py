@@ -285,8 +285,6 @@ def main(argv: Optional[List[str]] = None) -> int:
                 settled_plain = base_med
             record("cost", f"{regime}: {MODELS[1]} [ms/step]", [1e3 * v for v in base_vals],
                    dict({"ratio_to_plain": 1.0, "ranks": a.np, "atoms": base["atoms"]}, **measured(base)))
-            # the complete model's settled configuration, for plain Hertz on its contacts (below)
-            wet = (OUT / "work" / "settled_wet.data").resolve()
             for model in (2, 3, 4):
                 for lian in ((True, False) if model >= 3 else (True,)):
                     name = MODELS[model] + ("" if lian else " (toroidal rupture)")

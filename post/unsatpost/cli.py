@@ -162,8 +162,9 @@ def main(argv: Optional[List[str]] = None) -> int:
             t = read_cycles(a.cycles)
             a.out.mkdir(parents=True, exist_ok=True)
             t.to_csv(a.out / "mr_cycles.csv")
-            rep = [vars(r) for r in reported_mr(t, stopped=terminated(a.cycles))]
-            res = {"reported": rep, "terminated": terminated(a.cycles), "cycles": len(t)}
+            stopped = terminated(a.cycles)
+            rep = [vars(r) for r in reported_mr(t, stopped=stopped)]
+            res = {"reported": rep, "terminated": stopped, "cycles": len(t)}
             plot_mr(t, a.out / "mr.png", history=a.history)
             (a.out / "mr.json").write_text(json.dumps(res, indent=2) + "\n")
             print(json.dumps(res, indent=2))

@@ -122,22 +122,20 @@ def reported_mr(cycles: Table, stopped: bool = False) -> List[ReportedMr]:
     """
     out = []
     seqs = cycles["seq"]
-    for s in dict.fromkeys(seqs.tolist()):
+    order_of_seqs = list(dict.fromkeys(seqs.tolist()))
+    for k, s in enumerate(order_of_seqs):
         sel = seqs == s
         mr, cyc = cycles["Mr_Pa"][sel], cycles["cycle"][sel]
         order = np.argsort(cyc)
         mr, n = mr[order], int(sel.sum())
-        if n >= 100:
+        if stopped and k == len(order_of_seqs) - 1:  # the sequence the stop cut
+            out.append(ReportedMr(int(s), float(mr[-1]), n, "stopped"))
+        elif n >= 100:
             out.append(ReportedMr(int(s), float(np.mean(mr[-5:])), n, "mean_last_5"))
         elif n >= 5:
             out.append(ReportedMr(int(s), float(mr[4]), n, "cycle_5"))
         else:
             out.append(ReportedMr(int(s), float(mr[-1]), n, "short"))
-    if stopped and out:
-        last = out[-1]
-        sel = seqs == last.seq
-        out[-1] = ReportedMr(last.seq, float(cycles["Mr_Pa"][sel][np.argmax(cycles["cycle"][sel])]), last.cycles,
-                             "stopped")
     return out
 
 

@@ -250,6 +250,7 @@ def _mr_case(d: Path, confining_kpa: float) -> Tuple[List[Dict[str, object]], Li
     name = d.name
     wet_sr, wet_once = _wetted_sr(d / "log.liggghts")
     cyc = read_cycles(d / "cycles.txt")
+    stopped = terminated(d / "cycles.txt")  # by T307's permanent-strain limit
     cycle_rows: List[Dict[str, object]] = []
     for r in range(len(cyc)):
         row: Dict[str, object] = {k: float(cyc[k][r]) for k in cyc.columns}
@@ -265,13 +266,13 @@ def _mr_case(d: Path, confining_kpa: float) -> Tuple[List[Dict[str, object]], Li
         {"Sr": 100 * wet_sr, "Sr_once": 100 * wet_once, "sigma_c_kPa": confining_kpa,
          "sigma_d_kPa": round(peak.get(rm.seq, float("nan")) / 1e3, 1), "seq": rm.seq,
          "cycle": rm.cycles if rm.rule != "cycle_5" else 5, "rule": rm.rule, "Mr_MPa": rm.mr_pa / 1e6, "case": name}
-        for rm in reported_mr(cyc, stopped=terminated(d / "cycles.txt"))]
+        for rm in reported_mr(cyc, stopped=stopped)]
     disp = None
     if (d / "start.dump").exists() and (d / "final.dump").exists():
         disp = displacement_by_direction(d / "start.dump", d / "final.dump")
     inertial = float(np.max(cyc["inertial_max"])) if len(cyc) else float("nan")
     case = {"case": name, "Sr": 100 * wet_sr, "Sr_once": 100 * wet_once,
-            "outside_range": outside_pendular(wet_sr, wet_once), "terminated": terminated(d / "cycles.txt"),
+            "outside_range": outside_pendular(wet_sr, wet_once), "terminated": stopped,
             "inertial_number_max": inertial, "displacement": disp, "history": str(d / "history.txt")}
     return recs, cycle_rows, water_drift(d / "history.txt"), case
 

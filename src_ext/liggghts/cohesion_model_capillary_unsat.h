@@ -381,8 +381,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // graph refresh) and no wet bond was added or removed here since; the
     // few pending bonds look theirs up
     const bool reuse = !graph_stale();
-    img_prev_.swap(img_);
-    img_.clear();
+    img_prev_.resize(wet_.size());  // the last pass's partner images, before its list is remade
+    for (size_t k = 0; k < wet_.size(); ++k) img_prev_[k] = wet_[k].j;
     wet_.clear();
     fix_bonds_->begin_rows();
     size_t old = 0;
@@ -449,7 +449,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const unsat::BondHistory &b = bd.h;
     const unsat::Bridge n = b.now();
     wet_.push_back(WetBond{&bd, i, j, n.force_gorge, unsat::BondHistory::f_boundary(n)});
-    img_.push_back(j);
     fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(n), b.alpha_b(n), n.neck, b.volume);
   }
 
@@ -901,7 +900,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   // (FixUnsatBonds::memory_usage reports them with its own)
   double memory_bytes() const {
     auto v = [](const auto &c) { return static_cast<double>(c.capacity() * sizeof(c[0])); };
-    return v(end_off_) + v(end_fill_) + v(ends_) + v(wet_) + v(img_) + v(img_prev_) + v(disp_) + v(angle_drift_) +
+    return v(end_off_) + v(end_fill_) + v(ends_) + v(wet_) + v(img_prev_) + v(disp_) + v(angle_drift_) +
            v(tri_off_) + v(tris_) + v(x_ref_) + v(alpha_ref_) + v(shapes_) + v(balls_) + v(voxel_marks_) +
            v(state_.triangles) + v(state_.bond_hist) + v(state_.bond_key) + v(state_.bridge_share) +
            v(state_.union_share);
@@ -1011,7 +1010,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double f_gorge, f_boundary;
   };
   std::vector<WetBond> wet_;
-  std::vector<int> img_, img_prev_;  // the wet bonds' partner images (wet_[k].j) of this pass and the last (advance_bonds)
+  std::vector<int> img_prev_;        // the last pass's wet bonds' partner images (its wet_[k].j; advance_bonds)
   std::vector<double> disp_;         // per atom: displacement since the graph's refresh [m] (drift_bounds)
   std::vector<double> angle_drift_;  // per row entry: its angles' change since the refresh [rad]
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
