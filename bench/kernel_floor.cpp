@@ -108,7 +108,7 @@ int main(int argc, char **argv) {
   long iterations = 0;
   const double t_line = median_ns_per_item(repeats, n, [&] {
     for (int k = 0; k < n; ++k) {
-      const unsat::Bridge b = unsat::bridge_on_line(s[k].line, hline[k]);
+      const unsat::Bridge b = unsat::bridge_on_line(s[k].line, hline[k], s[k].V);
       sink += b.force_gorge + b.force_boundary1 + b.suction * 1e-12;
     }
   });
@@ -166,7 +166,7 @@ int main(int argc, char **argv) {
       const unsat::NeckSolve s0 = unsat::neck_from_volume(a.R1, a.R2, h0, a.V, L, y);
       const unsat::NeckSolve se = unsat::neck_from_volume(a.R1, a.R2, h, a.V, L, y);
       if (!sp.bridge.exists() || !s0.bridge.exists() || !se.bridge.exists()) continue;
-      const unsat::Bridge bl = unsat::bridge_on_line(unsat::bridge_line(hp, sp.bridge, h0, s0.bridge), h);
+      const unsat::Bridge bl = unsat::bridge_on_line(unsat::bridge_line(hp, sp.bridge, h0, s0.bridge), h, a.V);
       const double fb = 0.5 * (se.bridge.force_boundary1 + se.bridge.force_boundary2);
       err[m] = std::max(err[m], std::fabs(bl.force_gorge - se.bridge.force_gorge) / std::fabs(se.bridge.force_gorge));
       err[m] = std::max(err[m], std::fabs(bl.force_boundary1 - fb) / std::fabs(se.bridge.force_gorge));

@@ -121,30 +121,32 @@ inline std::string validate_params(const BondParams &p, double theta_deg) {
  *  doubles, so that it moves through LIGGGHTS' double buffers (exchange,
  *  restart) as its bytes. */
 struct BondHistory {
-  double volume = 0.0;   // bridge water [m^3], constant from formation to rupture
-  int32_t state = BOND_NONE;
-  int32_t type = WATER_MENISCUS;  // of the last classification
-  int64_t pstep = 0;     // step at which a pending bond was marked
-  int64_t pass = -1;     // pass that made the bond (it is not advanced again in it)
-  double cluster = 0.0;  // bulk cluster id (0: none, or not computed this step)
-  double force = 0.0;    // capillary force applied, attractive [N]
-  double h_lian = 0.0;   // Lian et al.'s rupture gap (1 + theta/2) V^(1/3) [L93] eq. 24 [m] (V is constant)
-  double h_exact = 0.0;  // young_laplace on: the table's rupture gap [m] (V and radii are constant);
-                         // 0: not yet taken from the table (a bond made by the toroidal model, restored)
+  uint8_t state = BOND_NONE;      // BondState
+  uint8_t type = WATER_MENISCUS;  // WaterType of the last classification
+  uint8_t on_line = 0;     // 1: the bridge this step is the line's at h_now; 0: the last exact one, line.b0
+  uint8_t line_ok = 0;     // 1: the line may stand in for a solve
+  uint8_t owner_is_1 = 1;  // the owner is the kernel's sphere 1
+  uint8_t gap_exact = 0;   // 1: h_rupture is the table's (young_laplace on); 0: Lian's
+  uint8_t fresh = 0;       // 1: made in this pass, before the bonds are advanced (not advanced in it)
+  int64_t pstep = 0;       // step at which a pending bond was marked
+  double volume = 0.0;     // bridge water [m^3], constant from formation to rupture
+  double h_rupture = 0.0;  // rupture gap [m] (V and radii are constant): Lian et al.'s (1 + theta/2) V^(1/3)
+                           // [L93] eq. 24, or with young_laplace on the table's (gap_exact)
+  double reach = 0.0;      // window of the line: it stands in while |h - line.h0| <= reach [m]
   double piece_lo = 0.0, piece_hi = 0.0;  // the piece of gaps [m] of the last exact bridge (bridge_piece):
                                           // the line stands in only inside it
-  BridgeLine line;       // the line through the last exact solve(s); line.b0 is the last exact bridge
-  double h_now = 0.0;    // the gap of the last step, if it followed the line [m]
-  int64_t on_line = 0;   // 1: the bridge this step is the line's at h_now; 0: the last exact one, line.b0
-  int32_t line_ok = 0;   // 1: the line may stand in for a solve
-  int32_t owner_is_1 = 1;  // the owner is the kernel's sphere 1
-  double reach = 0.0;    // window of the line: it stands in while |h - line.h0| <= reach [m]
+  double h_now = 0.0;      // the gap of the last step, if it followed the line [m]
+  BridgeLine line;         // the line through the last exact solve(s); line.b0 is the last exact bridge
   /** The bridge this step (sphere 1: the larger; ties: the owner), made
    *  when it is read rather than stored: on the line its value at h_now
    *  (bridge_on_line, the same evaluation a stored copy would hold), else
-   *  the last exact bridge.  Keeping only the line makes the record 72
-   *  bytes smaller and leaves it unwritten at a step on the line. */
-  Bridge now() const { return on_line ? bridge_on_line(line, h_now) : line.b0; }
+   *  the last exact bridge; of the bond's volume, saturated (reason
+   *  VolumeTooLarge) in that state. */
+  Bridge now() const {
+    Bridge n = on_line ? bridge_on_line(line, h_now, volume) : line.bridge0(volume);
+    if (state == BOND_SATURATED) n.reason = NoBridge::VolumeTooLarge;
+    return n;
+  }
   double alpha_a(const Bridge &n) const { return owner_is_1 ? n.alpha1 : n.alpha2; }  // on the owner [rad]
   double alpha_b(const Bridge &n) const { return owner_is_1 ? n.alpha2 : n.alpha1; }  // on the partner [rad]
   static double f_boundary(const Bridge &n) { return 0.5 * (n.force_boundary1 + n.force_boundary2); }  // [H74], mean [N]
@@ -162,6 +164,8 @@ struct Bond {
 static_assert(std::is_trivially_copyable<Bond>::value, "a Bond is copied as bytes");
 static_assert(sizeof(Bond) % sizeof(double) == 0, "a Bond packs into whole doubles");
 constexpr int kBondDoubles = static_cast<int>(sizeof(Bond) / sizeof(double));
+// the store's size per bond (docs/performance.md, "Memory"): three cache lines
+static_assert(sizeof(Bond) == 192, "a Bond is 192 bytes: partner, flags, pstep, 7 doubles, a 15-double line");
 
 /** The geometry of one bond this step: radii of owner and partner [m],
  *  surface gap [m]. */
@@ -271,18 +275,16 @@ inline void record(BondHistory &b, const Bridge &br, int entry_state, const Bond
   b.owner_is_1 = g.owner_is_1() ? 1 : 0;
   b.pstep = 0;
   if (!(p.resolve_gap > 0.0)) {  // no line: a solve every step, from the last neck (follow_bond)
-    b.line.b0 = br;
+    b.line.b0 = BridgePoint::of(br);
     return;
   }
   const double y0 = b.line.b0.neck, h0 = b.line.h0;
   const bool along = y0 > 0.0 && b.state == entry_state && g.h != h0 && in_piece(b, g.h);
-  const GapPiece piece = bridge_piece(g, br.volume, b.h_exact, p);
+  const GapPiece piece = bridge_piece(g, b.volume, b.h_rupture, p);
   b.piece_lo = piece.lo;
   b.piece_hi = piece.hi;
   if (!along) {
-    b.line = BridgeLine();
-    b.line.h0 = b.line.hp = g.h;
-    b.line.b0 = br;
+    b.line = BridgeLine::at(g.h, br);
     b.line_ok = 0;
     b.reach = p.resolve_gap * br.neck;  // a new start: the window grows again from resolve_gap
     return;
@@ -294,7 +296,7 @@ inline void record(BondHistory &b, const Bridge &br, int entry_state, const Bond
   } else {
     if (b.line_ok) {  // an old line through two solves: its curvature and its error here
       const double d = std::fabs(g.h - h0), dp = std::fabs(g.h - b.line.hp);
-      const double e = bridge_error(bridge_on_line(b.line, g.h), br, p.liquid);
+      const double e = bridge_error(bridge_on_line(b.line, g.h, b.volume), br, p.liquid);
       const double c = std::fmax(line_curvature(b.line, nw, p.liquid), e / (d * std::fmax(dp, 1e-3 * d)));
       // a solve back near the old line's first one (a vibration) sees the
       // curvature over a span of dp only: both estimates lose it, so the
@@ -343,8 +345,7 @@ inline bool beyond_smallest_exact(const BondGeometry &g, double V, const BondPar
  *  beyond_smallest_exact for a volume below the table) -- a thin thread
  *  that the model's own rupture rule breaks at the next step
  *  (docs/model.md Sec. 5, "Negative suctions"). */
-inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const BondParams &p, int64_t pass,
-                     BondStep &st) {
+inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const BondParams &p, BondStep &st) {
   Bridge br = p.neck_ratio > 0.0 ? bridge_from_neck_ratio(g.R1(), g.R2(), g.h, N, p.liquid)
                                  : detail::solve_counted(g, p.bridge_volume, 0.0, p.liquid, st);
   if (!br.exists()) return false;
@@ -359,9 +360,9 @@ inline bool wet_bond(BondHistory &b, const BondGeometry &g, double N, const Bond
   }
   b = BondHistory();
   b.volume = br.volume;
-  b.h_lian = rupture_gap_lian(b.volume, p.liquid);
-  b.h_exact = h_exact;
-  b.pass = pass;
+  b.h_rupture = p.exact ? h_exact : rupture_gap_lian(b.volume, p.liquid);
+  b.gap_exact = p.exact ? 1 : 0;
+  b.fresh = 1;
   detail::record(b, br, BOND_NONE, g, p);
   b.state = BOND_BRIDGE;
   return true;
@@ -382,11 +383,12 @@ inline void rupture_to_films(BondHistory &b, const BondGeometry &g, BondStep &st
  *  the table does not hold the bridge, naming the table and the value), or
  *  dropped; the line starts again from the next solve. */
 inline void adopt_model(BondHistory &b, const BondGeometry &g, const BondParams &p) {
-  if ((p.exact != nullptr) == (b.h_exact > 0.0)) return;
-  b.h_exact = p.exact ? exact_rupture_gap(p, g.R1(), g.R2(), b.volume) : 0.0;
+  if ((p.exact != nullptr) == (b.gap_exact != 0)) return;
+  b.h_rupture = p.exact ? exact_rupture_gap(p, g.R1(), g.R2(), b.volume) : rupture_gap_lian(b.volume, p.liquid);
+  b.gap_exact = p.exact ? 1 : 0;
   const Bridge last = b.now();
   b.line = BridgeLine();  // at gap 0 with no slopes: not along it (the piece below is empty)
-  b.line.b0 = last;       // the bridge of the last step stays readable, and the next solve starts from its neck
+  b.line.b0 = BridgePoint::of(last);  // the bridge of the last step stays readable, and the next solve starts from its neck
   b.on_line = 0;
   b.line_ok = 0;
   b.piece_lo = b.piece_hi = 0.0;
@@ -401,7 +403,8 @@ inline void adopt_model(BondHistory &b, const BondGeometry &g, const BondParams 
  *  follows the line through the last two within its window (record). */
 inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams &p, BondStep &st) {
   adopt_model(b, g, p);
-  const bool intact = !(p.exact ? g.h > b.h_exact : p.rupture_lian && g.h > b.h_lian) && !(g.h > range_gap(g, p));
+  // (range_gap >= 0: a bond in contact, most of them, skips its division)
+  const bool intact = !((p.exact || p.rupture_lian) && g.h > b.h_rupture) && !(g.h > 0.0 && g.h > range_gap(g, p));
   if (intact && b.line_ok && std::fabs(g.h - b.line.h0) <= b.reach && in_piece(b, g.h)) {
     // on the line (the common case): same state, same owner convention;
     // the bridge itself is evaluated where it is read (BondHistory::now)
@@ -425,7 +428,7 @@ inline void follow_bond(BondHistory &b, const BondGeometry &g, const BondParams 
     rupture_to_films(b, g, st);
     return;
   }
-  b.state = s;
+  b.state = static_cast<uint8_t>(s);
   detail::record(b, br, entry, g, p);
 }
 
@@ -465,10 +468,10 @@ inline void form_from_films(BondHistory &b, const BondGeometry &g, const Films &
   st.water_b = -take_b;
   st.formed = true;
   b.volume = V;
-  b.h_lian = rupture_gap_lian(V, p.liquid);
-  b.h_exact = h_exact;
+  b.h_rupture = p.exact ? h_exact : rupture_gap_lian(V, p.liquid);
+  b.gap_exact = p.exact ? 1 : 0;
   detail::record(b, nb, BOND_NONE, g, p);
-  b.state = s;
+  b.state = static_cast<uint8_t>(s);
 }
 
 /** [P] Sec. 2.2 step 3: the capillary force of a wet bond, attractive [N]:

@@ -475,12 +475,53 @@ inline double rupture_gap(double R1, double R2, double V, const Liquid &L, doubl
  *  kink (the contact disc's area, pi R0^2, grows linearly with the overlap),
  *  so a line never spans it (same_side_of_contact).
  *  The boundary force is the mean of the two contact lines' forces. */
+/** An exact bridge as a line keeps it (BridgeLine::b0): what the line and
+ *  the bond read of it.  No volume (the bond holds its water, constant
+ *  along the line), no reason (a line is made through bridges that exist,
+ *  or saturated ones, which the bond's state tells), and the boundary
+ *  force as the mean of its two contact lines, the only way it is read. */
+struct BridgePoint {
+  double neck = 0.0;            // Y_b [m]
+  double Ra = 0.0;              // meridional radius [m]
+  double alpha1 = 0.0, alpha2 = 0.0;  // half-filling angles on spheres 1 and 2 [rad]
+  double suction = 0.0;         // s [Pa]
+  double force_gorge = 0.0;     // [N]
+  double force_boundary = 0.0;  // boundary method, mean of the two contact lines [N] ([H74])
+  static BridgePoint of(const Bridge &b) {
+    return BridgePoint{b.neck, b.Ra, b.alpha1, b.alpha2, b.suction, b.force_gorge,
+                       0.5 * (b.force_boundary1 + b.force_boundary2)};
+  }
+};
+
 struct BridgeLine {
   double h0 = 0.0;               // gap of the last exact solve [m]
   double hp = 0.0;               // gap of the solve before it [m] (= h0: a flat start)
-  Bridge b0;                     // the exact bridge at h0
+  BridgePoint b0;                // the exact bridge at h0 (what the line and the bond read of it)
   double d_neck = 0.0, d_suction = 0.0, d_alpha1 = 0.0, d_alpha2 = 0.0;  // d/dh [-], [Pa/m], [rad/m]
   double d_force_gorge = 0.0, d_force_boundary = 0.0;                     // d/dh [N/m]
+  /** The exact bridge at h0 as a Bridge of volume V [m^3] (every bridge of
+   *  the line holds the same water): an existing bridge (reason None) whose
+   *  two boundary forces are their mean. */
+  Bridge bridge0(double V) const {
+    Bridge b;
+    b.reason = NoBridge::None;
+    b.neck = b0.neck;
+    b.Ra = b0.Ra;
+    b.volume = V;
+    b.alpha1 = b0.alpha1;
+    b.alpha2 = b0.alpha2;
+    b.suction = b0.suction;
+    b.force_gorge = b0.force_gorge;
+    b.force_boundary1 = b.force_boundary2 = b0.force_boundary;
+    return b;
+  }
+  /** Start a line at the exact bridge b at gap h: no slopes (hp = h). */
+  static BridgeLine at(double h, const Bridge &b) {
+    BridgeLine ln;
+    ln.h0 = ln.hp = h;
+    ln.b0 = BridgePoint::of(b);
+    return ln;
+  }
 };
 
 /** Default window of the line, resolve_gap [-]: the line stands in for an
@@ -508,9 +549,9 @@ constexpr double kDefaultResolveTol = 1e-5;
  *  gamma (1/R_a + 1/Y_b), the size of its two curvature terms (it crosses
  *  zero where the meridian turns convex); the neck and the half-filling
  *  angles over themselves.  The scales of bridge_error and line_curvature. */
-inline double scaled_max(const Bridge &ref, const Liquid &L, double d_gorge, double d_boundary, double d_suction,
+inline double scaled_max(const BridgePoint &ref, const Liquid &L, double d_gorge, double d_boundary, double d_suction,
                          double d_neck, double d_alpha1, double d_alpha2) {
-  const double fb = 0.5 * (ref.force_boundary1 + ref.force_boundary2);
+  const double fb = ref.force_boundary;
   double e = std::fabs(d_gorge) / ref.force_gorge;
   e = std::fmax(e, std::fabs(d_boundary) / std::fmax(std::fabs(fb), ref.force_gorge));
   e = std::fmax(e, std::fabs(d_suction) / (L.gamma * (1.0 / ref.Ra + 1.0 / ref.neck)));
@@ -525,7 +566,7 @@ inline double scaled_max(const Bridge &ref, const Liquid &L, double d_gorge, dou
 inline double bridge_error(const Bridge &a, const Bridge &ex, const Liquid &L) {
   const double fa = 0.5 * (a.force_boundary1 + a.force_boundary2);
   const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
-  return scaled_max(ex, L, a.force_gorge - ex.force_gorge, fa - fb, a.suction - ex.suction, a.neck - ex.neck,
+  return scaled_max(BridgePoint::of(ex), L, a.force_gorge - ex.force_gorge, fa - fb, a.suction - ex.suction, a.neck - ex.neck,
                     a.alpha1 - ex.alpha1, a.alpha2 - ex.alpha2);
 }
 
@@ -542,19 +583,22 @@ inline bool line_reaches(double h, double h0, double reach) {
 
 /** The line through exact bridges bp at gap hp and b at gap h (hp != h,
  *  same volume and kind of bridge). */
-inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridge &b) {
+inline BridgeLine bridge_line(double hp, const BridgePoint &bp, double h, const Bridge &b) {
   BridgeLine ln;
   ln.h0 = h;
   ln.hp = hp;
-  ln.b0 = b;
+  ln.b0 = BridgePoint::of(b);
   const double inv = 1.0 / (h - hp);
   ln.d_neck = (b.neck - bp.neck) * inv;
   ln.d_suction = (b.suction - bp.suction) * inv;
   ln.d_alpha1 = (b.alpha1 - bp.alpha1) * inv;
   ln.d_alpha2 = (b.alpha2 - bp.alpha2) * inv;
   ln.d_force_gorge = (b.force_gorge - bp.force_gorge) * inv;
-  ln.d_force_boundary = 0.5 * ((b.force_boundary1 + b.force_boundary2) - (bp.force_boundary1 + bp.force_boundary2)) * inv;
+  ln.d_force_boundary = (0.5 * (b.force_boundary1 + b.force_boundary2) - bp.force_boundary) * inv;
   return ln;
+}
+inline BridgeLine bridge_line(double hp, const Bridge &bp, double h, const Bridge &b) {
+  return bridge_line(hp, BridgePoint::of(bp), h, b);
 }
 
 /** Half the second derivative of the bridge in the gap, c = |Q''| / 2, from
@@ -570,17 +614,17 @@ inline double line_curvature(const BridgeLine &old, const BridgeLine &nw, const 
          std::fabs(nw.h0 - old.hp);
 }
 
-/** The bridge on the line at gap h (same volume and existence as b0). */
-inline Bridge bridge_on_line(const BridgeLine &ln, double h) {
-  Bridge b = ln.b0;
+/** The bridge on the line at gap h, of the line's volume V [m^3] (an
+ *  existing bridge). */
+inline Bridge bridge_on_line(const BridgeLine &ln, double h, double V) {
+  Bridge b = ln.bridge0(V);
   const double dh = h - ln.h0;
   b.neck += dh * ln.d_neck;
   b.suction += dh * ln.d_suction;
   b.alpha1 += dh * ln.d_alpha1;
   b.alpha2 += dh * ln.d_alpha2;
   b.force_gorge += dh * ln.d_force_gorge;
-  const double fb = 0.5 * (ln.b0.force_boundary1 + ln.b0.force_boundary2) + dh * ln.d_force_boundary;
-  b.force_boundary1 = b.force_boundary2 = fb;
+  b.force_boundary1 = b.force_boundary2 = ln.b0.force_boundary + dh * ln.d_force_boundary;
   return b;
 }
 

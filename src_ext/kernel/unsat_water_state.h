@@ -10,9 +10,11 @@
 #ifndef LIGGGHTS_UNSAT_WATER_STATE_H
 #define LIGGGHTS_UNSAT_WATER_STATE_H
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <utility>
 #include <vector>
 
 #include "unsat_bond.h"
@@ -64,10 +66,17 @@ struct WaterState {
   // collect_triangles is set (fix unsat/water computes clusters from them)
   bool collect_triangles = false;
   std::vector<int64_t> triangles;
-  // wet bonds of the last pass owned by this rank: their state and key
-  // (smaller tag << 32 | larger tag), for writing cluster ids back
-  std::vector<BondHistory *> bond_hist;
+  // keys (smaller tag << 32 | larger tag) of the wet bonds this rank owned
+  // at the last collecting pass, and the bulk cluster ids of those in a
+  // cluster then (sorted by key; fix unsat/water, compute_clusters)
   std::vector<int64_t> bond_key;
+  std::vector<std::pair<int64_t, int>> bond_cluster;
+  /** The cluster id of the bond of key k at the last cluster step (0: in none). */
+  int cluster_of(int64_t k) const {
+    const auto it = std::lower_bound(bond_cluster.begin(), bond_cluster.end(), std::make_pair(k, 0),
+                                     [](const std::pair<int64_t, int> &a, const std::pair<int64_t, int> &b) { return a.first < b.first; });
+    return it != bond_cluster.end() && it->first == k ? it->second : 0;
+  }
   // per local atom: half the water of each of its bridges [m^3] (last pass)
   std::vector<double> bridge_share;
   // fills the water sums of `pass` and bridge_share from the bonds of the

@@ -234,7 +234,6 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (is_wall_) return;
     active_ = sidata.computeflag != 0;  // a pass that only reads (compute pair/gran/local) leaves the water alone
     if (!active_) return;
-    ++pass_;
     const int64_t step = update->ntimestep;
     const int nlocal = atom->nlocal;
     double *w = fix_water_->vector_atom;
@@ -245,6 +244,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       wet_N_ = state_.wet_neck_ratio > 0.0 ? std::min(state_.wet_neck_ratio, N) : N;
       state_.last_wet_neck_ratio = wet_N_;
     }
+    bool films = false;  // does any atom here (local or ghost) hold film water?
     for (int i = 0; i < nlocal; ++i) {
       if (wetting_) {
         w[i] = 0.0;
@@ -260,10 +260,12 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         aux[i][unsat::A_CCUR_STEP] = static_cast<double>(step);
       }
       aux[i][unsat::A_W0] = w[i];
+      films = films || w[i] > 0.0;
     }
     fix_aux_->do_forward_comm();
+    for (int k = nlocal; k < nlocal + atom->nghost && !films; ++k) films = aux[k][unsat::A_W0] > 0.0;
+    films_here_ = films;
     fix_bonds_->clear_acc();
-    state_.bond_hist.clear();
     state_.bond_key.clear();
     state_.triangles.clear();
     state_.pass.clear_events();
@@ -300,7 +302,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * forms from their films at the next step, docs/model.md).  Done by the
    * rank that owns the atom with the smaller tag (the bond's owner). */
   void candidate(SurfacesCloseData &data, bool touching) {
-    if (!wetting_ && !touching) return;
+    // outside wetting only touching particles that hold film water make new
+    // bonds: none here, no pair to look at (most passes of a settled packing)
+    if (!wetting_ && (!touching || !films_here_)) return;
     const int i = data.i, j = data.j;
     double **aux = fix_aux_->array_atom;
     // outside wetting only particles that hold film water make new bonds
@@ -317,7 +321,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       unsat::BondStep st;
       const unsat::BondGeometry g{atom->radius[a], atom->radius[b], h};
       bool wet = false;
-      table_guard([&] { wet = unsat::wet_bond(nb.h, g, wet_N_, state_.params, pass_, st); });
+      table_guard([&] { wet = unsat::wet_bond(nb.h, g, wet_N_, state_.params, st); });
       tally_solves(st);
       if (wet) insert_bond(a, nb);
       return;
@@ -327,7 +331,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     nb.partner = tag[b];
     nb.h.state = unsat::BOND_PENDING;
     nb.h.pstep = update->ntimestep;
-    nb.h.pass = pass_;
+    nb.h.fresh = 1;
     insert_bond(a, nb);
     aux[a][unsat::A_CCUR] += 1.0;
     if (b < atom->nlocal) aux[b][unsat::A_CCUR] += 1.0;
@@ -391,7 +395,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       fix_bonds_->start_row(i);
       for (int k = 0; k < v.size();) {
         unsat::BondHistory &b = v[k].h;
-        const bool was_wet = b.wet() && b.pass != pass_;
+        const bool was_wet = b.wet() && !b.fresh;
         int j;
         if (reuse && was_wet) {
           if (old >= img_prev_.size())
@@ -400,7 +404,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         } else {
           j = partner_index(i, v[k].partner);
         }
-        if (b.pass == pass_) {  // made in this pass: not advanced again
+        if (b.fresh) {  // made in this pass: not advanced again
+          b.fresh = 0;
           if (b.wet()) add_wet(i, j, v[k]);
           ++k;
           count_pending(b);
@@ -439,6 +444,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         ++k;
       }
     }
+    // each wet bond of the last pass came by once (a bond is fresh only in
+    // the pass that made it: a mark that outlived it would shift every later
+    // bond's partner image)
+    if (reuse && old != img_prev_.size())
+      error->one(FLERR, "cohesion model capillary/unsat: internal error, wet bonds out of step with the last pass");
   }
 
   /* An owned wet bond after its step: its row entry, and what the
@@ -675,13 +685,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       }
       const double F = unsat::bond_force(W.f_gorge, W.f_boundary, bulk);
       unsat::BondHistory &b = W.bond->h;
-      b.type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
-      b.force = F;
-      if (!bulk) b.cluster = 0.0;
-      if (want_tri) {
-        state_.bond_hist.push_back(&b);
-        state_.bond_key.push_back(unsat::bond_key(tag[i], W.bond->partner));
-      }
+      const uint8_t type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
+      if (b.type != type) b.type = type;  // written only when it changes: most passes leave the record as it is
+      if (want_tri) state_.bond_key.push_back(unsat::bond_key(tag[i], W.bond->partner));
       double *aj = j < nlocal ? NULL : fix_bonds_->acc(j);
       // attractive, along the line of centres
       const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
@@ -902,7 +908,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     auto v = [](const auto &c) { return static_cast<double>(c.capacity() * sizeof(c[0])); };
     return v(end_off_) + v(end_fill_) + v(ends_) + v(wet_) + v(img_prev_) + v(disp_) + v(angle_drift_) +
            v(tri_off_) + v(tris_) + v(x_ref_) + v(alpha_ref_) + v(shapes_) + v(balls_) + v(voxel_marks_) +
-           v(state_.triangles) + v(state_.bond_hist) + v(state_.bond_key) + v(state_.bridge_share) +
+           v(state_.triangles) + v(state_.bond_key) + v(state_.bond_cluster) + v(state_.bridge_share) +
            v(state_.union_share);
   }
 
@@ -1033,7 +1039,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   bool range_capped_ = false;  // unsatContactRangeFactor below the worst-case factor
   bool wetting_ = false;
   double wet_N_ = 0.0;  // neck ratio of the current wetting pass
-  int64_t pass_ = 0;    // passes of this model (bonds made in a pass are not advanced in it)
+  bool films_here_ = true;  // this pass: some local or ghost atom holds film water (beginPass)
   std::vector<char> wettable_;  // per atom type (1-based): may hold water
   FixPropertyAtom *fix_water_ = NULL;
   FixPropertyAtom *fix_aux_ = NULL;

@@ -128,8 +128,14 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
     row_n_[i] = 0;
   }
   void add_row(int i, double partner, double alpha_a, double alpha_b, double neck, double volume) {
-    const double e[ROW_COUNT] = {partner, alpha_a, alpha_b, neck, volume};
-    row_data_.insert(row_data_.end(), e, e + ROW_COUNT);
+    static_assert(ROW_COUNT == 5, "add_row writes the five columns of Row");
+    // five push_backs, inlined (a range insert of 40 bytes was a call to
+    // memmove per bond: 4 % of a pass, measured with perf)
+    row_data_.push_back(partner);
+    row_data_.push_back(alpha_a);
+    row_data_.push_back(alpha_b);
+    row_data_.push_back(neck);
+    row_data_.push_back(volume);
     ++row_n_[i];
   }
   int forward_rows(int flag);

@@ -120,6 +120,7 @@ void FixUnsatWater::fill_bonds() {
   size_local_rows = n;
   array_local = bond_array_;
   if (!fb) return;
+  const unsat::WaterState *s = state();
   double **x = atom->x;
   const double *rad = atom->radius;
   int row = 0;
@@ -129,14 +130,16 @@ void FixUnsatWater::fill_bonds() {
       const int m = atom->map(static_cast<int>(b.partner));
       const int j = m >= 0 ? domain->closest_image(i, m) : i;
       const unsat::BondHistory &h = b.h;
-      const bool wet = h.wet();
+      const bool wet = h.wet(), bulk = wet && h.type == unsat::WATER_BULK;
       const unsat::Bridge n = h.now();
       const double v[NBOND] = {static_cast<double>(atom->tag[i]), static_cast<double>(b.partner),
                                x[i][0], x[i][1], x[i][2], x[j][0], x[j][1], x[j][2],
                                std::sqrt((x[i][0] - x[j][0]) * (x[i][0] - x[j][0]) + (x[i][1] - x[j][1]) * (x[i][1] - x[j][1]) +
                                          (x[i][2] - x[j][2]) * (x[i][2] - x[j][2])) - rad[i] - rad[j],
-                               h.volume, wet ? n.neck : 0.0, wet ? n.suction : 0.0, wet ? h.force : 0.0,
-                               static_cast<double>(h.state), wet ? static_cast<double>(h.type) : 0.0, h.cluster,
+                               h.volume, wet ? n.neck : 0.0, wet ? n.suction : 0.0,
+                               wet ? unsat::bond_force(h, bulk) : 0.0, static_cast<double>(h.state),
+                               wet ? static_cast<double>(h.type) : 0.0,
+                               bulk ? static_cast<double>(s ? s->cluster_of(unsat::bond_key(atom->tag[i], b.partner)) : 0) : 0.0,
                                wet ? h.alpha_a(n) : 0.0, wet ? h.alpha_b(n) : 0.0, wet ? n.force_gorge : 0.0,
                                wet ? unsat::BondHistory::f_boundary(n) : 0.0};
       for (int c = 0; c < NBOND; ++c) r[c] = v[c];
@@ -250,8 +253,10 @@ void FixUnsatWater::end_of_step() {
 }
 
 /* Bulk clusters from the triangles of the last pass: gathered on rank 0,
-   joined there (unsat::bulk_clusters), and the cluster ids broadcast back to
-   the bonds' contact history.  Cost: one gather of the triangles. */
+   joined there (unsat::bulk_clusters), and the cluster ids broadcast back;
+   each rank keeps those of the bonds it owns, by key (WaterState::
+   bond_cluster: the per-bond output looks them up).  Cost: one gather of
+   the triangles. */
 void FixUnsatWater::compute_clusters() {
   unsat::WaterState *s = state();
   collecting_ = false;
@@ -277,11 +282,14 @@ void FixUnsatWater::compute_clusters() {
   n_clusters_ = meta[1];
   largest_cluster_ = meta[2];
   n_triangles_ = meta[3];
+  // this rank's bonds in a cluster, by key (the bonds' outputs look their ids up: cluster_of)
+  s->bond_cluster.clear();
   for (size_t b = 0; b < s->bond_key.size(); ++b) {
     const std::vector<int64_t>::const_iterator it = std::lower_bound(cl.keys.begin(), cl.keys.end(), s->bond_key[b]);
-    const bool found = it != cl.keys.end() && *it == s->bond_key[b];
-    s->bond_hist[b]->cluster = found ? cl.id[it - cl.keys.begin()] : 0.0;
+    if (it != cl.keys.end() && *it == s->bond_key[b]) s->bond_cluster.emplace_back(s->bond_key[b], cl.id[it - cl.keys.begin()]);
   }
+  std::sort(s->bond_cluster.begin(), s->bond_cluster.end());
+  std::vector<std::pair<int64_t, int>>(s->bond_cluster).swap(s->bond_cluster);  // no capacity beyond them
 }
 
 /* Void volume [m^3]: the given one; (auto) the box volume minus the exact

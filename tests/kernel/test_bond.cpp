@@ -31,7 +31,7 @@ BondParams params(bool lian = true) {
 BondHistory wetted(const BondParams &p, double Ra, double Rb, double h0) {
   BondHistory b;
   BondStep st;
-  EXPECT_TRUE(wet_bond(b, BondGeometry{Ra, Rb, h0}, p.neck_ratio, p, 1, st));
+  EXPECT_TRUE(wet_bond(b, BondGeometry{Ra, Rb, h0}, p.neck_ratio, p, st));
   return b;
 }
 
@@ -109,7 +109,7 @@ TEST(Bond, WetBondIsTheKernelsBridge) {
   // beyond the existence of a bridge at that neck: no bond
   BondHistory b;
   BondStep st;
-  EXPECT_FALSE(wet_bond(b, BondGeometry{1e-3, 1e-3, -0.9e-3}, 0.1, params(), 1, st));
+  EXPECT_FALSE(wet_bond(b, BondGeometry{1e-3, 1e-3, -0.9e-3}, 0.1, params(), st));
 }
 
 // Wetting never makes a bridge past its own rupture gap: with rupture_lian
@@ -130,7 +130,7 @@ TEST(Bond, WettingSkipsBridgesPastRupture) {
       const double hl = (1.0 + 0.5 * p.liquid.theta) * std::cbrt(ref.volume);
       BondHistory b;
       BondStep st;
-      const bool wet = wet_bond(b, BondGeometry{R, R, h}, N, p, 1, st);
+      const bool wet = wet_bond(b, BondGeometry{R, R, h}, N, p, st);
       EXPECT_EQ(wet, !lian || h <= hl) << "lian " << lian << " gap " << h << " Lian gap " << hl;
       if (wet) {
         EXPECT_EQ(b.volume, ref.volume);
@@ -206,7 +206,7 @@ TEST(Bond, AdaptiveWindowKeepsAccuracyTarget) {
               if (mode == 1) q.resolve_tol = 0.0;
               BondHistory b;
               b.volume = V;
-              b.h_lian = rupture_gap_lian(V, q.liquid);
+              b.h_rupture = rupture_gap_lian(V, q.liquid);
               b.state = BOND_BRIDGE;
               const Bridge bs = neck_from_volume(R1, R2, start, V, q.liquid).bridge;
               if (!bs.exists()) break;
@@ -388,7 +388,8 @@ TEST(Bond, ExactBridgesFollowTheirLineBetweenTableReads) {
           BondHistory b;
           b.volume = V;
           b.state = BOND_BRIDGE;
-          b.h_exact = hr;
+          b.h_rupture = hr;
+          b.gap_exact = 1;
           detail::record(b, exact_bridge_of(BondGeometry{R1, R2, start}, V, p), BOND_NONE,
                          BondGeometry{R1, R2, start}, p);
           const int n = std::fabs(v) < 1e-4 ? 3000 : 300;
@@ -439,14 +440,17 @@ TEST(Bond, RestoredBondAdoptsTheBridgeModel) {
   ex.exact = &table;
   const double R = 1e-3;
   BondHistory b = wetted(tor, R, R, 0.0);
-  ASSERT_EQ(b.h_exact, 0.0);
+  ASSERT_EQ(b.gap_exact, 0);
+  ASSERT_EQ(b.h_rupture, rupture_gap_lian(b.volume, tor.liquid));
   BondStep st;
   follow_bond(b, BondGeometry{R, R, 1e-7}, ex, st);
-  EXPECT_EQ(b.h_exact, exact_rupture_gap(ex, R, R, b.volume));
+  EXPECT_EQ(b.gap_exact, 1);
+  EXPECT_EQ(b.h_rupture, exact_rupture_gap(ex, R, R, b.volume));
   EXPECT_EQ(st.solves, 1);  // a table read, not the toroidal line
   EXPECT_EQ(b.now().force_gorge, exact_bridge_of(BondGeometry{R, R, 1e-7}, b.volume, ex).force_gorge);
   follow_bond(b, BondGeometry{R, R, 2e-7}, tor, st);
-  EXPECT_EQ(b.h_exact, 0.0);
+  EXPECT_EQ(b.gap_exact, 0);
+  EXPECT_EQ(b.h_rupture, rupture_gap_lian(b.volume, tor.liquid));
   EXPECT_NEAR(b.now().force_gorge, neck_from_volume(R, R, 2e-7, b.volume, tor.liquid).bridge.force_gorge,
               1e-12 * b.now().force_gorge);
   BondHistory big = b;
@@ -479,8 +483,8 @@ TEST(Bond, WettingBelowTheTableAtAGapLeavesThePairDry) {
   ASSERT_LT(thread.volume, vmin);
   BondHistory b;
   BondStep st;
-  EXPECT_FALSE(wet_bond(b, BondGeometry{R, R, far}, n_far, p, 1, st));
+  EXPECT_FALSE(wet_bond(b, BondGeometry{R, R, far}, n_far, p, st));
   EXPECT_EQ(b.state, BOND_NONE);
   ASSERT_LT(bridge_from_neck_ratio(R, R, 0.0, n_contact, p.liquid).volume, vmin);
-  EXPECT_THROW(wet_bond(b, BondGeometry{R, R, 0.0}, n_contact, p, 1, st), std::runtime_error);
+  EXPECT_THROW(wet_bond(b, BondGeometry{R, R, 0.0}, n_contact, p, st), std::runtime_error);
 }

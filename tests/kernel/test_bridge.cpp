@@ -450,7 +450,7 @@ TEST(BridgeKernel, LineBetweenSolvesIsSecondOrder) {
         const double h = c.h + sgn * delta;
         const Bridge ex = neck_from_volume(c.R1, c.R2, h, b.volume, L, b.neck).bridge;
         ASSERT_TRUE(ex.exists());
-        const Bridge on = bridge_on_line(ln, h);
+        const Bridge on = bridge_on_line(ln, h, b.volume);
         const double fb = 0.5 * (ex.force_boundary1 + ex.force_boundary2);
         const double e = std::max({std::fabs(on.force_gorge / ex.force_gorge - 1.0),
                                    std::fabs(on.force_boundary1 / fb - 1.0), std::fabs(on.neck / ex.neck - 1.0),
@@ -519,7 +519,7 @@ double line_window_error(double rg) {
             if (!same_side_of_contact(h, h0)) continue;
             const Bridge ex = neck_from_volume(R1, R2, h, V, L, b.neck).bridge;
             if (!ex.exists()) continue;
-            worst = std::max(worst, bridge_error(bridge_on_line(ln, h), ex, L));
+            worst = std::max(worst, bridge_error(bridge_on_line(ln, h, V), ex, L));
           }
         }
       }
