@@ -133,14 +133,16 @@ constexpr TriangleTest kUntested{false, 0.0, 0.0};
 
 /** One end of a wet bond as a particle sees it: the partner's tag and where
  *  the bond's values are in the caller's buffer of bond rows (the entry's
- *  first value, and the column of the half-filling angle on this particle),
- *  so that ends built once stay valid while the rows are refilled in the
- *  same layout.  A particle's ends are kept sorted by tag. */
+ *  number, and which of the bond's two particles this one is, which picks
+ *  its half-filling angle there), so that ends built once stay valid while
+ *  the rows are refilled in the same layout.  A particle's ends are kept
+ *  sorted by tag.  8 bytes (LIGGGHTS' tags are ints). */
 struct WetEnd {
-  double tag;
-  int32_t entry;      // index of the bond's row entry in the row buffer
-  int32_t alpha_col;  // column of this particle's half-filling angle in it
+  int32_t tag;
+  uint32_t entry : 31;  // the bond's row entry (its number in the row buffer)
+  uint32_t on_b : 1;    // 1: this particle is the bond's partner b; 0: its owner a
 };
+static_assert(sizeof(WetEnd) == 8, "a WetEnd is 8 bytes");
 
 /** Key of the bond between two particle tags, independent of their order. */
 inline int64_t bond_key(int64_t ta, int64_t tb) {

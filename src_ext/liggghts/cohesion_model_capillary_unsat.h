@@ -508,9 +508,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             ++end_off_[x + 1];
             ++end_off_[y + 1];
           } else {
-            const int32_t entry = static_cast<int32_t>(r - fix_bonds_->rows());
-            ends_[end_fill_[x]++] = unsat::WetEnd{r[FixUnsatBonds::ROW_PARTNER], entry, FixUnsatBonds::ROW_ALPHA_A};
-            ends_[end_fill_[y]++] = unsat::WetEnd{static_cast<double>(tag[x]), entry, FixUnsatBonds::ROW_ALPHA_B};
+            const uint32_t entry = static_cast<uint32_t>((r - fix_bonds_->rows()) / FixUnsatBonds::ROW_COUNT);
+            ends_[end_fill_[x]++] = unsat::WetEnd{static_cast<int32_t>(r[FixUnsatBonds::ROW_PARTNER]), entry, 0};
+            ends_[end_fill_[y]++] = unsat::WetEnd{tag[x], entry, 1};
           }
         }
       }
@@ -521,13 +521,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   }
   const unsat::WetEnd *ends(int x) const { return ends_.data() + end_off_[x]; }
   int n_ends(int x) const { return end_off_[x + 1] - end_off_[x]; }
-  // an end's values, from the rows of this pass
-  int alpha_at(const unsat::WetEnd &e) const { return e.entry + e.alpha_col; }
-  // the angle at the bond's other particle (the entry's other angle column)
-  int other_alpha_at(const unsat::WetEnd &e) const {
-    return e.entry + (FixUnsatBonds::ROW_ALPHA_A + FixUnsatBonds::ROW_ALPHA_B - e.alpha_col);
+  // where an entry's half-filling angle on the owner (on_b 0) or the partner is in the rows
+  static int alpha_index(uint32_t entry, bool on_b) {
+    return static_cast<int>(entry) * FixUnsatBonds::ROW_COUNT + (on_b ? FixUnsatBonds::ROW_ALPHA_B : FixUnsatBonds::ROW_ALPHA_A);
   }
-  double end_value(const unsat::WetEnd &e, int col) const { return fix_bonds_->rows()[e.entry + col]; }
+  // an end's values, from the rows of this pass
+  double end_value(const unsat::WetEnd &e, int col) const {
+    return fix_bonds_->rows()[static_cast<size_t>(e.entry) * FixUnsatBonds::ROW_COUNT + col];
+  }
 
   /* 2c. The bond graph (which pairs hold wet bonds, and where their rows
    * and atoms are) changes only when a wet bond forms or ruptures somewhere
@@ -615,10 +616,9 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             if (ej[q].tag < ei[p].tag) { ++q; continue; }
             // bonds (i, c) and (j, c) are one row entry each: c's angles are
             // the other column of the entries i's and j's ends point at
-            const int cm = atom->map(static_cast<int>(ei[p].tag));
-            tris_.push_back(Triangle{domain->closest_image(i, cm), alpha_at(ei[p]), alpha_at(ej[q]), other_alpha_at(ei[p]),
-                                     other_alpha_at(ej[q]), ei[p].entry / FixUnsatBonds::ROW_COUNT,
-                                     ej[q].entry / FixUnsatBonds::ROW_COUNT, unsat::kUntested, 0.0, 0.0});
+            const int cm = atom->map(ei[p].tag);
+            tris_.push_back(Triangle{domain->closest_image(i, cm), ei[p].entry, ei[p].on_b, ej[q].entry, ej[q].on_b,
+                                     unsat::kUntested, 0.0, 0.0});
             ++p;
             ++q;
           }
@@ -666,9 +666,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           const double dd = std::max(dd_ij, disp_[T.c]);
           const double da = std::max({da_ij, angle_drift_[T.entry_ic], angle_drift_[T.entry_jc]});
           if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
-            T.last = unsat::triangle_test(x[i], x[j], x[T.c], own[FixUnsatBonds::ROW_ALPHA_A], R[T.alpha_ic],
-                                          own[FixUnsatBonds::ROW_ALPHA_B], R[T.alpha_jc],
-                                          R[T.alpha_ci], R[T.alpha_cj]);
+            // the angles at i and c of bond (i, c), at j and c of bond (j, c)
+            T.last = unsat::triangle_test(x[i], x[j], x[T.c], own[FixUnsatBonds::ROW_ALPHA_A],
+                                          R[alpha_index(T.entry_ic, T.i_on_b)], own[FixUnsatBonds::ROW_ALPHA_B],
+                                          R[alpha_index(T.entry_jc, T.j_on_b)], R[alpha_index(T.entry_ic, !T.i_on_b)],
+                                          R[alpha_index(T.entry_jc, !T.j_on_b)]);
             T.dd0 = dd;
             T.da0 = da;
           }
@@ -763,7 +765,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       shapes_.clear();
       balls_.clear();
       for (int k = 0; k < n; ++k) {
-        const int kk = domain->closest_image(a, atom->map(static_cast<int>(e[k].tag)));
+        const int kk = domain->closest_image(a, atom->map(e[k].tag));
         shapes_.push_back(shape(a, kk, end_value(e[k], FixUnsatBonds::ROW_NECK)));
         unsat::Ball ball;
         for (int c = 0; c < 3; ++c) ball.x[c] = x[kk][c];
@@ -995,14 +997,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   std::vector<int> end_off_, end_fill_;     // per atom: its wet bond ends in ends_
   std::vector<unsat::WetEnd> ends_;
   // A candidate bulk triangle of an owned wet bond (i, j): the third
-  // particle c (its image closest to i) and where in the rows the
-  // half-filling angles on i towards c, on j towards c, on c towards i and
-  // on c towards j are, and the row entries of bonds (i, c) and (j, c)
-  // (angle_drift_'s indices).
+  // particle c (its image closest to i), the row entries of bonds (i, c)
+  // and (j, c) (angle_drift_'s indices) and whether i, j are their partners
+  // b (which of each entry's two angles is theirs, alpha_index; the other
+  // is c's).  56 bytes.
   struct Triangle {
     int c;
-    int alpha_ic, alpha_jc, alpha_ci, alpha_cj;
-    int entry_ic, entry_jc;
+    uint32_t entry_ic : 31, i_on_b : 1;
+    uint32_t entry_jc : 31, j_on_b : 1;
     unsat::TriangleTest last; // its last exact test (unsat::kUntested after the graph's refresh)
     double dd0, da0;          // its drift bounds (since the refresh) at that test [m], [rad]
   };
