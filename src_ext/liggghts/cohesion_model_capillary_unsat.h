@@ -389,6 +389,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     for (size_t k = 0; k < wet_.size(); ++k) img_prev_[k] = wet_[k].j;
     wet_.clear();
     fix_bonds_->begin_rows();
+    values_ready_ = false;
     size_t old = 0;
     for (int i = 0; i < nlocal; ++i) {
       FixUnsatBonds::Span v = fix_bonds_->bonds(i);
@@ -459,7 +460,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     const unsat::BondHistory &b = bd.h;
     const unsat::Bridge n = b.now();
     wet_.push_back(WetBond{&bd, i, j, n.force_gorge, unsat::BondHistory::f_boundary(n)});
-    fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(n), b.alpha_b(n), n.neck, b.volume);
+    fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(n), b.alpha_b(n));
   }
 
   void count_pending(const unsat::BondHistory &b) {
@@ -525,9 +526,28 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   static int alpha_index(uint32_t entry, bool on_b) {
     return static_cast<int>(entry) * FixUnsatBonds::ROW_COUNT + (on_b ? FixUnsatBonds::ROW_ALPHA_B : FixUnsatBonds::ROW_ALPHA_A);
   }
-  // an end's values, from the rows of this pass
-  double end_value(const unsat::WetEnd &e, int col) const {
-    return fix_bonds_->rows()[static_cast<size_t>(e.entry) * FixUnsatBonds::ROW_COUNT + col];
+  // what the outputs read of an end's bond (FixUnsatBonds::Value), after ensure_values
+  double end_value(const unsat::WetEnd &e, int col) const { return fix_bonds_->value(e.entry)[col]; }
+
+  /* The necks and volumes of every row entry of the last pass, local and
+   * ghost (the water sums and the water counted once read them): the owned
+   * wet bonds' (the local entries: the wet bonds in store order, as
+   * advance_bonds added them) sent to the ghosts' entries, once per pass,
+   * when an output first asks.  Collective: fix unsat/water's gathers call
+   * it on every rank. */
+  void ensure_values() {
+    if (values_ready_) return;
+    values_ready_ = true;
+    std::vector<double> &v = fix_bonds_->values();
+    v.clear();
+    for (int i = 0; i < atom->nlocal; ++i)
+      for (const unsat::Bond &bd : fix_bonds_->bonds(i))
+        if (bd.h.wet()) {
+          static_assert(FixUnsatBonds::VALUE_NECK == 0 && FixUnsatBonds::VALUE_VOLUME == 1, "values: neck, volume");
+          v.push_back(bd.h.now().neck);
+          v.push_back(bd.h.volume);
+        }
+    fix_bonds_->forward_values();
   }
 
   /* 2c. The bond graph (which pairs hold wet bonds, and where their rows
@@ -723,6 +743,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * bonds owned here, and per local atom half of each of its bridges (its
    * ends, owned here or by a ghost partner). */
   void compute_tallies() {
+    ensure_values();
     unsat::PassTally &t = state_.pass;
     t.clear_water();
     const int nlocal = atom->nlocal;
@@ -740,7 +761,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     if (static_cast<int>(state_.bridge_share.size()) < atom->nmax) state_.bridge_share.resize(atom->nmax);
     for (int i = 0; i < nlocal; ++i) {
       double s = 0.0;
-      for (int e = 0; e < n_ends(i); ++e) s += end_value(ends(i)[e], FixUnsatBonds::ROW_VOLUME);
+      for (int e = 0; e < n_ends(i); ++e) s += end_value(ends(i)[e], FixUnsatBonds::VALUE_VOLUME);
       state_.bridge_share[i] = 0.5 * s;
     }
   }
@@ -750,6 +771,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * particle, against the other bridges and the neighbours of that
    * particle (its ends, which this rank always has); no communication. */
   void compute_union(int samples) {
+    ensure_values();
     const int nlocal = atom->nlocal;
     double **x = atom->x;
     const double *rad = atom->radius;
@@ -766,7 +788,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       balls_.clear();
       for (int k = 0; k < n; ++k) {
         const int kk = domain->closest_image(a, atom->map(e[k].tag));
-        shapes_.push_back(shape(a, kk, end_value(e[k], FixUnsatBonds::ROW_NECK)));
+        shapes_.push_back(shape(a, kk, end_value(e[k], FixUnsatBonds::VALUE_NECK)));
         unsat::Ball ball;
         for (int c = 0; c < 3; ++c) ball.x[c] = x[kk][c];
         ball.r = rad[kk];
@@ -781,7 +803,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         const double wgt = unsat::union_weight_half(self, a_is_1, shapes_.data(), n - 1, balls_.data(), n - 1, samples);
         std::swap(shapes_[s], shapes_[n - 1]);
         std::swap(balls_[s], balls_[n - 1]);
-        const double vol = end_value(e[s], FixUnsatBonds::ROW_VOLUME);
+        const double vol = end_value(e[s], FixUnsatBonds::VALUE_VOLUME);
         state_.union_share[a] += vol * wgt;
         state_.union_bridge.add(vol * wgt);
       }
@@ -794,6 +816,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * of owned bonds).  A bridge reaching into the subdomain has both
    * particles within the ghost cutoff (the bond range), so it is here. */
   void compute_voxels(const unsat::SrRegion &reg, double hv, int64_t *counts) {
+    ensure_values();
     double lo[3], hi[3];
     if (reg.kind == unsat::SrRegion::BLOCK) {
       for (int d = 0; d < 3; ++d) { lo[d] = reg.lo[d]; hi[d] = reg.hi[d]; }
@@ -828,7 +851,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       for (int e = 0; e < fix_bonds_->row_size(a); ++e, r += FixUnsatBonds::ROW_COUNT) {
         const int km = atom->map(static_cast<int>(r[FixUnsatBonds::ROW_PARTNER]));
         if (km < 0) continue;
-        shapes_.push_back(shape(a, domain->closest_image(a, km), r[FixUnsatBonds::ROW_NECK]));
+        const size_t entry = static_cast<size_t>(r - fix_bonds_->rows()) / FixUnsatBonds::ROW_COUNT;
+        shapes_.push_back(shape(a, domain->closest_image(a, km), fix_bonds_->value(entry)[FixUnsatBonds::VALUE_NECK]));
       }
     }
     const unsat::VoxelCount vc =
@@ -1042,6 +1066,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   bool wetting_ = false;
   double wet_N_ = 0.0;  // neck ratio of the current wetting pass
   bool films_here_ = true;  // this pass: some local or ghost atom holds film water (beginPass)
+  bool values_ready_ = false;  // the rows' values of this pass were sent (ensure_values)
   std::vector<char> wettable_;  // per atom type (1-based): may hold water
   FixPropertyAtom *fix_water_ = NULL;
   FixPropertyAtom *fix_aux_ = NULL;

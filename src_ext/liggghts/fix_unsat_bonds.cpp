@@ -53,7 +53,7 @@ void FixUnsatBonds::init() {
 double FixUnsatBonds::memory_usage() {
   double bytes = store_.capacity() * sizeof(unsat::Bond);
   bytes += (off_.capacity() + n_.capacity() + cap_.capacity() + row_off_.capacity() + row_n_.capacity()) * sizeof(int);
-  bytes += (row_data_.capacity() + acc_.capacity()) * sizeof(double);
+  bytes += (row_data_.capacity() + values_.capacity() + acc_.capacity()) * sizeof(double);
   if (model_memory_) bytes += model_memory_();
   return bytes;
 }
@@ -228,6 +228,7 @@ void FixUnsatBonds::begin_rows() {
   } else {
     row_data_.clear();
   }
+  std::vector<double>().swap(values_);  // an output's, of the last pass
 }
 
 int FixUnsatBonds::forward_rows(int flag) {
@@ -236,11 +237,31 @@ int FixUnsatBonds::forward_rows(int flag) {
   for (int i = 0; i < nlocal; ++i) longest[1] = std::max(longest[1], row_n_[i]);
   for (int i = nlocal; i < nall; ++i) row_n_[i] = 0;
   MPI_Allreduce(MPI_IN_PLACE, longest, 2, MPI_INT, MPI_MAX, world);
+  longest_ = longest[1];
+  local_entries_ = row_data_.size() / ROW_COUNT;
+  rows_reneighbors_ = reneighbors();
   // in chunks of kRowChunk entries per atom: the communication buffers are
   // sized by the largest message per atom, not by unsatMaxBondsPerParticle
   const int passes = std::max(1, (longest[1] + kRowChunk - 1) / kRowChunk);
+  sending_values_ = false;
   for (pass_ = 0; pass_ < passes; ++pass_) comm->forward_comm_variable_fix(this);
   return longest[0];
+}
+
+// the ghosts' entries are where the last forward_rows put them (row_off_),
+// which holds until the atoms are reneighboured (every rank at once)
+void FixUnsatBonds::forward_values() {
+  if (reneighbors() != rows_reneighbors_)
+    error->all(FLERR, "fix unsat/bonds: the bonds' necks and volumes were asked for after the atoms were "
+                      "reneighboured and before the next force computation (read fix unsat/water's sums at the end "
+                      "of a step: thermo, fix print, or between runs)");
+  if (values_.size() != local_entries_ * VALUE_COUNT)
+    error->one(FLERR, "fix unsat/bonds: internal error, the local values out of step with the rows");
+  values_.resize(row_data_.size() / ROW_COUNT * VALUE_COUNT);
+  const int passes = std::max(1, (longest_ + kRowChunk - 1) / kRowChunk);
+  sending_values_ = true;
+  for (pass_ = 0; pass_ < passes; ++pass_) comm->forward_comm_variable_fix(this);
+  sending_values_ = false;
 }
 
 /* Pass p sends entries [p K, (p + 1) K) of each row (K = kRowChunk), the
@@ -250,6 +271,15 @@ int FixUnsatBonds::forward_rows(int flag) {
 int FixUnsatBonds::pack_comm(int n, int *list, double *buf, int, int *) {
   int m = 0;
   const int e0 = pass_ * kRowChunk;
+  if (sending_values_) {
+    for (int k = 0; k < n; ++k) {
+      const int i = list[k];
+      const int e1 = std::min(row_n_[i], e0 + kRowChunk);
+      const double *v = value(row_off_[i] / ROW_COUNT);
+      for (int e = e0 * VALUE_COUNT; e < e1 * VALUE_COUNT; ++e) buf[m++] = v[e];
+    }
+    return m;
+  }
   for (int k = 0; k < n; ++k) {
     const int i = list[k];
     if (pass_ == 0) buf[m++] = row_n_[i];
@@ -263,6 +293,16 @@ int FixUnsatBonds::pack_comm(int n, int *list, double *buf, int, int *) {
 void FixUnsatBonds::unpack_comm(int n, int first, double *buf) {
   int m = 0;
   const int e0 = pass_ * kRowChunk;
+  if (sending_values_) {
+    for (int k = 0; k < n; ++k) {
+      const int i = first + k;
+      const int e1 = std::min(row_n_[i], e0 + kRowChunk);
+      if (e1 <= e0) continue;
+      std::memcpy(&values_[(row_off_[i] / ROW_COUNT + e0) * VALUE_COUNT], buf + m, sizeof(double) * (e1 - e0) * VALUE_COUNT);
+      m += (e1 - e0) * VALUE_COUNT;
+    }
+    return;
+  }
   for (int k = 0; k < n; ++k) {
     const int i = first + k;
     if (pass_ == 0) {

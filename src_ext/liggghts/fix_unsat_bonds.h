@@ -26,12 +26,14 @@
  *
  * Two communications per pass, both driven by the cohesion model:
  *  - forward, variable size: each atom's row of owned wet bonds (partner,
- *    half-filling angles, neck, volume) to its ghost copies, for the
- *    bulk/meniscus classification and the water counted once, in chunks of
- *    kRowChunk entries per atom (as many forward communications as the
- *    longest row needs: LIGGGHTS sizes its buffers by the largest message
- *    per atom times the atoms sent, which unsatMaxBondsPerParticle entries
- *    would make tens of MB per rank);
+ *    half-filling angles) to its ghost copies, for the bulk/meniscus
+ *    classification, in chunks of kRowChunk entries per atom (as many
+ *    forward communications as the longest row needs: LIGGGHTS sizes its
+ *    buffers by the largest message per atom times the atoms sent, which
+ *    unsatMaxBondsPerParticle entries would make tens of MB per rank);
+ *    what only the outputs read of each entry (neck, volume: the water
+ *    sums, the water counted once) goes the same way when an output asks
+ *    for it (forward_values), not every pass;
  *  - reverse, fixed size: what the owner's bonds did to a ghost partner
  *    (capillary force, water to or from its film, pending marks) back to
  *    the partner's owner.
@@ -60,7 +62,9 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   /** Columns of the reverse communication (per atom). */
   enum Acc { ACC_FX = 0, ACC_FY, ACC_FZ, ACC_WATER, ACC_MARKS, ACC_COUNT };
   /** One entry of a row: an owned wet bond, as its ghost copies see it. */
-  enum Row { ROW_PARTNER = 0, ROW_ALPHA_A, ROW_ALPHA_B, ROW_NECK, ROW_VOLUME, ROW_COUNT };
+  enum Row { ROW_PARTNER = 0, ROW_ALPHA_A, ROW_ALPHA_B, ROW_COUNT };
+  /** What the outputs read of an entry besides (forward_values). */
+  enum Value { VALUE_NECK = 0, VALUE_VOLUME, VALUE_COUNT };
 
   FixUnsatBonds(class LAMMPS *, int, char **);
   ~FixUnsatBonds();
@@ -127,18 +131,24 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
     row_off_[i] = static_cast<int>(row_data_.size());
     row_n_[i] = 0;
   }
-  void add_row(int i, double partner, double alpha_a, double alpha_b, double neck, double volume) {
-    static_assert(ROW_COUNT == 5, "add_row writes the five columns of Row");
-    // five push_backs, inlined (a range insert of 40 bytes was a call to
-    // memmove per bond: 4 % of a pass, measured with perf)
+  void add_row(int i, double partner, double alpha_a, double alpha_b) {
+    static_assert(ROW_COUNT == 3, "add_row writes the three columns of Row");
+    // push_backs, inlined (a range insert was a call to memmove per bond:
+    // 4 % of a pass, measured with perf)
     row_data_.push_back(partner);
     row_data_.push_back(alpha_a);
     row_data_.push_back(alpha_b);
-    row_data_.push_back(neck);
-    row_data_.push_back(volume);
     ++row_n_[i];
   }
   int forward_rows(int flag);
+  /** The entries' values (VALUE_COUNT each, entry by entry as in rows()):
+   *  the caller fills those of the local entries (values(), resized to
+   *  VALUE_COUNT per local entry, in their order), then forward_values()
+   *  sends them to the ghosts' entries; collective, valid until the next
+   *  begin_rows(), which gives their memory back. */
+  std::vector<double> &values() { return values_; }
+  void forward_values();
+  const double *value(size_t entry) const { return &values_[entry * VALUE_COUNT]; }
   static constexpr int kRowChunk = 16;  // row entries per atom per forward communication
   const double *row(int i) const { return &row_data_[row_off_[i]]; }
   int row_size(int i) const { return row_n_[i]; }
@@ -164,7 +174,12 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
   int max_bonds_ = 32;
   std::vector<int> row_off_, row_n_;  // per atom (local and ghost): where its row is
   int pass_ = 0;                      // chunk of the rows the forward communication carries
+  int longest_ = 0;                   // the longest row of the last forward_rows, over all ranks
+  size_t local_entries_ = 0;          // entries of the local rows at the last forward_rows
+  LAMMPS_NS::bigint rows_reneighbors_ = -1;  // reneighbors() at the last forward_rows
+  bool sending_values_ = false;       // the forward communication carries values_, not the rows
   std::vector<double> row_data_;
+  std::vector<double> values_;
   std::function<double()> model_memory_;
   std::vector<double> acc_;           // nmax x ACC_COUNT
   int bad_restart_record_ = 0;        // a restart file's bonds of another record size (init() stops the run)
