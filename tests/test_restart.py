@@ -29,6 +29,15 @@ CASES = {
     "sc_shaken": dict(run=dict(n=10, N=0.3), split=2000, cont_np=1),
     # fcc packing with bulk water, continued on 4 ranks
     "fcc_bulk": dict(run=dict(n=8, lat="fcc", alat=1.4142135623730951e-3, N=0.6, v0=0.05), split=100, cont_np=4),
+    # wetted to a target Sr: the trial wetting passes make the bonds in a
+    # pass after the first, and bonds re-formed from films since are mixed
+    # with them at the split.  A bond marked with the number of the pass
+    # that made it (the code before 2b54891) was taken for new at that
+    # pass of the continuing process, which counts its passes from 0, and
+    # shifted the partner images of every later bond: 1,205 bridges 10
+    # steps after the split against the uninterrupted run's 1,191, 32 more
+    # after 190 steps (measured)
+    "sc_target": dict(run=dict(n=10, N=0.3, target=0.004), split=2000, cont_np=1),
 }
 
 
@@ -61,7 +70,9 @@ def test_restart_split(tmp_path, built, name):
     for col in ("bridges", "meniscus", "bulk", "pending"):
         assert np.max(np.abs(b[col] - a[col][rows])) <= 2, col
     assert np.max(np.abs(b["drift"])) < 1e-12  # the wetting reference came back from the file
-    if name == "sc_shaken":
+    if name in ("sc_shaken", "sc_target"):
         assert a["particle_water_m3"][rows][0] > 0  # films existed at the split
     else:
         assert a["bulk"][rows][0] > 1000
+    if name == "sc_target":  # bonds re-formed from films before the split
+        assert np.sum(a["formed"][a["step"] <= split]) > 1000
