@@ -45,6 +45,7 @@ COHESION_MODEL(COHESION_CAPILLARY_UNSAT,capillary/unsat,21)
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -572,21 +573,33 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     state_.graph_builds += 1.0;
   }
 
-  /* The reference of the drift bounds: positions and row angles now. */
+  /* The reference of the drift bounds: positions and row angles now, as
+   * floats (half the memory; drift_bounds adds their rounding to the
+   * drifts, so that the bounds stay bounds). */
   void take_drift_reference() {
     const int nall = atom->nlocal + atom->nghost;
     double **x = atom->x;
     fit(x_ref_, 3 * static_cast<size_t>(nall));
     for (int k = 0; k < nall; ++k)
-      for (int c = 0; c < 3; ++c) x_ref_[3 * k + c] = x[k][c];
+      for (int c = 0; c < 3; ++c) x_ref_[3 * k + c] = static_cast<float>(x[k][c]);
     const double *R = fix_bonds_->rows();
     const size_t n = fix_bonds_->rows_size();
     fit(alpha_ref_, 2 * (n / FixUnsatBonds::ROW_COUNT));
     for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, m += 2) {
-      alpha_ref_[m] = R[e + FixUnsatBonds::ROW_ALPHA_A];
-      alpha_ref_[m + 1] = R[e + FixUnsatBonds::ROW_ALPHA_B];
+      alpha_ref_[m] = static_cast<float>(R[e + FixUnsatBonds::ROW_ALPHA_A]);
+      alpha_ref_[m + 1] = static_cast<float>(R[e + FixUnsatBonds::ROW_ALPHA_B]);
     }
   }
+
+  // The smallest float >= d (a bound stored as a float stays a bound).
+  static float float_up(double d) {
+    const float f = static_cast<float>(d);
+    return f < d ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
+  }
+  // A float reference r stands for the double it was made from within
+  // |r| kFloatRef (round to nearest: 2^-24 |r| and the difference between
+  // |r| and the double's magnitude, 2^-23 covers both).
+  static constexpr double kFloatRef = 1.0 / 8388608.0;  // 2^-23
 
   /* Since the graph's refresh, per atom this rank holds (local or ghost:
    * every corner of its candidates) its displacement [m] (disp_), and per
@@ -599,17 +612,23 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double **x = atom->x;
     fit(disp_, nall);
     for (int k = 0; k < nall; ++k) {
-      const double dx = x[k][0] - x_ref_[3 * k], dy = x[k][1] - x_ref_[3 * k + 1], dz = x[k][2] - x_ref_[3 * k + 2];
-      disp_[k] = std::sqrt(dx * dx + dy * dy + dz * dz);
+      const float *r = &x_ref_[3 * k];
+      const double dx = x[k][0] - r[0], dy = x[k][1] - r[1], dz = x[k][2] - r[2];
+      // from the float reference, plus its distance from the true one (at
+      // most the sum of its components' roundings)
+      const double e = kFloatRef * (std::fabs(r[0]) + std::fabs(r[1]) + std::fabs(r[2]));
+      disp_[k] = float_up(std::sqrt(dx * dx + dy * dy + dz * dz) + e);
     }
     const double *R = fix_bonds_->rows();
     const size_t n = fix_bonds_->rows_size();
     if (2 * (n / FixUnsatBonds::ROW_COUNT) != alpha_ref_.size())
       error->one(FLERR, "cohesion model capillary/unsat: internal error, bond rows out of step with the graph");
     fit(angle_drift_, n / FixUnsatBonds::ROW_COUNT);
-    for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, ++m)
-      angle_drift_[m] = std::max(std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - alpha_ref_[2 * m]),
-                                 std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - alpha_ref_[2 * m + 1]));
+    for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, ++m) {
+      const float ra = alpha_ref_[2 * m], rb = alpha_ref_[2 * m + 1];
+      angle_drift_[m] = float_up(std::max(std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - ra) + kFloatRef * std::fabs(ra),
+                                          std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - rb) + kFloatRef * std::fabs(rb)));
+    }
   }
 
   /* The candidate triangles of every owned wet bond (i, j): the particles c
@@ -679,12 +698,13 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         // displacement since the refresh now plus that at the test, an
         // angle likewise; the bound takes the largest over the three
         // corners and over the three bonds' angles.
-        const double dd_ij = std::max(disp_[i], disp_[j]), da_ij = angle_drift_[wb];
+        const double dd_ij = std::max(disp_[i], disp_[j]), da_ij = angle_drift_[wb];  // float bounds, exact as doubles
         const double *own = R + wb * rc;  // the bond's own row entry (the local entries are the wet bonds in order)
         for (int t = tri_off_[wb]; t < tri_off_[wb + 1] && (!bulk || want_tri); ++t) {
           Triangle &T = tris_[t];
-          const double dd = std::max(dd_ij, disp_[T.c]);
-          const double da = std::max({da_ij, angle_drift_[T.entry_ic], angle_drift_[T.entry_jc]});
+          const double dd = std::max(dd_ij, static_cast<double>(disp_[T.c]));
+          const double da = std::max({da_ij, static_cast<double>(angle_drift_[T.entry_ic]),
+                                      static_cast<double>(angle_drift_[T.entry_jc])});
           if (!unsat::triangle_holds(T.last, dd + T.dd0, da + T.da0)) {
             // the angles at i and c of bond (i, c), at j and c of bond (j, c)
             T.last = unsat::triangle_test(x[i], x[j], x[T.c], own[FixUnsatBonds::ROW_ALPHA_A],
@@ -1043,12 +1063,12 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   };
   std::vector<WetBond> wet_;
   std::vector<int> img_prev_;        // the last pass's wet bonds' partner images (its wet_[k].j; advance_bonds)
-  std::vector<double> disp_;         // per atom: displacement since the graph's refresh [m] (drift_bounds)
-  std::vector<double> angle_drift_;  // per row entry: its angles' change since the refresh [rad]
+  std::vector<float> disp_;          // per atom: displacement since the graph's refresh, a bound [m] (drift_bounds)
+  std::vector<float> angle_drift_;   // per row entry: its angles' change since the refresh, a bound [rad]
   std::vector<int> tri_off_;     // per owned wet bond (in order): its candidates in tris_
   std::vector<Triangle> tris_;
-  std::vector<double> x_ref_;     // positions of the atoms (local and ghost) at the graph's refresh [m]
-  std::vector<double> alpha_ref_; // per row entry: its two half-filling angles at the graph's refresh [rad]
+  std::vector<float> x_ref_;      // positions of the atoms (local and ghost) at the graph's refresh, rounded [m]
+  std::vector<float> alpha_ref_;  // per row entry: its two half-filling angles at the graph's refresh, rounded [rad]
   bool graph_changed_ = true;    // a wet bond was added or removed here since the last graph refresh
   bigint graph_reneighbors_ = -1;  // reneighbouring of the ends, triangles and partner images (FixUnsatBonds::reneighbors)
   std::vector<unsat::BridgeShape> shapes_;  // scratch for compute_union, compute_voxels
