@@ -386,6 +386,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     // graph refresh) and no wet bond was added or removed here since; the
     // few pending bonds look theirs up
     const bool reuse = !graph_stale();
+    pg_ = dynamic_cast<PairGran *>(force->pair);
+    tally_ = pg_ && pg_->evflag;
     img_prev_.resize(wet_.size());  // the last pass's partner images, before its list is remade
     for (size_t k = 0; k < wet_.size(); ++k) img_prev_[k] = wet_[k].j;
     wet_.clear();
@@ -406,15 +408,16 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
         } else {
           j = partner_index(i, v[k].partner);
         }
+        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+        const double r = std::sqrt(dx * dx + dy * dy + dz * dz);
         if (b.fresh) {  // made in this pass: not advanced again
           b.fresh = 0;
-          if (b.wet()) add_wet(i, j, v[k]);
+          if (b.wet()) add_wet(i, j, v[k], dx, dy, dz, r);
           ++k;
           count_pending(b);
           continue;
         }
-        const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-        const unsat::BondGeometry g{rad[i], rad[j], std::sqrt(dx * dx + dy * dy + dz * dz) - rad[i] - rad[j]};
+        const unsat::BondGeometry g{rad[i], rad[j], r - rad[i] - rad[j]};
         unsat::BondStep st;
         if (b.wet()) {
           table_guard([&] { unsat::follow_bond(b, g, state_.params, st); });
@@ -441,7 +444,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           if (was_wet) graph_changed_ = true;  // a pending bond that lapsed had no row
           continue;
         }
-        if (b.wet()) add_wet(i, j, v[k]);
+        if (b.wet()) add_wet(i, j, v[k], dx, dy, dz, r);
         count_pending(b);
         ++k;
       }
@@ -453,15 +456,38 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       error->one(FLERR, "cohesion model capillary/unsat: internal error, wet bonds out of step with the last pass");
   }
 
-  /* An owned wet bond after its step: its row entry, and what the
-   * classification and the force take from it, in the order of the bonds
-   * (the bond itself stays where it is: a later bond of the same atom may
-   * be erased, which moves only the bonds after it). */
-  void add_wet(int i, int j, unsat::Bond &bd) {
+  /* An owned wet bond after its step: its row entry, its place in the
+   * order of the bonds for the classification (the bond itself stays where
+   * it is: a later bond of the same atom may be erased, which moves only
+   * the bonds after it), and its capillary force for the water type of its
+   * last classification ([P] Sec. 2.2 step 3; classify_and_apply corrects
+   * the few bonds whose type changes).  dx, dy, dz: x_i - x_j, r its
+   * length [m]. */
+  void add_wet(int i, int j, unsat::Bond &bd, double dx, double dy, double dz, double r) {
     const unsat::BondHistory &b = bd.h;
     const unsat::Bridge n = b.now();
-    wet_.push_back(WetBond{&bd, i, j, n.force_gorge, unsat::BondHistory::f_boundary(n)});
+    wet_.push_back(WetBond{&bd, i, j});
     fix_bonds_->add_row(i, static_cast<double>(bd.partner), b.alpha_a(n), b.alpha_b(n));
+    apply_force(i, j, unsat::bond_force(n.force_gorge, unsat::BondHistory::f_boundary(n), b.type == unsat::WATER_BULK),
+                dx, dy, dz, r);
+  }
+
+  /* Force F [N] (attractive positive) of the bond (i, j) along the line of
+   * centres (dx, dy, dz: x_i - x_j, r its length [m]): on i, and on j or
+   * its accumulator (a ghost partner's goes to its owner, finish_pass); the
+   * whole pair's virial here (the bond is computed once). */
+  void apply_force(int i, int j, double F, double dx, double dy, double dz, double r) {
+    double **f = atom->f;
+    const int nlocal = atom->nlocal;
+    const double s = F / r;
+    const double fx = -s * dx, fy = -s * dy, fz = -s * dz;  // force on i
+    f[i][0] += fx; f[i][1] += fy; f[i][2] += fz;
+    if (j < nlocal) { f[j][0] -= fx; f[j][1] -= fy; f[j][2] -= fz; }
+    else {
+      double *aj = fix_bonds_->acc(j);
+      aj[FixUnsatBonds::ACC_FX] -= fx; aj[FixUnsatBonds::ACC_FY] -= fy; aj[FixUnsatBonds::ACC_FZ] -= fz;
+    }
+    if (tally_) pg_->ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
   }
 
   void count_pending(const unsat::BondHistory &b) {
@@ -591,11 +617,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     }
   }
 
-  // The smallest float >= d (a bound stored as a float stays a bound).
-  static float float_up(double d) {
-    const float f = static_cast<float>(d);
-    return f < d ? std::nextafter(f, std::numeric_limits<float>::infinity()) : f;
-  }
+  // A float >= d >= 0 (a bound stored as a float stays a bound): rounding
+  // to nearest loses at most 2^-24 of the value, the factor adds 2^-22,
+  // and the tiny term covers the floats' subnormal range.  (std::nextafter,
+  // a library call per atom and entry, made drift_bounds 5 times slower.)
+  static float float_up(double d) { return static_cast<float>(d * (1.0 + 0x1p-22) + 1e-37); }
   // A float reference r stands for the double it was made from within
   // |r| kFloatRef (round to nearest: 2^-24 |r| and the difference between
   // |r| and the double's magnitude, 2^-23 covers both).
@@ -669,15 +695,12 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
 
   /* 3. Every wet bond owned here: bulk or meniscus water ([P] Sec. 2.2
    * step 2: a triangle of wet bonds whose water overlaps at each corner),
-   * and its capillary force ([P] step 3): gorge force for meniscus water,
-   * boundary method for bulk water, along the line of centres. */
+   * and, where that changed its water type, its capillary force corrected
+   * ([P] step 3: gorge force for meniscus water, boundary method for bulk
+   * water, along the line of centres; add_wet applied the old type's). */
   void classify_and_apply() {
-    const int nlocal = atom->nlocal;
     const int *const tag = atom->tag;
     double **x = atom->x;
-    double **f = atom->f;
-    PairGran *pg = dynamic_cast<PairGran *>(force->pair);
-    const bool tally = pg && pg->evflag;
     const bool want_tri = state_.collect_triangles;
     const bool classify = state_.params.bulk;
     if (classify && tri_off_.size() != wet_.size() + 1)
@@ -725,21 +748,22 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
           }
         }
       }
-      const double F = unsat::bond_force(W.f_gorge, W.f_boundary, bulk);
       unsat::BondHistory &b = W.bond->h;
       const uint8_t type = bulk ? unsat::WATER_BULK : unsat::WATER_MENISCUS;
-      if (b.type != type) b.type = type;  // written only when it changes: most passes leave the record as it is
+      if (b.type != type) {
+        // add_wet applied the force of the old type ([P] step 3: gorge
+        // force for meniscus water, boundary method for bulk water): the
+        // difference, along the same line of centres
+        const unsat::Bridge n = b.now();
+        const double fg = n.force_gorge, fb = unsat::BondHistory::f_boundary(n);
+        const double dF = unsat::bond_force(fg, fb, bulk) - unsat::bond_force(fg, fb, !bulk);
+        b.type = type;  // written only when it changes: most passes leave the record as it is
+        if (dF != 0.0) {
+          const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
+          apply_force(i, j, dF, dx, dy, dz, std::sqrt(dx * dx + dy * dy + dz * dz));
+        }
+      }
       if (want_tri) state_.bond_key.push_back(unsat::bond_key(tag[i], W.bond->partner));
-      double *aj = j < nlocal ? NULL : fix_bonds_->acc(j);
-      // attractive, along the line of centres
-      const double dx = x[i][0] - x[j][0], dy = x[i][1] - x[j][1], dz = x[i][2] - x[j][2];
-      const double s = F / std::sqrt(dx * dx + dy * dy + dz * dz);
-      const double fx = -s * dx, fy = -s * dy, fz = -s * dz;  // force on i
-      f[i][0] += fx; f[i][1] += fy; f[i][2] += fz;
-      if (aj) { aj[FixUnsatBonds::ACC_FX] -= fx; aj[FixUnsatBonds::ACC_FY] -= fy; aj[FixUnsatBonds::ACC_FZ] -= fz; }
-      else { f[j][0] -= fx; f[j][1] -= fy; f[j][2] -= fz; }
-      // the whole pair's virial here (newton_pair 1): the bond is computed once
-      if (tally) pg->ev_tally_xyz(i, j, nlocal, 1, 0.0, 0.0, fx, fy, fz, dx, dy, dz);
     }
   }
 
@@ -1053,13 +1077,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     double dd0, da0;          // its drift bounds (since the refresh) at that test [m], [rad]
   };
   // An owned wet bond of this pass, in order (advance_bonds): the bond, its
-  // atom and its partner's closest image, and what the force reads (gorge
-  // force and boundary-method mean [N]; its half-filling angles are its row
-  // entry, the wet bond's index among the local entries)
+  // atom and its partner's closest image (its half-filling angles are its
+  // row entry, the wet bond's index among the local entries)
   struct WetBond {
     unsat::Bond *bond;
     int i, j;
-    double f_gorge, f_boundary;
   };
   std::vector<WetBond> wet_;
   std::vector<int> img_prev_;        // the last pass's wet bonds' partner images (its wet_[k].j; advance_bonds)
@@ -1087,6 +1109,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
   double wet_N_ = 0.0;  // neck ratio of the current wetting pass
   bool films_here_ = true;  // this pass: some local or ghost atom holds film water (beginPass)
   bool values_ready_ = false;  // the rows' values of this pass were sent (ensure_values)
+  PairGran *pg_ = NULL;        // this pass: the pair style (its virial tally) ...
+  bool tally_ = false;         // ... and whether it tallies this step
   std::vector<char> wettable_;  // per atom type (1-based): may hold water
   FixPropertyAtom *fix_water_ = NULL;
   FixPropertyAtom *fix_aux_ = NULL;
