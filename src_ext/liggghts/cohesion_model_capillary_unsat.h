@@ -23,12 +23,14 @@
  *   pair loop   new bonds: wetting (gap <= formation gap) and pending
  *               bonds at new contacts between particles that hold water
  *   endPass     1. every owned bond follows its gap (unsat::follow_bond,
- *                  form_from_films); 2. rows of wet bonds to the ghosts,
- *                  and the bond graph (wet ends, candidate triangles)
- *                  rebuilt if a wet bond formed or ruptured anywhere or
- *                  the atoms were reneighboured; 3. bulk/meniscus
- *                  classification (a candidate re-tested only when the
- *                  drift since its last test could change it) and forces;
+ *                  form_from_films) and applies its force for the water
+ *                  type of its last classification; 2. rows of wet bonds
+ *                  to the ghosts, and the bond graph (wet ends, candidate
+ *                  triangles) rebuilt if a wet bond formed or ruptured
+ *                  anywhere or the atoms were reneighboured; 3. bulk/
+ *                  meniscus classification (a candidate re-tested only
+ *                  when the drift since its last test could change it),
+ *                  and the force's difference where the type changed;
  *               4. what reached ghost partners back to their owners.
  * Walls are dry: the model does nothing for particle-wall contacts.
  * GPL-2.0-or-later, like LIGGGHTS.
