@@ -306,11 +306,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
    * rank that owns the atom with the smaller tag (the bond's owner). */
   void candidate(SurfacesCloseData &data, bool touching) {
     // outside wetting only touching particles that hold film water make new
-    // bonds: none here, no pair to look at (most passes of a settled packing)
+    // bonds: with no film on this rank (most passes of a settled packing)
+    // no pair needs a look
     if (!wetting_ && (!touching || !films_here_)) return;
     const int i = data.i, j = data.j;
     double **aux = fix_aux_->array_atom;
-    // outside wetting only particles that hold film water make new bonds
     if (!wetting_ && !(aux[i][unsat::A_W0] > 0.0 || aux[j][unsat::A_W0] > 0.0)) return;
     const int *const tag = atom->tag;
     const int a = tag[i] < tag[j] ? i : j, b = a == i ? j : i;
@@ -538,7 +538,7 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
             ++end_off_[x + 1];
             ++end_off_[y + 1];
           } else {
-            const uint32_t entry = static_cast<uint32_t>((r - fix_bonds_->rows()) / FixUnsatBonds::ROW_COUNT);
+            const uint32_t entry = static_cast<uint32_t>(fix_bonds_->first_entry(x) + e);
             ends_[end_fill_[x]++] = unsat::WetEnd{static_cast<int32_t>(r[FixUnsatBonds::ROW_PARTNER]), entry, 0};
             ends_[end_fill_[y]++] = unsat::WetEnd{tag[x], entry, 1};
           }
@@ -611,11 +611,11 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
     for (int k = 0; k < nall; ++k)
       for (int c = 0; c < 3; ++c) x_ref_[3 * k + c] = static_cast<float>(x[k][c]);
     const double *R = fix_bonds_->rows();
-    const size_t n = fix_bonds_->rows_size();
-    fit(alpha_ref_, 2 * (n / FixUnsatBonds::ROW_COUNT));
-    for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, m += 2) {
-      alpha_ref_[m] = static_cast<float>(R[e + FixUnsatBonds::ROW_ALPHA_A]);
-      alpha_ref_[m + 1] = static_cast<float>(R[e + FixUnsatBonds::ROW_ALPHA_B]);
+    const size_t n = fix_bonds_->entries();
+    fit(alpha_ref_, 2 * n);
+    for (size_t m = 0; m < n; ++m, R += FixUnsatBonds::ROW_COUNT) {
+      alpha_ref_[2 * m] = static_cast<float>(R[FixUnsatBonds::ROW_ALPHA_A]);
+      alpha_ref_[2 * m + 1] = static_cast<float>(R[FixUnsatBonds::ROW_ALPHA_B]);
     }
   }
 
@@ -648,14 +648,14 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       disp_[k] = float_up(std::sqrt(dx * dx + dy * dy + dz * dz) + e);
     }
     const double *R = fix_bonds_->rows();
-    const size_t n = fix_bonds_->rows_size();
-    if (2 * (n / FixUnsatBonds::ROW_COUNT) != alpha_ref_.size())
+    const size_t n = fix_bonds_->entries();
+    if (2 * n != alpha_ref_.size())
       error->one(FLERR, "cohesion model capillary/unsat: internal error, bond rows out of step with the graph");
-    fit(angle_drift_, n / FixUnsatBonds::ROW_COUNT);
-    for (size_t e = 0, m = 0; e < n; e += FixUnsatBonds::ROW_COUNT, ++m) {
+    fit(angle_drift_, n);
+    for (size_t m = 0; m < n; ++m, R += FixUnsatBonds::ROW_COUNT) {
       const float ra = alpha_ref_[2 * m], rb = alpha_ref_[2 * m + 1];
-      angle_drift_[m] = float_up(std::max(std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_A] - ra) + kFloatRef * std::fabs(ra),
-                                          std::fabs(R[e + FixUnsatBonds::ROW_ALPHA_B] - rb) + kFloatRef * std::fabs(rb)));
+      angle_drift_[m] = float_up(std::max(std::fabs(R[FixUnsatBonds::ROW_ALPHA_A] - ra) + kFloatRef * std::fabs(ra),
+                                          std::fabs(R[FixUnsatBonds::ROW_ALPHA_B] - rb) + kFloatRef * std::fabs(rb)));
     }
   }
 
@@ -897,8 +897,8 @@ class CohesionModel<COHESION_CAPILLARY_UNSAT> : public CohesionModelBase {
       for (int e = 0; e < fix_bonds_->row_size(a); ++e, r += FixUnsatBonds::ROW_COUNT) {
         const int km = atom->map(static_cast<int>(r[FixUnsatBonds::ROW_PARTNER]));
         if (km < 0) continue;
-        const size_t entry = static_cast<size_t>(r - fix_bonds_->rows()) / FixUnsatBonds::ROW_COUNT;
-        shapes_.push_back(shape(a, domain->closest_image(a, km), fix_bonds_->value(entry)[FixUnsatBonds::VALUE_NECK]));
+        const double neck = fix_bonds_->value(fix_bonds_->first_entry(a) + e)[FixUnsatBonds::VALUE_NECK];
+        shapes_.push_back(shape(a, domain->closest_image(a, km), neck));
       }
     }
     const unsat::VoxelCount vc =

@@ -238,7 +238,7 @@ int FixUnsatBonds::forward_rows(int flag) {
   for (int i = nlocal; i < nall; ++i) row_n_[i] = 0;
   MPI_Allreduce(MPI_IN_PLACE, longest, 2, MPI_INT, MPI_MAX, world);
   longest_ = longest[1];
-  local_entries_ = row_data_.size() / ROW_COUNT;
+  local_entries_ = entries();
   rows_reneighbors_ = reneighbors();
   // in chunks of kRowChunk entries per atom: the communication buffers are
   // sized by the largest message per atom, not by unsatMaxBondsPerParticle
@@ -257,7 +257,7 @@ void FixUnsatBonds::forward_values() {
                       "of a step: thermo, fix print, or between runs)");
   if (values_.size() != local_entries_ * VALUE_COUNT)
     error->one(FLERR, "fix unsat/bonds: internal error, the local values out of step with the rows");
-  values_.resize(row_data_.size() / ROW_COUNT * VALUE_COUNT);
+  values_.resize(entries() * VALUE_COUNT);
   const int passes = std::max(1, (longest_ + kRowChunk - 1) / kRowChunk);
   sending_values_ = true;
   for (pass_ = 0; pass_ < passes; ++pass_) comm->forward_comm_variable_fix(this);
@@ -275,7 +275,7 @@ int FixUnsatBonds::pack_comm(int n, int *list, double *buf, int, int *) {
     for (int k = 0; k < n; ++k) {
       const int i = list[k];
       const int e1 = std::min(row_n_[i], e0 + kRowChunk);
-      const double *v = value(row_off_[i] / ROW_COUNT);
+      const double *v = value(first_entry(i));
       for (int e = e0 * VALUE_COUNT; e < e1 * VALUE_COUNT; ++e) buf[m++] = v[e];
     }
     return m;
@@ -298,7 +298,7 @@ void FixUnsatBonds::unpack_comm(int n, int first, double *buf) {
       const int i = first + k;
       const int e1 = std::min(row_n_[i], e0 + kRowChunk);
       if (e1 <= e0) continue;
-      std::memcpy(&values_[(row_off_[i] / ROW_COUNT + e0) * VALUE_COUNT], buf + m, sizeof(double) * (e1 - e0) * VALUE_COUNT);
+      std::memcpy(&values_[(first_entry(i) + e0) * VALUE_COUNT], buf + m, sizeof(double) * (e1 - e0) * VALUE_COUNT);
       m += (e1 - e0) * VALUE_COUNT;
     }
     return;

@@ -156,8 +156,8 @@ class FixUnsatBonds : public unsat::FixCountingReneighbors {
    *  same from pass to pass while no wet bond forms or ruptures anywhere
    *  and the ghosts are not rebuilt (offsets stay valid, values are new). */
   const double *rows() const { return row_data_.data(); }
-  size_t rows_size() const { return row_data_.size(); }  // doubles in rows()
-  int row_entry(int i) const { return row_off_[i]; }
+  size_t entries() const { return row_data_.size() / ROW_COUNT; }  // entries in rows()
+  int first_entry(int i) const { return row_off_[i] / ROW_COUNT; }  // the number of atom i's first entry
 
   /** Per-atom accumulators for local and ghost atoms, zeroed by clear_acc;
    *  reverse_acc() adds the ghosts' values to their owners. */
