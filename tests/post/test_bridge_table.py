@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import subprocess
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -85,8 +86,6 @@ def test_extend_keeps_the_old_bridges_and_solves_the_new_volumes():
     reg = bt.Axis("lnV", math.log(1e-4), math.log(1e-2), 4)
     lv = math.log(3e-3)
     V = math.exp(lv)
-    from concurrent.futures import ProcessPoolExecutor
-
     with ProcessPoolExecutor(max_workers=1) as pool:  # the reference solve in a second process, beside the table's
         ref = pool.submit(yl.branch, 1.0, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
         old = bt.make(th, p, reg, w, u, progress=None)
@@ -123,8 +122,6 @@ def test_extend_solves_a_new_radius_ratio_as_a_whole_slab():
     old = _made_up_table(22)
     w, u, lnv, p_old = old.w, old.u, old.lnv, old.p
     V = math.exp(lnv.lo)  # the slab's first volume, which make() solves from the toroidal bridge
-    from concurrent.futures import ProcessPoolExecutor
-
     with ProcessPoolExecutor(max_workers=1) as pool:  # the reference solve in a second process, beside extend's
         ref = pool.submit(yl.branch, 1.0 / 0.9, V, 0.0, w.nodes(), u.nodes(), bt.h_min(V, 0.1, 0.05), bt.KAPPA)
         ext = bt.extend(old, p=bt.with_nodes(p_old, [math.sqrt(0.1)]), progress=None)
@@ -187,8 +184,6 @@ def test_default_table_interpolates_the_solver_between_its_nodes():
     1/R_a = |s/gamma + 1/Y| (the exact meridian's curvature at the neck):
     the scale of unsat::bridge_error, as for the toroid; and over 1/Y
     alone.  docs/model.md Sec. 9 has the figures."""
-    from concurrent.futures import ProcessPoolExecutor
-
     worst = dict.fromkeys(bt.ERROR_KEYS, 0.0)
     with ProcessPoolExecutor(max_workers=2) as pool:
         for V, e in pool.map(cell_errors, CELLS):

@@ -15,6 +15,7 @@ Reference numbers and where they come from:
 from __future__ import annotations
 
 import math
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -85,8 +86,6 @@ def test_rupture_of_large_bridges(r, V):
     step, to the last gap a step of 1e-6 V^(1/3) still reaches (below the
     fold by at most four such steps); no bridge 1e-4 beyond the fold, from
     either path's last bridge."""
-    from concurrent.futures import ProcessPoolExecutor
-
     with ProcessPoolExecutor(max_workers=1) as pool:  # the module's search in a second process, beside the path
         search = pool.submit(yl.rupture_gap, r, V, 0.0)
         c, h, dh = yl.solve(r, 0.0, V, 0.0), 0.0, 0.02 * V ** (1 / 3)
@@ -199,8 +198,6 @@ def test_branch_at_sparse_gaps_is_the_branch_at_dense_ones():
     h_r0, _ = yl.rupture_gap(r, V)
     w = np.array([yl.w_of_gap(h_r0, h_r0 * (1.0 - x * x) ** 2, V, kappa) for x in np.linspace(0.0, 1.0, 36)])
     far = [20, 22, 24, 26, 28]
-    from concurrent.futures import ProcessPoolExecutor
-
     with ProcessPoolExecutor(max_workers=2) as pool:  # the two branches are independent solves
         fs = pool.submit(yl.branch, r, V, 0.0, w[far], np.array([]), h_min, kappa)
         fd = pool.submit(yl.branch, r, V, 0.0, w, np.array([]), h_min, kappa)
